@@ -1,0 +1,64 @@
+"""The ``flexarm`` command: one entry point, one subcommand per analysis.
+
+Every subcommand accepts ``--params arm.toml`` (default: the paper's arm) and
+``--json``. Bad input prints ``Error: <one line>`` on stderr and exits with
+code 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+import click
+
+from .. import __version__
+from ..validation import InputError
+
+#: modules under flexarm.cli that define commands (each exposes ``register(group)``)
+COMMAND_MODULES = [
+    "roots",
+    "reproduce",
+]
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
+@click.version_option(__version__, prog_name="flexarm")
+def cli():
+    """Exact analysis, design and simulation of force control for a constrained flexible arm.
+
+    Reproduces and audits Liu & Lin (2013), Trans. CSME 37(3). Start with
+    `flexarm reproduce` (the whole paper) or `flexarm table1`.
+    """
+
+
+for _name in COMMAND_MODULES:
+    importlib.import_module(f"{__name__}.{_name}").register(cli)
+
+
+def main(argv=None) -> int:
+    """Run the CLI; map :class:`InputError` and usage errors to exit code 2."""
+    try:
+        cli.main(args=argv, prog_name="flexarm", standalone_mode=False)
+    except InputError as e:
+        click.echo(f"Error: {e}", err=True)
+        return 2
+    except click.exceptions.UsageError as e:
+        hint = f" (see 'flexarm {e.ctx.info_name} --help')" if e.ctx is not None and e.ctx.parent else ""
+        click.echo(f"Error: {e.format_message()}{hint}", err=True)
+        return 2
+    except click.exceptions.Abort:
+        click.echo("Aborted.", err=True)
+        return 1
+    except click.exceptions.Exit as e:
+        return e.exit_code
+    except click.ClickException as e:
+        e.show()
+        return e.exit_code
+    except BrokenPipeError:  # pragma: no cover
+        return 1
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

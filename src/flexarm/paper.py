@@ -1,0 +1,69 @@
+"""Numbers as printed in Liu & Lin (2013), kept as data to compare against.
+
+Nothing here is computed. Every value is quoted with the place it is printed;
+:mod:`flexarm.table1`, the tests and the report hold the computed values
+against these, and report disagreements with their size.
+
+Reference: L. Y. Liu and H. C. Lin, "Passivity-based integral control and
+stability analysis of a constrained single-link flexible arm", Transactions
+of the CSME 37(3), 2013, pp. 673-684 (copy in ``../shared/paper/``).
+"""
+
+from __future__ import annotations
+
+import math
+
+__all__ = [
+    "ARM",
+    "BREAKAWAYS_6PAIR",
+    "FINAL_VALUES",
+    "FIRST_DOUBLE_ROOT",
+    "K_I",
+    "K_SIM",
+    "MINIMUM_PHASE_K_MAX",
+    "PASSIVE_K_SUP",
+    "TABLE1",
+    "TABLE1_DECIMALS",
+]
+
+#: Sec. 3: rho [kg/m], l [m], EI [N m^2], I_h [kg m^2]
+ARM = {"rho": 0.307, "length": 0.85, "EI": 5.425, "hub_inertia": 0.01}
+
+#: Table 1: beta_n(k) printed as omega_alpha_n = beta^2 with beta to 3 decimals, n = 1..6
+TABLE1 = {
+    -math.inf: [0.0, 6.283, 7.853, 12.566, 14.137, 18.850],
+    -1000.0: [0.394, 6.282, 7.854, 12.565, 14.138, 18.849],
+    -100.0: [0.699, 6.273, 7.863, 12.557, 14.147, 18.840],
+    -10.0: [1.222, 6.196, 7.941, 12.479, 14.224, 18.762],
+    -1.0: [1.918, 5.858, 8.278, 12.142, 14.561, 18.426],
+    -0.7: [2.010, 5.792, 8.344, 12.076, 14.627, 18.360],
+    -0.5: [2.085, 5.735, 8.401, 12.019, 14.685, 18.302],
+    -0.3: [2.176, 5.661, 8.475, 11.945, 14.759, 18.228],
+    0.0: [2.365, 5.498, 8.639, 11.781, 14.923, 18.064],
+    0.3: [2.686, 5.193, 8.947, 11.473, 15.230, 17.756],
+    0.5: [3.142, 4.730, 9.425, 10.996, 15.708, 17.279],
+    0.592: [3.927, 3.927, 10.141, 10.305, 15.935, 17.148],
+}
+TABLE1_DECIMALS = 3
+
+#: Sec. 2.2: breakaway points of the 6-pole-zero-pair root locus of Eq. (21): (s_hat/j, k)
+BREAKAWAYS_6PAIR = [(15.449, 0.592), (105.826, 0.631), (285.327, 0.861)]
+
+#: Sec. 2.2: "the smallest real positive double roots beta = 3.921 (s_hat = +-15.372j) occur when k = 0.592"
+FIRST_DOUBLE_ROOT = {"beta": 3.921, "s_hat": 15.372, "k": 0.592}
+
+#: Sec. 2.2: "minimum phase iff -inf < k <= 0.592"
+MINIMUM_PHASE_K_MAX = 0.592
+
+#: Sec. 2.3: "G_yu/s_hat is a passive transfer function for -inf < k < 0.5"
+PASSIVE_K_SUP = 0.5
+
+#: Sec. 3: output weight and integral gain of the simulations
+K_SIM = 0.4
+K_I = 7.533
+
+#: Sec. 3, after Eq. (31): limits for y_d = 1 - exp(-10 t)
+FINAL_VALUES = {"lambda": 1.0, "vxx0": 0.157, "theta": 4.439e-2, "tau": 0.85}
+
+#: Sec. 3: Fig. 6 disturbance, theta(0) - 4.439e-2 = -0.2 rad
+FIG6_DELTA_THETA = -0.2
