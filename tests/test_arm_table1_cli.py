@@ -6,8 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from flexarm import PAPER_ARM, Arm, load_arm, table1
-from flexarm import paper
+from flexarm import PAPER_ARM, Arm, load_arm, paper, table1
 from flexarm.validation import InputError
 
 

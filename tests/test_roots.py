@@ -9,11 +9,11 @@ from hypothesis import strategies as st
 from flexarm.roots import (
     breakaway_values,
     clamped_pinned_roots,
+    find_roots,
     force_pole_roots,
     force_zero_roots,
     output_zero_roots,
     pinned_roots,
-    find_roots,
 )
 from flexarm.special import output_zero_function
 from flexarm.validation import InputError

@@ -12,12 +12,13 @@ from .roots import (
     FAMILIES,
     RootSet,
     clamped_pinned_roots,
+    find_roots,
     force_pole_roots,
     force_zero_roots,
     output_zero_roots,
     pinned_roots,
-    find_roots,
 )
+from .static import StaticSolution, static_solution
 from .tables import Table1, table1
 from .transfer import (
     ExactTF,
@@ -31,7 +32,6 @@ from .transfer import (
     deflection_tf,
     transfer_function,
 )
-from .static import StaticSolution, static_solution
 from .validation import InputError
 
 __version__ = "0.1.0"
@@ -63,4 +63,5 @@ __all__ = [
     "find_roots",
     "static_solution",
     "table1",
+    "transfer_function",
 ]

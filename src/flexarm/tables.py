@@ -141,7 +141,8 @@ def _compare(row: RootSet, printed: list) -> list:
             entry.update(computed_beta=float(b), computed_omega=float(b * b), difference=d,
                          verdict="agrees" if ok else "disagrees",
                          reason="rounds to the printed digits" if ok else
-                         f"exact root differs by {d:+.4f} ({abs(d) / _HALF_ULP / 2:.0f} units of the last printed digit)")
+                         f"exact root differs by {d:+.4f} "
+                         f"({abs(d) / _HALF_ULP / 2:.0f} units of the last printed digit)")
         out.append(entry)
     return out
 

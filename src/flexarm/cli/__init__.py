@@ -18,6 +18,7 @@ from ..validation import InputError
 #: modules under flexarm.cli that define commands (each exposes ``register(group)``)
 COMMAND_MODULES = [
     "roots",
+    "rootlocus",
     "reproduce",
 ]
 

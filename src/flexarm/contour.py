@@ -1,0 +1,88 @@
+"""Argument-principle zero counting on closed contours.
+
+The number of zeros (minus poles) of an analytic ``f`` inside a closed contour
+is its winding number ``(1/2 pi) Delta arg f``. Functions in ``flexarm`` are
+evaluated in scaled form (multiplied by a positive factor), which leaves the
+argument unchanged, so scaled values can be passed as they are.
+
+:func:`winding_number` samples the contour adaptively: every segment whose
+argument increment exceeds ``max_step`` (default pi/8) is bisected until all
+increments are small, so the unwrapped argument cannot skip a turn unless
+``f`` varies on a scale finer than the sampling -- the minimum ``|f|`` (relative
+to its typical size) is returned so that callers can tell when the contour
+passes too close to a zero.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["ContourError", "Winding", "circle", "winding_number"]
+
+
+class ContourError(RuntimeError):
+    """The contour passes through (or too close to) a zero or a singularity."""
+
+
+@dataclass(frozen=True)
+class Winding:
+    """Result of :func:`winding_number`."""
+
+    count: int  #: the winding number (zeros minus poles inside)
+    raw: float  #: the unrounded total argument change / 2 pi
+    points: int  #: samples used
+    min_rel_abs: float  #: min |f| / median |f| on the contour
+    max_step: float  #: largest argument increment between samples (rad)
+
+
+def circle(center: complex, radius: float):
+    """Parametrisation t in [0, 1] -> center + radius e^{2 pi i t} (counter-clockwise)."""
+    return lambda t: center + radius * np.exp(2j * np.pi * np.asarray(t, dtype=float))
+
+
+def winding_number(f, path, *, t0: float = 0.0, t1: float = 1.0, n0: int = 512, max_step: float = np.pi / 8,
+                   max_points: int = 4_000_000, offset: float = 0.0) -> Winding:
+    """Winding number of ``f(path(t))`` for t from t0 to t1 (a closed contour).
+
+    Parameters
+    ----------
+    f : callable
+        Vectorised; returns complex values with the argument of the analytic
+        function (scaled forms are fine). Must not be zero or non-finite.
+    path : callable
+        Vectorised t -> z with ``path(t0) == path(t1)`` (or an open arc whose
+        argument change is to be measured; then ``raw`` is the change / 2 pi).
+    offset : float
+        Subtracted from the total argument change before dividing by 2 pi
+        (e.g. the argument change of a known factor such as beta on an arc).
+
+    Raises
+    ------
+    ContourError
+        If f vanishes or is not finite on the contour, or the refinement does
+        not settle within ``max_points`` samples (move the contour).
+    """
+    t = np.linspace(t0, t1, n0 + 1)
+    v = np.asarray(f(path(t)), dtype=complex)
+    for _ in range(60):
+        if not np.all(np.isfinite(v)) or np.any(v == 0):
+            raise ContourError("f is zero or not finite on the contour; move the contour off the zero/pole")
+        d = np.angle(v[1:] / v[:-1])
+        big = np.flatnonzero(np.abs(d) > max_step)
+        if big.size == 0:
+            break
+        if t.size + big.size > max_points:
+            raise ContourError(f"argument refinement exceeded {max_points} points; the contour passes very close "
+                               "to a zero or pole -- try a slightly different contour")
+        tm = 0.5 * (t[big] + t[big + 1])
+        vm = np.asarray(f(path(tm)), dtype=complex)
+        t = np.insert(t, big + 1, tm)
+        v = np.insert(v, big + 1, vm)
+    else:  # pragma: no cover
+        raise ContourError("argument refinement did not converge")
+    d = np.angle(v[1:] / v[:-1])
+    raw = (np.sum(d) - offset) / (2 * np.pi)
+    a = np.abs(v)
+    return Winding(int(np.rint(raw)), float(raw), int(t.size), float(a.min() / np.median(a)), float(np.max(np.abs(d))))
