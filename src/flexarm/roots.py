@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .special import _kc, force_pole_function, output_zero_function, terms_real
+from .special import _kc, force_pole_function, output_zero_function, terms, terms_real
 from .validation import InputError, check_count, check_k, check_positive
 
 __all__ = [
@@ -436,57 +436,144 @@ def _asymptotic_guess(lo, hi, c):
     return best
 
 
-def _locate_complex_pairs(nonreal, cj, k, maxiter=80):
-    """Newton in the complex beta plane for roots that left the axis.
+def _locate_complex_pairs(nonreal, cj, k, maxiter=8, max_steps=4000):
+    """Locate the roots that left the axis by continuation in k from their merge point.
 
-    Root n belongs to the pair merged at c_j with j = n if n is odd (then
-    Im beta > 0) or j = n - 1 (Im beta < 0). Two starts are tried: the
-    quadratic model of N around c_j, ``beta = c_j +- i sqrt(2 F / F'')``, and
-    the complex root of the asymptotic Eq. (23),
-    ``beta = c_j +- i arccosh(c / sqrt 2)``. A start is accepted only if
-    Newton converges to a root with the expected sign of Im beta; roots that
-    cannot be located are NaN (their status stays ``"complex"``).
+    Root n belongs to the pair merged at c_j with j = n if n is odd (the root
+    with Im beta > 0) or j = n - 1 (its complex conjugate, Im beta < 0). Pair
+    j is a double root at ``(beta, k) = (c_j, k_j*)``; for k slightly above
+    k_j* the quadratic model of N at c_j,
+    ``N ~ (c - c_j*) Q + N'' (beta - c_j)^2 / 2`` (c = k/(1-k), N' = 0),
+    gives ``beta = c_j + i sqrt(2 (c - c_j*) Q / N'')``. From there the root
+    is followed along ``k(u) = k_j* + (k - k_j*) u^2``, u from 0 to 1 (in u
+    the path is smooth through the merge point), with a secant predictor,
+    a Newton corrector (at most ``maxiter`` steps, all pairs vectorised) and
+    per-pair step control: a step is accepted only if Newton converges and the
+    correction is small against the step, else it is halved. This follows
+    each pair to its own root for every k < 1, however far from the axis
+    (the Newton-from-asymptote starts fail there). The conjugate partner is
+    the exact complex conjugate while the pair is off the real s-axis.
+
+    The pair stays off both axes until its **break-in** on the real s-axis:
+    on the ray ``beta = r e^{i pi/4}`` (``z = beta^4 < 0``, real ``s_hat``)
+    ``g = P/Q`` is real and ``g' = (cos b - cosh b) R / Q^2`` vanishes only
+    where ``cos beta = cosh beta``, i.e. at ``beta = m pi (1 + i)``, where
+    ``g = (-1)^m cosh(m pi)``. So for odd m two real zeros ``s_hat = +-2 m^2 pi^2``
+    are born at ``k_m^b = cosh(m pi) / (1 + cosh(m pi))`` (0.9206 for m = 1)
+    and for k above it exactly one zero lies in each of
+    ``(sqrt2 a_m, sqrt2 m pi)`` and ``(sqrt2 m pi, sqrt2 a_{m+1})`` on the ray
+    (g is monotone there, a_n the roots of P: the poles of g on the ray are
+    the zeros ``a_n (1 + i)`` of Q). Pair j breaks in at m = j (checked by the
+    continuation, which ends at ``j pi (1 + i)``, and by the argument-principle
+    counts in ``flexarm.minphase``); for ``k > k_j^b`` root n is ``r_1 e^{i pi/4}``
+    and root n + 1 is ``r_2 e^{-i pi/4}``, both found by safeguarded Newton in
+    their brackets. A pair that cannot be followed within ``max_steps`` steps
+    is NaN (its status stays ``"complex"``).
     """
     cpar = _kc(k)
     n = nonreal + 1
     j = np.where(n % 2 == 1, n, n - 1)
-    cc = cj[j]
-    sgn = np.where(n % 2 == 1, 1.0, -1.0)
-    t = terms_real(cc)
-    F = output_zero_function(cc, k)
-    F2 = cpar * t.Qpp  # F'' = -2R + c (sinh - sin) and R(c_j) = 0
-    with np.errstate(invalid="ignore", divide="ignore"):
-        d1 = np.sqrt(np.abs(2 * F / F2))
-    d1 = np.where(np.isfinite(d1) & (d1 > 0), d1, 0.1)
-    d2 = np.arccosh(max(cpar / np.sqrt(2), 1.0 + 1e-12)) * np.ones_like(cc)
-    found = np.full(cc.shape, np.nan + 1j * np.nan)
-    for d in (d1, d2):
-        todo = ~np.isfinite(found)
-        if not np.any(todo):
-            break
-        z = cc[todo] + 1j * sgn[todo] * d[todo]
+    uj, inv = np.unique(j, return_inverse=True)
+    cc = cj[uj]
+    t0 = terms_real(cc)
+    cstar = -t0.P / t0.Q  # -g(c_j): the c at which pair j is double
+    kstar = cstar / (1.0 + cstar)
+    kt = float(k)
+    # break-in on the real s-axis at k_j^b = cosh(j pi)/(1 + cosh(j pi)) = 1/(1 + sech(j pi))
+    kb = 1.0 / (1.0 + 2.0 * np.exp(-uj * np.pi) / (1.0 + np.exp(-2.0 * uj * np.pi)))
+    ray = np.flatnonzero(kt > kb)
+    dk = kt - kstar  # > 0: the pair has merged
+
+    def corrector(z, kk):
+        # Newton until the step is below 16 ulp or below the rounding level of
+        # N (|P| + |c| |Q|) eps / |N'|, which near a double root exceeds 16 ulp
+        c = kk / (1.0 - kk)
+        ok = np.zeros(z.shape, dtype=bool)
         with np.errstate(all="ignore"):
             for _ in range(maxiter):
-                f, df = output_zero_function(z, k, derivative=True)
-                step = f / df
+                t = terms(z)
+                F = z * (2.0 * (1.0 + c) * np.exp(-t.log_scale) + t.Pr2 + c * t.Qr2)
+                dF = 2.0 * t.C + c * t.Qp
+                step = F / dF
                 z = z - step
-                if np.all(~np.isfinite(step) | (np.abs(step) <= 8 * _EPS * np.abs(z))):
+                noise = 64 * _EPS * (np.abs(t.P) + np.abs(c * t.Q)) / np.abs(dF)
+                ok = np.isfinite(z) & (np.abs(step) <= np.maximum(16 * _EPS * np.abs(z), noise))
+                if np.all(ok | ~np.isfinite(z)):
                     break
-            f, df = output_zero_function(z, k, derivative=True)
-            ok = (
-                np.isfinite(z)
-                & (np.abs(f) <= 1e-10 * np.abs(df) * np.maximum(np.abs(z), 1.0))
-                & (np.sign(z.imag) == sgn[todo])
-                & (z.real > 0)
-            )
-        found[np.flatnonzero(todo)[ok]] = z[ok]
-    # a root reached from two different starts would be a duplicate: keep neither
-    fin = np.flatnonzero(np.isfinite(found))
+        return z, ok
+
+    m = uj.size
+    u = np.zeros(m)
+    beta = cc.astype(complex)
+    beta_prev = beta.copy()
+    u_prev = np.zeros(m)
+    h = np.full(m, 1.0 / 32)
+    done = np.zeros(m, dtype=bool)
+    done[ray] = True
+    active = np.flatnonzero(~done)
+    for _ in range(max_steps):
+        if active.size == 0:
+            break
+        ua, ha = u[active], h[active]
+        un = np.minimum(ua + ha, 1.0)
+        kn = kstar[active] + dk[active] * un * un
+        first = ua == 0.0
+        cn = kn / (1.0 - kn)
+        with np.errstate(all="ignore"):
+            quad = cc[active] + 1j * np.sqrt(np.abs(2.0 * (cn - cstar[active]) * t0.Q[active]
+                                                    / (cn * t0.Qpp[active] - 2.0 * t0.R[active])))
+            sec = beta[active] + (beta[active] - beta_prev[active]) * (un - ua) / np.where(
+                first, 1.0, ua - u_prev[active])
+        pred = np.where(first, quad, sec)
+        z, ok = corrector(pred.copy(), kn)
+        move = np.abs(pred - beta[active])
+        ok &= np.abs(z - pred) <= 0.25 * move + 1e-12 * np.abs(pred)
+        ok &= (z.imag > 0) & (z.real > 0)
+        acc = active[ok]
+        beta_prev[acc], u_prev[acc] = beta[acc], u[acc]
+        beta[acc], u[acc] = z[ok], un[ok]
+        h[acc] = h[acc] * 1.5
+        rej = active[~ok]
+        h[rej] = h[rej] * 0.5
+        done[acc[u[acc] >= 1.0]] = True
+        dead = rej[h[rej] < 1e-12]
+        beta[dead] = complex(np.nan, np.nan)
+        done[dead] = True
+        active = active[~done[active]]
+    beta[~done] = complex(np.nan, np.nan)
+    partner = np.conj(beta)
+    # pairs past their break-in on the real s-axis: two zeros on the ray arg beta = pi/4
+    if ray.size:
+        jr = uj[ray].astype(float)
+        a = force_zero_roots(int(uj[ray].max()) + 1).beta
+        w = np.exp(0.25j * np.pi)
+        rb = np.sqrt(2.0) * jr * np.pi
+
+        def phi(r):  # (P + cQ)/beta on the ray: real there (a real series in z = beta^4 = -r^4)
+            t = terms(r * w)
+            f = t.Pr + cpar * t.Qr
+            df = w * ((2.0 * t.C + cpar * t.Qp) - f) / (r * w)  # d f(r w)/dr = w (F' - f)/beta
+            return f.real, f.real / df.real
+
+        for lo, hi, member in ((np.sqrt(2.0) * a[uj[ray] - 1], rb, 0), (rb, np.sqrt(2.0) * a[uj[ray]], 1)):
+            sign_lo = np.sign(phi(lo)[0])
+            r = _newton_bracketed(phi, lo, hi, 0.5 * (lo + hi), sign_lo)
+            f = terms(r * w)
+            ok = np.abs((f.Pr + cpar * f.Qr).real) <= 1e-8 * (np.abs(f.Pr) + abs(cpar) * np.abs(f.Qr))
+            val = np.where(ok, r * w, complex(np.nan, np.nan))
+            if member == 0:
+                beta[ray] = val
+            else:
+                partner[ray] = np.conj(val)
+    # two pairs followed to the same root would be a failure: keep neither
+    fin = np.flatnonzero(np.isfinite(beta))
     if fin.size:
-        key = np.round(found[fin] * 1e9)
-        _, inv, cnt = np.unique(key, return_inverse=True, return_counts=True)
-        found[fin[cnt[inv] > 1]] = complex(np.nan, np.nan)
-    return found
+        key = np.round(beta[fin] * 1e9)
+        _, kinv, cnt = np.unique(key, return_inverse=True, return_counts=True)
+        bad = fin[cnt[kinv] > 1]
+        beta[bad] = complex(np.nan, np.nan)
+        partner[bad] = complex(np.nan, np.nan)
+    return np.where(n % 2 == 1, beta[inv], partner[inv])
 
 
 def find_roots(family: str, count: int, *, k: float | None = None, epsilon: float | None = None) -> RootSet:
