@@ -247,11 +247,12 @@ def output_zero_function(beta, k, *, derivative: bool = False):
     *unscaled* function, scaled).
     """
     c = _kc(k)
+    opc = 0.0 if np.isneginf(float(k)) else 1.0 / (1.0 - float(k))  # 1 + c, formed without cancellation
     b = np.asarray(beta)
     real = not np.iscomplexobj(b)
     t = terms_real(b) if real else terms(b)
     scale = np.exp(-t.log_scale)
-    F = b * (2.0 * (1.0 + c) * scale + t.Pr2 + c * t.Qr2)
+    F = b * (2.0 * opc * scale + t.Pr2 + c * t.Qr2)
     if not derivative:
         return F
     dF = 2.0 * t.C + c * t.Qp
