@@ -67,6 +67,9 @@ __all__ = [
     "six_pair_breakaways",
     "six_pair_zeros",
     "table1_revisited",
+    "ZerosRootLocus",
+    "fig2_figure",
+    "zeros_root_locus",
 ]
 
 #: sup of the minimum-phase set (attained): 2 - sqrt(2) = 0.58578643762690495...
@@ -247,6 +250,8 @@ def six_pair_zeros(k, pairs: int = 6) -> np.ndarray:
         qq = P.polymul(qq, [1.0, sc / (4 * x)])
     z = P.polyroots(P.polyadd(pp, c * qq)).astype(complex) * sc
     for _ in range(30):
+        if np.any(np.min(np.abs(z[:, None] - A4), axis=1) == 0):
+            break  # a root exactly at a_n^4 (k = 0): nothing to polish
         fp = np.prod(1 - z[:, None] / A4, axis=1)
         fq = np.prod(1 + z[:, None] / (4 * A4), axis=1)
         dp = fp * np.sum(1.0 / (z[:, None] - A4), axis=1)
@@ -599,3 +604,149 @@ def minimum_phase_analysis(count: int = 10, *, certified: bool = False) -> Minim
 
         cert = certified_summary(min(count, 5))
     return MinimumPhaseResult(breakaway_points(count), K_LIMIT, six_pair_breakaways(6), break_in_points(3), cert)
+
+
+# ---------------------------------------------------------------------------
+# Fig. 2: the root locus of the zeros for k over (-inf, 1)
+# ---------------------------------------------------------------------------
+
+
+def _locus_k_grid(points: int = 240) -> np.ndarray:
+    """k over (-inf, 1): log-spaced negative k, dense around the breakaways and near 1."""
+    n = max(points // 6, 4)
+    ks = np.concatenate([
+        -np.logspace(4, -2, n), np.linspace(0.0, 0.58, n), np.linspace(0.5855, 0.6, n),
+        np.linspace(0.6, 0.99, 2 * n), 1.0 - np.logspace(-2, -5, n),
+        [b["k"] for b in break_in_points(2)], [d["k"] for d in six_pair_breakaways(6) if d["in_range"]],
+    ])
+    return np.unique(ks[ks < 1.0])
+
+
+@dataclass(frozen=True)
+class ZerosRootLocus:
+    """Zeros of G_yu as k runs over (-inf, 1): the N-pair truncation and the exact equation.
+
+    Attributes
+    ----------
+    k : ndarray
+        The k grid.
+    pairs : int
+        Factors of the truncated Eq. (21).
+    truncated_z : ndarray, shape (len(k), pairs)
+        Zeros ``z = -s_hat^2`` of the truncation (:func:`six_pair_zeros`).
+    exact_beta : ndarray or None, shape (len(k), exact_count)
+        Exact roots beta_n(k) (``RootSet.complex_beta``: real on the
+        imaginary s_hat-axis, complex after merging; tracked in the complex
+        plane by continuation from the merge point, and on the real s_hat-axis
+        after the break-in).
+    """
+
+    k: np.ndarray
+    pairs: int
+    truncated_z: np.ndarray
+    exact_beta: np.ndarray | None
+    six_pair: list
+    breakaways: list
+    break_ins: list
+
+    @staticmethod
+    def shat_of_z(z):
+        """Both zeros ``s_hat = +-sqrt(-z)`` of each z (complex array), flattened."""
+        s = np.sqrt(-np.asarray(z, dtype=complex))
+        return np.concatenate([s.ravel(), -s.ravel()])
+
+    def truncated_shat(self):
+        return self.shat_of_z(self.truncated_z)
+
+    def exact_shat(self):
+        if self.exact_beta is None:
+            return np.array([], dtype=complex)
+        b = self.exact_beta[np.isfinite(self.exact_beta)]
+        return self.shat_of_z(b**4)
+
+    def to_dict(self) -> dict:
+        d = {"pairs": self.pairs, "k_points": int(self.k.size), "k_min": float(self.k.min()),
+             "k_max": float(self.k.max()), "six_pair_breakaways": self.six_pair,
+             "exact_breakaways": [{"n": b.n, "shat": b.shat, "k": b.k} for b in self.breakaways],
+             "exact_break_ins": self.break_ins, "exact": self.exact_beta is not None}
+        if self.exact_beta is not None:
+            d["exact_unlocated"] = int(np.sum(~np.isfinite(self.exact_beta)))
+        return d
+
+    def plot(self, ax=None):
+        """Draw the locus (see :func:`fig2_figure`); returns the Axes."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(7, 6))
+        _draw_locus(self, ax, window=(-700, 700, -420, 420))
+        return ax
+
+
+def _draw_locus(loc: ZerosRootLocus, ax, window):
+    x0, x1, y0, y1 = window
+
+    def clip(s):
+        return s[(s.real >= x0) & (s.real <= x1) & (s.imag >= y0) & (s.imag <= y1)]
+
+    st = clip(loc.truncated_shat())
+    ax.plot(st.real, st.imag, ".", ms=2.5, color="tab:blue", label=f"{loc.pairs}-pair truncation (Eq. 21)")
+    if loc.exact_beta is not None:
+        se = clip(loc.exact_shat())
+        ax.plot(se.real, se.imag, ".", ms=1.5, color="tab:red", alpha=0.7, label="exact (Eq. 22)")
+        for b in loc.breakaways:
+            if y0 <= b.shat <= y1:
+                ax.plot([0, 0], [b.shat, -b.shat], "o", mfc="none", color="tab:red", ms=7)
+        for b in loc.break_ins:
+            if x0 <= b["shat"] <= x1:
+                ax.plot([b["shat"], -b["shat"]], [0, 0], "s", mfc="none", color="tab:red", ms=7)
+    for d in loc.six_pair:
+        if d["in_range"] and y0 <= d["shat"] <= y1:
+            ax.plot([0, 0], [d["shat"], -d["shat"]], "x", color="tab:blue", ms=8)
+    ax.axhline(0, color="k", lw=0.4)
+    ax.axvline(0, color="k", lw=0.4)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_xlabel("Re s_hat")
+    ax.set_ylabel("Im s_hat")
+
+
+def zeros_root_locus(pairs: int = 6, exact: bool = True, k=None, exact_count: int | None = None) -> ZerosRootLocus:
+    """Compute the root locus of the zeros of G_yu for k over (-inf, 1) (Fig. 2).
+
+    Parameters
+    ----------
+    pairs : int
+        Factors of the truncated product (the paper uses 6).
+    exact : bool
+        Also compute the exact zeros (``exact_count`` roots, default ``2 pairs``).
+    k : array_like, optional
+        The k grid (default: :func:`_locus_k_grid`).
+    """
+    pairs = check_count("pairs", pairs, maximum=60)
+    ks = _locus_k_grid() if k is None else np.asarray([check_k(v) for v in np.atleast_1d(k)], dtype=float)
+    tz = np.array([six_pair_zeros(v, pairs) for v in ks])
+    eb = None
+    if exact:
+        m = check_count("exact_count", exact_count or 2 * pairs, maximum=10_000)
+        eb = np.array([output_zero_roots(m, v).complex_beta for v in ks])
+    return ZerosRootLocus(ks, pairs, tz, eb, six_pair_breakaways(pairs), breakaway_points(3), break_in_points(2))
+
+
+def fig2_figure(locus: ZerosRootLocus):
+    """Fig. 2 from a :class:`ZerosRootLocus`: the whole locus and a zoom on the first breakaway.
+
+    Returns a matplotlib Figure (``pyplot`` is not used, so no window opens).
+    """
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(12, 5.5))
+    ax1, ax2 = fig.subplots(1, 2)
+    _draw_locus(locus, ax1, window=(-700, 700, -420, 420))
+    ax1.set_title(f"Zeros of G_yu, k in (-inf, 1): {locus.pairs}-pair truncation"
+                  + (" vs exact" if locus.exact_beta is not None else ""))
+    ax1.legend(loc="lower left", fontsize=8, markerscale=4)
+    _draw_locus(locus, ax2, window=(-40, 40, 0, 125))
+    ax2.set_title("zoom: breakaways (o exact, x truncated), break-in (square)")
+    fig.tight_layout()
+    return fig

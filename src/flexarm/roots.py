@@ -481,7 +481,7 @@ def _locate_complex_pairs(nonreal, cj, k, maxiter=8, max_steps=4000):
     kt = float(k)
     # break-in on the real s-axis at k_j^b = cosh(j pi)/(1 + cosh(j pi)) = 1/(1 + sech(j pi))
     kb = 1.0 / (1.0 + 2.0 * np.exp(-uj * np.pi) / (1.0 + np.exp(-2.0 * uj * np.pi)))
-    ray = np.flatnonzero(kt > kb)
+    ray = np.flatnonzero(kt >= kb)  # at k = k_j^b exactly: the double zero j pi (1 + i) itself
     dk = kt - kstar  # > 0: the pair has merged
 
     def corrector(z, kk):
@@ -561,6 +561,7 @@ def _locate_complex_pairs(nonreal, cj, k, maxiter=8, max_steps=4000):
             f = terms(r * w)
             ok = np.abs((f.Pr + cpar * f.Qr).real) <= 1e-8 * (np.abs(f.Pr) + abs(cpar) * np.abs(f.Qr))
             val = np.where(ok, r * w, complex(np.nan, np.nan))
+            val = np.where(kt == kb[ray], rb * w, val)
             if member == 0:
                 beta[ray] = val
             else:

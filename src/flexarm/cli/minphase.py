@@ -1,0 +1,113 @@
+"""``flexarm minphase``, ``flexarm passivity`` and ``flexarm rootlocus zeros`` (Fig. 2)."""
+
+from __future__ import annotations
+
+import click
+
+from ._common import KType, arm_options, emit
+from .rootlocus import rootlocus_group
+
+#: the regime grid of issue 3 for the argument-principle counts
+REGIME_K = (-1000.0, -1.0, 0.0, 0.3, 0.5, "K-1e-6", "K+1e-6", 0.7, 0.95)
+
+
+def register(group: click.Group) -> None:
+    group.add_command(minphase_cmd)
+    group.add_command(passivity_cmd)
+    rootlocus_group.add_command(zeros_cmd)
+
+
+def _regime_counts(m: int) -> list[dict]:
+    from ..minphase import K_LIMIT, count_rhp_zeros
+
+    out = []
+    for k in REGIME_K:
+        kk = K_LIMIT - 1e-6 if k == "K-1e-6" else K_LIMIT + 1e-6 if k == "K+1e-6" else k
+        out.append({"k": kk, "label": str(k), "by_radius": [count_rhp_zeros(kk, i).to_dict() for i in range(1, m + 1)]})
+    return out
+
+
+@click.command("minphase")
+@click.option("--count", type=click.IntRange(min=1, max=100_000), default=10, show_default=True,
+              help="Number of breakaways (double zeros with k < 1) to compute.")
+@click.option("--certified", is_flag=True, help="Add rigorous ball-arithmetic enclosures (python-flint arb).")
+@click.option("--radii", type=click.IntRange(min=0, max=50), default=6, show_default=True,
+              help="Argument-principle RHP zero counts in |beta| < c_2m for m = 1..RADII on the regime grid "
+                   "(0: skip).")
+@arm_options
+def minphase_cmd(count, certified, radii, arm, as_json):
+    """Breakaways, the exact minimum-phase set of k and the paper's claims (Sec. 2.2, Fig. 2, Table 1).
+
+    The zeros of G_yu do not depend on the arm (Eq. 22 is dimensionless).
+    """
+    from ..minphase import minimum_phase_analysis, table1_revisited
+
+    r = minimum_phase_analysis(count, certified=certified)
+    d = r.to_dict()
+    d["table1_revisited"] = table1_revisited()
+    if radii:
+        d["zero_counts"] = _regime_counts(radii)
+    if as_json:
+        emit(d)
+        return
+    click.echo(str(r))
+    if radii:
+        click.echo("\nRHP zeros in |s_hat| < c_2m^2 (argument principle, sector count / total - axis):")
+        for row in d["zero_counts"]:
+            cells = " ".join(f"{c['rhp_sector']:>3}" for c in row["by_radius"])
+            ok = all(c["agree"] for c in row["by_radius"])
+            click.echo(f"  k = {row['k']:<22.16g} {cells}   {'agrees with the axis analysis' if ok else 'MISMATCH'}")
+    bad = [e for e in d["table1_revisited"] if e["exact_verdict"] != "agrees"]
+    click.echo("\nTable 1 entries the exact equation does not reproduce (with the 6-pair truncation):")
+    for e in bad:
+        ex = "no real root" if e["exact_beta"] is None else f"{e['exact_beta']:.5f}"
+        tr = "none" if e["truncated_beta"] is None else f"{e['truncated_beta']:.5f}"
+        click.echo(f"  k = {e['k']}, n = {e['n']}: printed {e['paper_beta']:.3f}, exact {ex}, 6-pair {tr}")
+
+
+@click.command("passivity")
+@click.option("--k", "k", type=KType(), required=True, help="Output weight (finite, < 1).")
+@click.option("--count", type=click.IntRange(min=1, max=10_000), default=10, show_default=True,
+              help="Residues / interlacing checked for i = 1..COUNT.")
+@arm_options
+def passivity_cmd(k, count, arm, as_json):
+    """Is G_yu/s_hat passive (positive real) at this k? Residues, interlacing, PR test (Sec. 2.3)."""
+    from ..passivity import passivity
+
+    r = passivity(k, count, arm)
+    if as_json:
+        emit(r.to_dict())
+    else:
+        click.echo(str(r))
+
+
+@click.command("zeros")
+@click.option("--pairs", type=click.IntRange(min=1, max=60), default=6, show_default=True,
+              help="Pole-zero pairs of the truncated Eq. (21).")
+@click.option("--exact", is_flag=True, help="Overlay the exact transcendental locus (Eq. 22).")
+@click.option("--out", "out", type=click.Path(dir_okay=False), default=None,
+              help="Write the figure (.png, .svg or .pdf).")
+@arm_options
+def zeros_cmd(pairs, exact, out, arm, as_json):
+    """Fig. 2: root locus of the zeros of G_yu for k in (-inf, 1), truncated and (with --exact) exact."""
+    from ..fileio import save_figure
+    from ..minphase import fig2_figure, zeros_root_locus
+
+    if out is not None and not out.lower().endswith((".png", ".svg", ".pdf")):
+        raise click.UsageError(f"--out must end in .png, .svg or .pdf, got {out!r}")
+    loc = zeros_root_locus(pairs, exact)
+    if out is not None:
+        save_figure(fig2_figure(loc), out)
+    d = loc.to_dict()
+    if out is not None:
+        d["figure"] = out
+    if as_json:
+        emit(d)
+    else:
+        for b in d["six_pair_breakaways"]:
+            if b["in_range"]:
+                click.echo(f"{pairs}-pair breakaway: s_hat = +-{b['shat']:.6f}j at k = {b['k']:.6f}")
+        for b in d["exact_breakaways"]:
+            click.echo(f"exact breakaway:  s_hat = +-{b['shat']:.6f}j at k = {b['k']:.7f}")
+        if out is not None:
+            click.echo(f"figure written to {out}")
