@@ -558,8 +558,8 @@ def _locate_complex_pairs(nonreal, cj, k, maxiter=8, max_steps=4000):
         for lo, hi, member in ((np.sqrt(2.0) * a[uj[ray] - 1], rb, 0), (rb, np.sqrt(2.0) * a[uj[ray]], 1)):
             sign_lo = np.sign(phi(lo)[0])
             r = _newton_bracketed(phi, lo, hi, 0.5 * (lo + hi), sign_lo)
-            f = terms(r * w)
-            ok = np.abs((f.Pr + cpar * f.Qr).real) <= 1e-8 * (np.abs(f.Pr) + abs(cpar) * np.abs(f.Qr))
+            fr, step = phi(r)
+            ok = np.isfinite(step) & (np.abs(step) <= 1e-10 * r)  # Newton distance to the root
             val = np.where(ok, r * w, complex(np.nan, np.nan))
             val = np.where(kt == kb[ray], rb * w, val)
             if member == 0:
