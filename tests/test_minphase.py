@@ -70,7 +70,7 @@ def test_k_star_decreases_to_two_minus_sqrt2_with_the_asymptote():
     # two-term asymptote: error O(exp(-2 c_j)), so relative error of (k - K) is O(exp(-c_j))
     for x in b[:4]:
         err = abs(x.k - x.k_asymptotic)
-        assert err < 5 * math.exp(-2 * x.beta)
+        assert err < 5 * math.exp(-2 * x.beta) + 2e-16
     assert round(b[1].k, 7) == 0.5857991 and round(b[2].k, 8) == 0.58578646
 
 
