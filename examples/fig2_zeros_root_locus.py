@@ -9,7 +9,8 @@ The paper draws the locus from the 6-pole-zero-pair truncation of Eq. (21). With
 A1 (:math:`Q = 2\beta\prod(1 - \hat s^2/\omega_{2n}^2)`) and A5 (:math:`P = 2\beta\prod(1 + 4\hat s^2/\omega_{2n}^2)`)
 the correct truncated equation is (the printed Eq. 21 has the two products swapped)
 
-.. math:: \frac{k}{1-k}\,\frac{\prod_{n\le 6}(1 - \hat s^2/\omega_{2n}^2)}{\prod_{n\le 6}(1 + 4\hat s^2/\omega_{2n}^2)} = -1,
+.. math:: \frac{k}{1-k}\,
+          \frac{\prod_{n\le 6}(1 - \hat s^2/\omega_{2n}^2)}{\prod_{n\le 6}(1 + 4\hat s^2/\omega_{2n}^2)} = -1,
           \qquad \omega_{2n} = 2a_n^2,\ \tan a_n + \tanh a_n = 0 .
 
 Its breakaways (double roots on the imaginary axis) are the critical points of the truncated

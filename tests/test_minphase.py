@@ -119,7 +119,10 @@ def test_six_pair_breakaway_is_a_double_root_in_mpmath():
     a = [mp.findroot(lambda x: mp.tan(x) + mp.tanh(x), mp.mpf(v)) for v in force_zero_roots(6).beta]
     for d in six_pair_breakaways(6)[:5]:
         z, k = mp.mpf(d["shat"]) ** 2, mp.mpf(d["k"])
-        f = lambda zz: (1 - k) * mp.fprod([1 - zz / x**4 for x in a]) + k * mp.fprod([1 + zz / (4 * x**4) for x in a])  # noqa: E731
+
+        def f(zz, k=k):
+            return (1 - k) * mp.fprod([1 - zz / x**4 for x in a]) + k * mp.fprod([1 + zz / (4 * x**4) for x in a])
+
         scale = abs((1 - k) * mp.fprod([1 - z / x**4 for x in a]))
         assert abs(f(z)) < 1e-9 * scale
         assert abs(mp.diff(f, z)) * z < 1e-9 * scale
