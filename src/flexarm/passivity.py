@@ -283,7 +283,7 @@ def passivity(k, count: int = 10, arm: Arm = PAPER_ARM) -> PassivityResult:
     Examples
     --------
     >>> r = passivity(0.4)
-    >>> r.passive, r.interlacing, round(r.residues[0] * 0.85, 6)
+    >>> r.passive, r.interlacing, round(float(r.residues[0]) * 0.85, 6)
     (True, True, 0.4)
     """
     k = check_k(k)
