@@ -169,11 +169,9 @@ def test_located_zeros_are_zeros_and_conjugate_pairs():
         nr = np.flatnonzero(r.status == "complex")
         b = r.complex_beta[nr]
         assert np.all(np.isfinite(b)), k
-        t = terms_real(np.abs(b))
         c = k / (1 - k)
         assert np.all(np.abs(output_zero_function(b, k)) <= 1e-10 * (1 + abs(c)) * np.abs(b)), k
         assert len(np.unique(np.round(b**4, 6))) == len(b)  # no root found twice
-        del t
     s = rhp_zeros(0.7, 20)
     assert np.all(s.real > 0) and len(s) == 20
 

@@ -486,8 +486,9 @@ class MinimumPhaseResult:
 
     @property
     def paper_claim_holds(self) -> bool:
-        return is_minimum_phase(self.paper_claim_k_max) and not is_minimum_phase(
-            np.nextafter(self.paper_claim_k_max, 1.0)) and self.paper_claim_k_max == self.k_limit
+        """True iff the exact set ends at the printed bound (to the resolution of a double)."""
+        k = self.paper_claim_k_max
+        return is_minimum_phase(k) and not is_minimum_phase(np.nextafter(k, 1.0))
 
     @property
     def misclassified(self) -> dict:
