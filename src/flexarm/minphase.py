@@ -493,7 +493,8 @@ class MinimumPhaseResult:
     @property
     def misclassified(self) -> dict:
         lo, hi = self.k_limit, self.paper_claim_k_max
-        return {"interval": [lo, hi], "open_left": True, "closed_right": True, "width": hi - lo,
+        return {"interval": [lo, hi], "left_exact": "2 - sqrt(2)", "open_left": True, "closed_right": True,
+                "width": hi - lo,
                 "paper_says": "minimum phase", "exact": "non-minimum phase: infinitely many RHP zeros"}
 
     def paper_claims(self) -> list[dict]:
