@@ -60,7 +60,7 @@ def test_no_overflow_far_out(out, inp):
 )
 def test_dc_gains_and_static_solution_random_arms(rho, length, EI, Ih, k):
     arm = Arm(rho, length, EI, Ih)
-    s0 = np.array([1e-7j])
+    s0 = np.array([0j])  # exactly DC (the series branch); tau/u moves by eps s^2/3 off DC, eps up to 1e7 here
     st_ = static_solution(1.0, arm)
     # u = lambda l for lambda = 1 N; every output per unit u times u must equal the static solution
     u = st_.u

@@ -8,6 +8,8 @@ The public API::
 """
 
 from .arm import PAPER_ARM, Arm, load_arm
+from .minphase import is_minimum_phase, minimum_phase_analysis, zeros_root_locus
+from .passivity import passivity
 from .roots import (
     FAMILIES,
     RootSet,
@@ -57,6 +59,10 @@ __all__ = [
     "deflection_tf",
     "force_pole_roots",
     "force_zero_roots",
+    "is_minimum_phase",
+    "minimum_phase_analysis",
+    "passivity",
+    "zeros_root_locus",
     "load_arm",
     "output_zero_roots",
     "pinned_roots",

@@ -43,7 +43,7 @@ def circle(center: complex, radius: float):
 
 
 def winding_number(f, path, *, t0: float = 0.0, t1: float = 1.0, n0: int = 512, max_step: float = np.pi / 8,
-                   max_points: int = 4_000_000, offset: float = 0.0) -> Winding:
+                   max_points: int = 4_000_000, offset: float = 0.0, with_derivative: bool = False) -> Winding:
     """Winding number of ``f(path(t))`` for t from t0 to t1 (a closed contour).
 
     Parameters
@@ -51,6 +51,11 @@ def winding_number(f, path, *, t0: float = 0.0, t1: float = 1.0, n0: int = 512, 
     f : callable
         Vectorised; returns complex values with the argument of the analytic
         function (scaled forms are fine). Must not be zero or non-finite.
+        With ``with_derivative=True`` it returns ``(f, f')`` (same scaling) and
+        a segment is also bisected while it is longer than a quarter of the
+        local distance-to-zero estimate ``|f/f'|`` at either end: then two
+        zeros closer together than the sampling next to the contour (a
+        near-double root) cannot hide their joint turn inside one segment.
     path : callable
         Vectorised t -> z with ``path(t0) == path(t1)`` (or an open arc whose
         argument change is to be measured; then ``raw`` is the change / 2 pi).
@@ -64,22 +69,37 @@ def winding_number(f, path, *, t0: float = 0.0, t1: float = 1.0, n0: int = 512, 
         If f vanishes or is not finite on the contour, or the refinement does
         not settle within ``max_points`` samples (move the contour).
     """
+    def evaluate(tt):
+        z = path(tt)
+        if with_derivative:
+            val, der = f(z)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                dist = np.abs(np.asarray(val, dtype=complex)) / np.abs(np.asarray(der, dtype=complex))
+            return z, np.asarray(val, dtype=complex), dist
+        return z, np.asarray(f(z), dtype=complex), None
+
     t = np.linspace(t0, t1, n0 + 1)
-    v = np.asarray(f(path(t)), dtype=complex)
-    for _ in range(60):
+    z, v, dist = evaluate(t)
+    for _ in range(80):
         if not np.all(np.isfinite(v)) or np.any(v == 0):
             raise ContourError("f is zero or not finite on the contour; move the contour off the zero/pole")
         d = np.angle(v[1:] / v[:-1])
-        big = np.flatnonzero(np.abs(d) > max_step)
+        refine = np.abs(d) > max_step
+        if dist is not None:
+            refine |= np.abs(z[1:] - z[:-1]) > 0.25 * np.minimum(dist[1:], dist[:-1])
+        big = np.flatnonzero(refine)
         if big.size == 0:
             break
         if t.size + big.size > max_points:
             raise ContourError(f"argument refinement exceeded {max_points} points; the contour passes very close "
                                "to a zero or pole -- try a slightly different contour")
         tm = 0.5 * (t[big] + t[big + 1])
-        vm = np.asarray(f(path(tm)), dtype=complex)
+        zm, vm, dm = evaluate(tm)
         t = np.insert(t, big + 1, tm)
+        z = np.insert(z, big + 1, zm)
         v = np.insert(v, big + 1, vm)
+        if dist is not None:
+            dist = np.insert(dist, big + 1, dm)
     else:  # pragma: no cover
         raise ContourError("argument refinement did not converge")
     d = np.angle(v[1:] / v[:-1])

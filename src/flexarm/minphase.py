@@ -49,6 +49,7 @@ from fractions import Fraction
 import numpy as np
 
 from . import paper
+from .contour import ContourError, winding_number
 from .roots import clamped_pinned_roots, force_zero_roots, output_zero_roots
 from .special import _kc, terms, terms_real
 from .validation import check_count, check_k
@@ -286,39 +287,18 @@ def _nb(beta, c):
 
 
 def _winding(c, path, t0, t1, n0=512, max_points=2_000_000):
-    """Winding number of f = N/beta along ``path`` (adaptive, alias-free).
+    """Winding number of f = N/beta along ``path``; returns (count, raw, min |f|/median |f|).
 
-    A segment is bisected while its argument increment exceeds pi/8 **or**
-    its length exceeds a quarter of the local distance-to-zero estimate
-    ``|f/f'|`` at either end. The second rule is what makes the count safe
-    when two zeros lie closer together than the sampling near the contour
-    (near-double roots next to the boundary): their joint 2 pi turn cannot
-    hide inside one segment. Returns (count, raw, min |f|/median |f|).
+    :func:`flexarm.contour.winding_number` with the distance-to-zero
+    refinement (``with_derivative=True``), which keeps the count safe when two
+    zeros lie closer together than the sampling near the contour.
     """
-    t = np.linspace(t0, t1, n0 + 1)
-    z = path(t)
-    f, df = _nb(z, c)
-    for _ in range(80):
-        if not np.all(np.isfinite(f)) or np.any(f == 0):
-            raise RuntimeError("N vanishes on the counting contour; choose another radius")
-        with np.errstate(divide="ignore"):
-            dist = np.abs(f) / np.abs(df)
-        d = np.angle(f[1:] / f[:-1])
-        seg = np.abs(z[1:] - z[:-1])
-        big = np.flatnonzero((np.abs(d) > np.pi / 8) | (seg > 0.25 * np.minimum(dist[1:], dist[:-1])))
-        if big.size == 0:
-            break
-        if t.size + big.size > max_points:
-            raise RuntimeError("argument refinement exceeded its budget: the contour passes too close to a zero; "
-                               "try another radius or margin")
-        tm = 0.5 * (t[big] + t[big + 1])
-        zm = path(tm)
-        fm, dfm = _nb(zm, c)
-        t, z = np.insert(t, big + 1, tm), np.insert(z, big + 1, zm)
-        f, df = np.insert(f, big + 1, fm), np.insert(df, big + 1, dfm)
-    raw = np.sum(np.angle(f[1:] / f[:-1])) / (2 * np.pi)
-    a = np.abs(f)
-    return int(np.rint(raw)), float(raw), float(a.min() / np.median(a))
+    try:
+        w = winding_number(lambda z: _nb(z, c), path, t0=t0, t1=t1, n0=n0, max_points=max_points,
+                           with_derivative=True)
+    except ContourError as e:
+        raise RuntimeError(f"{e} (N vanishes near the counting contour; choose another radius or margin)") from e
+    return w.count, w.raw, w.min_rel_abs
 
 
 @dataclass(frozen=True)
