@@ -40,7 +40,7 @@ for _name in COMMAND_MODULES:
 def main(argv=None) -> int:
     """Run the CLI; map :class:`InputError` and usage errors to exit code 2."""
     try:
-        cli.main(args=argv, prog_name="flexarm", standalone_mode=False)
+        rv = cli.main(args=argv, prog_name="flexarm", standalone_mode=False)
     except InputError as e:
         click.echo(f"Error: {e}", err=True)
         return 2
@@ -58,7 +58,8 @@ def main(argv=None) -> int:
         return e.exit_code
     except BrokenPipeError:  # pragma: no cover
         return 1
-    return 0
+    # a command that raises click.exceptions.Exit(code) (e.g. reproduce after a failed step) returns its code here
+    return rv if isinstance(rv, int) and not isinstance(rv, bool) else 0
 
 
 if __name__ == "__main__":  # pragma: no cover

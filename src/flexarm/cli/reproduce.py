@@ -1,32 +1,65 @@
-"""``flexarm reproduce``: reproduce the paper (for now: Table 1)."""
+"""``flexarm reproduce``: the whole study as a self-contained, audited HTML report."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import click
 
-from ..fileio import write_atomic, write_json
-from ..tables import table1
-from ._common import arm_options, emit
+from ..report import check_out_dir, run_report, write_report
+from ._common import arm_options, emit, warn
 
 
 def register(group: click.Group) -> None:
     group.add_command(reproduce_cmd)
 
 
+def _command_line(out_dir, params, quick, certified) -> str:
+    parts = ["flexarm", "reproduce", "--out", str(out_dir)]
+    if params:
+        parts += ["--params", str(params)]
+    if quick:
+        parts.append("--quick")
+    if certified:
+        parts.append("--certified")
+    return " ".join(parts)
+
+
 @click.command("reproduce")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default="report", show_default=True,
-              help="Output directory.")
+              help="Report directory (created; a previous report there is replaced, any other directory is refused).")
+@click.option("--quick", is_flag=True, help="Smaller grids and fewer modes: the same claims and outputs, faster.")
+@click.option("--certified", is_flag=True, help="Also run the certified (interval-arithmetic) steps.")
 @arm_options
-def reproduce_cmd(out_dir, arm, as_json):
-    """Reproduce the paper on the arm: Table 1 with every printed entry checked."""
-    out = Path(out_dir)
-    t = table1()
-    write_atomic(out / "table1.csv", t.to_csv())
-    write_json(out / "results.json", {"arm": arm.to_dict(), "table1": t.to_dict()})
+def reproduce_cmd(out_dir, quick, certified, arm, as_json):
+    """Reproduce and audit the paper: every table, figure and claim, as DIR/index.html.
+
+    Writes DIR/index.html (one self-contained page: summary, claims table with
+    verdicts, figures, errata, arm and software versions, timings),
+    DIR/results.json (the claims, every computed table and number, the time
+    of each step), DIR/tables/*.csv and DIR/figures/*.png|svg. A failing step
+    is reported in the page and the exit code is 1; the other steps still run.
+    With --params, printed values that depend on the paper's arm are marked
+    'not applicable'.
+    """
+    params = click.get_current_context().params.get("params")
+    check_out_dir(out_dir)  # refuse a foreign directory before any work
+    command = _command_line(out_dir, params, quick, certified)
+    report = run_report(arm, quick=quick, certified=certified, command=command, params=params)
+    if certified and not report.options["certified_steps"]:
+        warn("--certified: no certified (interval-arithmetic) step is available yet; all results are floating point")
+    out = write_report(report, out_dir)
+    s = report.summary()
     if as_json:
-        emit({"out": str(out), "table1": t.to_dict()["summary"]})
+        emit({"out": str(out), "index": str(out / "index.html"), "results": str(out / "results.json"),
+              "summary": s, "certified": report.certified_info()})
     else:
-        click.echo(str(t))
-        click.echo(f"\nwritten: {out / 'table1.csv'}, {out / 'results.json'}")
+        v = ", ".join(f"{n} {k}" for k, n in s["verdicts"].items() if n)
+        click.echo(f"{s['claims']} claims: {v}")
+        for c in report.claims:
+            if c.is_erratum:
+                comp = c.computed_value if isinstance(c.computed_value, str) else format(c.computed_value, ".8g")
+                click.echo(f"  erratum  {c.id}: {c.statement} (printed {c.paper_value!r}, computed {comp})")
+        failed = s["steps_failed"]
+        click.echo(f"{s['steps']} steps in {s['seconds']:.2f} s" + (f", FAILED: {', '.join(failed)}" if failed else ""))
+        click.echo(f"report: {out / 'index.html'}")
+    if report.failed:
+        raise click.exceptions.Exit(1)

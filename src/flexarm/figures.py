@@ -1,0 +1,181 @@
+"""Figures of the reproduction report, one function each, returning a matplotlib Figure.
+
+Each function computes what it draws from the exact model (or takes a result
+computed elsewhere) and returns a ``matplotlib.figure.Figure`` built without
+pyplot, so it works headless and in threads. The report's steps
+(:mod:`flexarm.steps`) and the example scripts (``examples/``) call the same
+functions, so every figure of the report can be regenerated on its own.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import paper
+from .special import terms_real
+
+__all__ = ["breakaway_figure", "output_zero_locus", "static_shape_figure", "table1_figure"]
+
+#: where the k = -inf column of Table 1 is drawn on the symlog k axis
+_K_MINUS_INF_AT = -1.0e4
+
+
+def _new_figure(ncols=1, figsize=(7.0, 4.2)):
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize, layout="constrained")
+    return fig, fig.subplots(1, ncols)
+
+
+def output_zero_locus(beta):
+    """The exact locus of the zeros of G_yu: the k for which ``beta`` is a root of N(beta, k) = 0 (Eq. 22).
+
+    Solving Eq. (22) for k gives ``k(beta) = -g / (1 - g)`` with ``g = P/Q``
+    (``docs/derivation.md`` Sec. 7); plotting ``(k(beta), beta)`` draws every
+    branch of Table 1 exactly, including the turning points at the double
+    roots beta = c_j. Values with k >= 1 (outside the paper's range) are NaN.
+    """
+    beta = np.asarray(beta, dtype=float)
+    t = terms_real(beta)
+    g = t.P / t.Q
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k = -g / (1.0 - g)
+    return np.where(k < 1.0, k, np.nan)
+
+
+def table1_figure(table=None, *, beta_max: float = 20.0, points: int = 20_000):
+    """Table 1: the exact roots beta_n(k) of Eq. (22) against k, with the printed entries overlaid.
+
+    Parameters
+    ----------
+    table : Table1, optional
+        The result of :func:`flexarm.table1` (computed if omitted); its
+        per-entry verdicts colour the printed points.
+    beta_max : float
+        Upper end of the beta axis.
+    points : int
+        Samples of the exact locus :func:`output_zero_locus`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        (a) all of Table 1 on a symlog k axis (the k = -inf column drawn at
+        k = -1e4); (b), (c) zooms at the double roots c_1 and c_3, where the
+        printed row k = 0.592 departs from the exact roots.
+    """
+    from .roots import breakaway_values
+    from .tables import table1 as _table1
+
+    t = _table1() if table is None else table
+    beta = np.linspace(1e-3, beta_max, int(points))
+    k = output_zero_locus(beta)
+    c, g = breakaway_values(int(beta_max / math.pi) + 2)
+    kj = np.concatenate([[-np.inf], -g[1:] / (1.0 - g[1:])])  # j = 0: c_0 = 0, g = 1, k = -inf
+    odd = (np.arange(len(c)) % 2 == 1) & (c <= beta_max)
+    verdict = {(cmp["k"], cmp["n"]): cmp["verdict"] for cmp in t.comparisons}
+
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(11.0, 5.0), layout="constrained")
+    axd = fig.subplot_mosaic([["a", "b"], ["a", "c"]], width_ratios=[1.6, 1.0])
+    ax, zb, zc = axd["a"], axd["b"], axd["c"]
+    for a in (ax, zb, zc):
+        a.plot(k, beta, color="0.15", lw=1.2, label="exact roots of Eq. (22)")
+        a.plot(kj[odd], c[odd], "D", color="tab:purple", ms=5, label="double roots (k_j*, c_j)")
+        for key, betas in paper.TABLE1.items():
+            kk = _K_MINUS_INF_AT if key == -math.inf else key
+            label_key = "-inf" if key == -math.inf else key
+            for n, b in enumerate(betas, start=1):
+                ok = verdict.get((label_key, n)) == "agrees"
+                a.plot(kk, b, "o" if ok else "x", mfc="none", color="tab:green" if ok else "tab:red",
+                       ms=6 if ok else 8, mew=1.5)
+    ax.set_xscale("symlog", linthresh=1.0, linscale=2.0)
+    ax.set_xlim(1.6 * _K_MINUS_INF_AT, 1.0)
+    ax.set_ylim(0.0, beta_max)
+    ax.set_xticks([_K_MINUS_INF_AT, -1000, -100, -10, -1, 0, 1])
+    ax.set_xticklabels(["-inf", "-1000", "-100", "-10", "-1", "0", "1"])
+    ax.set_xlabel("k (symlog; the -inf column at the left)")
+    ax.set_ylabel("beta_n  (zeros at s_hat = +-j beta_n^2)")
+    ax.set_title("(a) Table 1: exact roots and printed entries", fontsize=11)
+    ax.plot([], [], "o", mfc="none", color="tab:green", label="printed, agrees")
+    ax.plot([], [], "x", color="tab:red", label="printed, disagrees")
+    ax.legend(loc="lower left", bbox_to_anchor=(0.12, 0.0), fontsize=8, framealpha=0.95)
+    lim = 2 - math.sqrt(2)
+    for a, (lo, hi), j in ((zb, (3.55, 4.3), 1), (zc, (9.85, 10.6), 3)):
+        a.set_xlim(0.57, 0.598)
+        a.set_ylim(lo, hi)
+        a.axvline(lim, color="tab:purple", ls=":", lw=1)
+        a.set_ylabel("beta_n")
+        a.set_title(f"({'b' if j == 1 else 'c'}) zoom at the double root c_{j}, row k = 0.592", fontsize=10)
+    zc.set_xlabel("k  (dotted: 2 - sqrt 2)")
+    return fig
+
+
+def breakaway_figure(count: int = 15):
+    """The first breakaway (Sec. 2.2): the exact double root at c_1 and the sequence k_j*.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        (a) the exact locus k(beta) near its first maximum: the double root
+        is at beta = c_1 (the first clamped-pinned root), k = k_1*, with the
+        printed point (3.921, 0.592) marked; (b) k_j* - (2 - sqrt 2) for odd
+        j on a log scale: the breakaway values decrease towards 2 - sqrt 2.
+    """
+    from .roots import breakaway_values
+
+    c, g = breakaway_values(int(count))
+    kj = np.concatenate([[-np.inf], -g[1:] / (1.0 - g[1:])])  # j = 0: c_0 = 0, g = 1, k = -inf
+    pr = paper.FIRST_DOUBLE_ROOT
+    fig, (ax, bx) = _new_figure(2, figsize=(11.0, 4.2))
+    beta = np.linspace(3.55, 4.3, 2000)
+    ax.plot(beta, output_zero_locus(beta), color="0.15", label="k(beta), exact locus of Eq. (22)")
+    ax.plot(c[1], kj[1], "D", color="tab:purple", label=f"exact double root c_1 = {c[1]:.6f}, k_1* = {kj[1]:.7f}")
+    ax.plot(pr["beta"], pr["k"], "x", color="tab:red", ms=9, mew=2,
+            label=f"printed beta = {pr['beta']}, k = {pr['k']}")
+    ax.axhline(pr["k"], color="tab:red", ls=":", lw=1)
+    ax.set_ylim(0.575, 0.596)
+    ax.set_xlabel("beta")
+    ax.set_ylabel("k")
+    ax.set_title("(a) the first double root of N(beta, k) = 0")
+    ax.legend(fontsize=8, loc="lower center")
+    j = np.arange(1, len(c), 2)
+    lim = 2.0 - math.sqrt(2.0)
+    d = kj[j] - lim
+    show = d > 1e-13  # below this the difference is rounding noise of k_j*
+    bx.semilogy(j[show], d[show], "o-", color="tab:purple", label="k_j* - (2 - sqrt 2), exact")
+    bx.axhline(pr["k"] - lim, color="tab:red", ls=":", label=f"printed k = {pr['k']} (minus 2 - sqrt 2)")
+    bx.set_xlabel("j (odd): double root at beta = c_j")
+    bx.set_ylabel("k_j* - (2 - sqrt 2)")
+    bx.set_title("(b) later double roots occur at smaller k")
+    bx.legend(fontsize=8)
+    return fig
+
+
+def static_shape_figure(solution):
+    """The final (static) state of the link for a contact force lambda (Sec. 3, after Eq. 31).
+
+    Parameters
+    ----------
+    solution : StaticSolution
+        From :func:`flexarm.static_solution`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Neutral axis w(x) = x theta - v(x) (Eq. 1), the rigid line x theta and
+        the elastic deflection v(x), in millimetres.
+    """
+    arm = solution.arm
+    x = np.linspace(0.0, arm.length, 400)
+    fig, ax = _new_figure(1, figsize=(7.0, 3.8))
+    ax.plot(x, 1e3 * solution.w(x), color="0.1", lw=2, label="w(x) = x theta - v(x) (neutral axis)")
+    ax.plot(x, 1e3 * x * solution.theta, "--", color="tab:blue", label=f"x theta, theta = {solution.theta:.5g} rad")
+    ax.plot(x, 1e3 * solution.v(x), ":", color="tab:orange", label="v(x), elastic deflection")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("[mm]")
+    ax.set_title(f"Static state at lambda = {solution.lam:g} N ({arm.name})")
+    ax.legend(fontsize=8)
+    return fig

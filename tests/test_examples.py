@@ -1,0 +1,88 @@
+"""Every script in examples/ runs, draws its figure, and its headline number checks out.
+
+Each script computes at module level and defines ``visualize()`` (returning a
+matplotlib Figure, or Axes) and ``HEADLINE = {"name", "value", "expected", "rtol"}``
+(optional ``"atol"``): one number it computes and the value it should have. The test
+runs every script found (new ones are picked up automatically), checks the declared
+headline and, where this file knows an independent way to compute it
+(:data:`INDEPENDENT`), also checks the value against that.
+"""
+
+import math
+import runpy
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pytest
+
+matplotlib.use("Agg")
+
+EXAMPLES = sorted((Path(__file__).resolve().parent.parent / "examples").glob("*.py"))
+
+
+def _beta_half_naive():
+    # root 1 of N(beta, 1/2) = (P + Q)/2 by plain bisection on the unscaled formula (beta < 4: no overflow)
+    from scipy.optimize import brentq
+
+    def N(b):
+        return 0.5 * (np.cosh(b) * np.sin(b) + np.sinh(b) * np.cos(b)) + 0.5 * (np.sin(b) + np.sinh(b))
+
+    return brentq(N, 2.5, 3.9, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+
+
+def _c1_mpmath():
+    import mpmath as mp
+
+    with mp.workdps(30):
+        return float(mp.findroot(lambda x: mp.tan(x) - mp.tanh(x), 3.93))
+
+
+def _theta_quadrature():
+    # theta = v(l)/l with v'' = M(x)/EI, M(x) = lambda (l - x), v(0) = v'(0) = 0:
+    # v(l) = int_0^l (l - x) M(x)/EI dx, integrated numerically (lambda = 1 N, paper's arm)
+    from scipy.integrate import quad
+
+    from flexarm import PAPER_ARM as a
+
+    vl, _ = quad(lambda x: (a.length - x) * (a.length - x) / a.EI, 0.0, a.length, epsabs=1e-15)
+    return vl / a.length
+
+
+#: script stem -> (independent computation, rtol)
+INDEPENDENT = {
+    "table1_roots": (_beta_half_naive, 1e-13),
+    "first_breakaway": (_c1_mpmath, 1e-14),
+    "final_values": (_theta_quadrature, 1e-12),
+}
+
+
+def test_examples_found():
+    assert {p.stem for p in EXAMPLES} >= set(INDEPENDENT), "examples/ is missing scripts this test knows"
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_example(path, tmp_path, monkeypatch):
+    import matplotlib.pyplot as plt
+
+    monkeypatch.chdir(tmp_path)  # a script that writes files on import would write here (it should not)
+    ns = runpy.run_path(str(path), run_name="example")
+    assert "visualize" in ns and callable(ns["visualize"]), f"{path.name} defines no visualize()"
+    head = ns.get("HEADLINE")
+    assert isinstance(head, dict) and {"name", "value", "expected", "rtol"} <= set(head), \
+        f"{path.name}: HEADLINE must be a dict with name, value, expected, rtol"
+    value, expected = float(head["value"]), float(head["expected"])
+    assert math.isfinite(value), f"{path.name}: headline {head['name']} is not finite"
+    tol = float(head.get("atol", 0.0)) + float(head["rtol"]) * abs(expected)
+    assert abs(value - expected) <= tol, f"{path.name}: {head['name']} = {value!r}, expected {expected!r} +- {tol:g}"
+    if path.stem in INDEPENDENT:
+        fn, rtol = INDEPENDENT[path.stem]
+        ref = fn()
+        assert value == pytest.approx(ref, rel=rtol, abs=1e-300), f"{head['name']}: {value!r} vs independent {ref!r}"
+    out = ns["visualize"]()
+    fig = getattr(out, "figure", out) if not hasattr(out, "savefig") else out
+    assert hasattr(fig, "savefig") and fig.axes, f"{path.name}: visualize() must return a Figure (or Axes) with axes"
+    fig.savefig(tmp_path / f"{path.stem}.png", dpi=50)
+    assert (tmp_path / f"{path.stem}.png").stat().st_size > 1000
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f"{path.stem}.png"], "the script wrote files on import"
+    plt.close("all")

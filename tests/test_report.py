@@ -1,0 +1,411 @@
+"""`flexarm reproduce`: the report's content, its claims, failure isolation and safe writing."""
+
+import base64
+import csv
+import io
+import json
+import math
+import re
+from html import escape as html_escape
+from html.parser import HTMLParser
+
+import pytest
+
+from flexarm import paper, static_solution
+from flexarm.claims import (
+    AGREES,
+    DISAGREES,
+    DOES_NOT_HOLD,
+    HOLDS,
+    NOT_APPLICABLE,
+    VERDICTS,
+    Claim,
+    numeric_claim,
+    printed_decimals,
+    qualitative_claim,
+)
+from flexarm.cli import main
+from flexarm.report import MARKER, Context, Plot, StepList, StepResult, Table, run_report, write_report
+
+CLAIM_KEYS = {"id", "statement", "equation_or_figure", "paper_value", "computed_value", "verdict", "evidence"}
+
+
+def _run(*args):
+    return main(["reproduce", *map(str, args)])
+
+
+class _Page(HTMLParser):
+    """Collects ids, internal links, images, claim rows, scripts and external references."""
+
+    def __init__(self):
+        super().__init__()
+        self.ids, self.links, self.imgs, self.claim_rows, self.scripts, self.external = set(), [], [], [], 0, []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if "id" in a:
+            self.ids.add(a["id"])
+        if tag == "a" and a.get("href", "").startswith("#"):
+            self.links.append(a["href"][1:])
+        if tag == "img":
+            self.imgs.append(a.get("src", ""))
+        if tag == "tr" and "claim" in a.get("class", "").split():
+            self.claim_rows.append(a.get("data-claim-id"))
+        if tag == "script":
+            self.scripts += 1
+        for key in ("src", "href"):
+            if re.match(r"^\s*(https?:)?//", a.get(key, "") or ""):
+                self.external.append(a[key])
+
+
+def _parse(path):
+    p = _Page()
+    p.feed(path.read_text(encoding="utf-8"))
+    return p
+
+
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rep") / "report"
+    code = _run("--out", out, "--quick")
+    return code, out, json.loads((out / "results.json").read_text())
+
+
+# ---------------------------------------------------------------------------
+# the report's content
+# ---------------------------------------------------------------------------
+
+
+def _numbers(obj):
+    if isinstance(obj, dict):
+        for v in obj.values():
+            yield from _numbers(v)
+    elif isinstance(obj, list):
+        for v in obj:
+            yield from _numbers(v)
+    elif isinstance(obj, (int, float)) and not isinstance(obj, bool):
+        yield obj
+
+
+def test_results_json_claims(quick_report):
+    code, out, res = quick_report
+    assert code == 0
+    assert res["schema"] == "flexarm.reproduce/1"
+    claims = res["claims"]
+    ids = [c["id"] for c in claims]
+    assert len(ids) == len(set(ids))
+    for c in claims:
+        assert CLAIM_KEYS <= set(c), c
+        assert c["verdict"] in VERDICTS
+        assert c["evidence"].get("summary"), c["id"]
+        for key in ("paper_value", "computed_value", "difference"):
+            if isinstance(c[key], float):
+                assert math.isfinite(c[key]), c
+    # every printed Table 1 entry is a claim; the row k = 0.592 is the only one that fails
+    t1 = [c for c in claims if c["id"].startswith("table1.")]
+    assert len(t1) == sum(len(v) for v in paper.TABLE1.values()) == 72
+    bad = sorted(c["id"] for c in t1 if c["verdict"] != AGREES)
+    assert bad == [f"table1.k=0.592.n={n}" for n in range(1, 7)]
+    assert all(c["verdict"] == DISAGREES for c in t1 if c["id"] in bad)
+    by = {c["id"]: c for c in claims}
+    # the first breakaway: the exact double root is c_1 = 3.926602..., not 3.921
+    b = by["breakaway.beta"]
+    assert b["verdict"] == DISAGREES and b["computed_value"] == pytest.approx(3.926602312047919, rel=1e-14)
+    assert b["difference"] == pytest.approx(b["computed_value"] - paper.FIRST_DOUBLE_ROOT["beta"])
+    assert "5.6 units of the last printed digit" in b["evidence"]["summary"]
+    assert by["breakaway.k"]["verdict"] == DISAGREES
+    assert "truncated rather than rounded" in by["breakaway.k"]["evidence"]["summary"]
+    assert by["breakaway.ordering"]["verdict"] == DOES_NOT_HOLD
+    # the final values of Sec. 3 hold for the paper's arm
+    for n in ("lambda", "vxx0", "theta", "tau"):
+        assert by[f"final.{n}"]["verdict"] == AGREES, by[f"final.{n}"]
+        assert by[f"final.{n}"]["paper_value"] == paper.FINAL_VALUES[n]
+    s = res["summary"]
+    assert s["claims"] == len(claims) and sum(s["verdicts"].values()) == len(claims)
+    assert s["errata"] == sum(c["verdict"] in (DISAGREES, DOES_NOT_HOLD) for c in claims)
+
+
+def test_results_json_numbers_tables_timings(quick_report):
+    _, out, res = quick_report
+    for x in _numbers({k: v for k, v in res.items() if k != "claims"}):
+        assert math.isfinite(x)
+    assert [t["step"] for t in res["timings"]] == list(res["steps"])
+    for t in res["timings"]:
+        assert t["status"] == "ok" and 0 < t["seconds"] < 60
+    assert res["total_seconds"] >= sum(t["seconds"] for t in res["timings"]) * 0.99
+    for key in ("python", "numpy", "scipy", "matplotlib", "flexarm", "platform"):
+        assert res["software"][key]
+    assert res["arm"]["is_paper_arm"] and res["arm"]["epsilon"] == pytest.approx(0.01 / (0.307 * 0.85**3))
+    assert res["certified"]["steps"] == [] and "no certified" in res["certified"]["note"]
+    # every table: CSV written, same header and shape, and its rows in results.json
+    for step in res["steps"].values():
+        for tab in step["tables"].values():
+            rows = list(csv.reader(io.StringIO((out / tab["csv"]).read_text())))
+            assert rows[0] == tab["columns"] and len(rows) - 1 == tab["shape"][0] == len(tab["rows"])
+    assert res["steps"]["breakaway"]["numbers"]["k_1"] == pytest.approx(0.5927228, abs=1e-7)
+    assert res["steps"]["table1"]["numbers"] == {"entries": 72, "agree": 66, "disagree": 6}
+    marker = json.loads((out / MARKER).read_text())
+    written = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file() and p.name != MARKER)
+    assert marker["files"] == written
+
+
+def test_html_figures_claims_errata(quick_report):
+    _, out, res = quick_report
+    page = _parse(out / "index.html")
+    html = (out / "index.html").read_text()
+    figs = [f for s in res["steps"].values() for f in s["figures"].values()]
+    assert len(figs) >= 3
+    for f in figs:
+        png = (out / f["png"]).read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n"
+        assert (out / f["svg"]).read_text().lstrip().startswith(("<?xml", "<svg"))
+        assert f"data:image/png;base64,{base64.b64encode(png).decode()}" in page.imgs, f["png"]
+        assert html_escape(f["caption"]) in html
+    assert all(src.startswith("data:image/png;base64,") for src in page.imgs)
+    assert page.claim_rows == [c["id"] for c in res["claims"]]
+    assert page.scripts == 0 and page.external == []
+    missing = [link for link in page.links if link not in page.ids]
+    assert not missing, f"internal links without a target: {missing[:5]}"
+    errata = [i for i in page.ids if i.startswith("erratum-")]
+    assert len(errata) == res["summary"]["errata"] == 10
+    for section in ("summary", "claims", "results", "errata", "environment", "timings"):
+        assert section in page.ids
+    assert "flexarm roots output-zeros --k 0.592 --count 6" in html  # the command to rerun an erratum
+
+
+# ---------------------------------------------------------------------------
+# failure isolation, refusing foreign directories, atomic replacement
+# ---------------------------------------------------------------------------
+
+
+def test_failing_step_is_isolated(tmp_path, monkeypatch, capsys):
+    from flexarm import steps
+
+    def boom(ctx):
+        raise RuntimeError("simulated failure in the breakaway step")
+
+    monkeypatch.setattr(steps.STEPS.get("breakaway"), "func", boom)
+    out = tmp_path / "report"
+    code = _run("--out", out, "--quick")
+    err = capsys.readouterr().err
+    assert code == 1
+    assert "FAILED" in err and "simulated failure" in err
+    res = json.loads((out / "results.json").read_text())
+    st = res["steps"]["breakaway"]
+    assert st["status"] == "failed" and "RuntimeError: simulated failure" in st["error"]
+    assert "boom" in st["traceback"]
+    assert res["summary"]["steps_failed"] == ["breakaway"]
+    ids = {c["id"] for c in res["claims"]}
+    assert not any(i.startswith("breakaway.") for i in ids)
+    assert sum(i.startswith("table1.") for i in ids) == 72  # before the failure
+    assert {f"final.{n}" for n in ("lambda", "vxx0", "theta", "tau")} <= ids  # after it
+    html = (out / "index.html").read_text()
+    assert "RuntimeError: simulated failure in the breakaway step" in html
+    assert "This step failed" in html
+    assert len(_parse(out / "index.html").claim_rows) == len(res["claims"])
+
+
+def test_refuses_foreign_directory(tmp_path, capsys):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "notes.txt").write_text("keep me")
+    before = sorted(p.name for p in tmp_path.iterdir())
+    assert _run("--out", out, "--quick") == 2
+    err = capsys.readouterr().err
+    assert err.startswith("Error: ") and "not a flexarm report" in err and "Traceback" not in err
+    assert (out / "notes.txt").read_text() == "keep me"
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+    f = tmp_path / "file.txt"
+    f.write_text("x")
+    assert _run("--out", f) == 2
+    assert "Error:" in capsys.readouterr().err and f.read_text() == "x"
+
+
+def _tiny_steps(value=1.0, fail=False):
+    steps = StepList()
+
+    @steps.add("one", "One number")
+    def one(ctx):
+        fig, ax = ctx.figure()
+        ax.plot([0, 1], [0, value])
+        return StepResult(summary="s", numbers={"x": value},
+                          tables={"t": Table(["a", "b"], [[1, value]], "a table")},
+                          figures={"line": Plot(fig, "a line")},
+                          claims=[numeric_claim("one.x", "x is 1", "Eq. (0)", 1.0, value,
+                                                evidence={"figure": "line", "command": "true"})])
+
+    @steps.add("two", "Fails on demand")
+    def two(ctx):
+        if fail:
+            raise ValueError("two failed")
+        return StepResult(numbers={"y": 2})
+
+    return steps
+
+
+def test_rerun_replaces_previous_report(tmp_path, monkeypatch):
+    from flexarm import steps as steps_mod
+
+    out = tmp_path / "report"
+    monkeypatch.setattr(steps_mod, "STEPS", _tiny_steps(1.0))
+    assert _run("--out", out) == 0
+    first = json.loads((out / "results.json").read_text())
+    assert first["steps"]["one"]["numbers"] == {"x": 1.0}
+    monkeypatch.setattr(steps_mod, "STEPS", _tiny_steps(2.0))
+    assert _run("--out", out) == 0  # over a previous report: allowed, replaced whole
+    second = json.loads((out / "results.json").read_text())
+    assert second["steps"]["one"]["numbers"] == {"x": 2.0}
+    assert second["claims"][0]["verdict"] == DISAGREES
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]  # no staging or old copies left
+    # a file the report did not write makes the directory foreign again
+    (out / "figures" / "mine.txt").write_text("keep")
+    assert _run("--out", out) == 2
+    assert (out / "figures" / "mine.txt").read_text() == "keep"
+
+
+def test_interrupted_write_keeps_previous_report(tmp_path, monkeypatch):
+    from flexarm import htmlreport
+
+    out = tmp_path / "report"
+    write_report(run_report(steps=_tiny_steps(1.0), progress=False), out)
+    before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    rep = run_report(steps=_tiny_steps(1.2), progress=False)
+
+    def interrupted(report):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(htmlreport, "render_html", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        write_report(rep, out)
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]
+
+
+def test_runner_isolates_and_validates():
+    rep = run_report(steps=_tiny_steps(1.0, fail=True), progress=False)
+    one, two = rep.records
+    assert one.status == "ok" and one.result.numbers == {"x": 1.0} and set(one.images["line"]) >= {"png", "svg"}
+    assert two.status == "failed" and two.error == "ValueError: two failed" and rep.failed == [two]
+    assert [c.id for c in rep.claims] == ["one.x"] and rep.claims[0].step == "one"
+    assert rep.claims[0].evidence["figure"] == "one/line"
+
+    steps = StepList()
+    steps.add("a", "claims c")(lambda ctx: StepResult(claims=[qualitative_claim("c", "s", "w", "p", "q", True)]))
+    steps.add("b", "claims c again")(lambda ctx: StepResult(claims=[qualitative_claim("c", "s", "w", "p", "q", True)]))
+    steps.add("c", "bad figure ref")(lambda ctx: StepResult(
+        claims=[qualitative_claim("d", "s", "w", "p", "q", True, evidence={"figure": "nope"})]))
+    steps.add("d", "NaN number")(lambda ctx: StepResult(numbers={"z": [1.0, float("nan")]}))
+    steps.add("e", "not a StepResult")(lambda ctx: {"x": 1})
+    steps.add("f", "uses b", needs=("b",))(lambda ctx: StepResult())
+    steps.add("g", "certified only", certified=True)(lambda ctx: StepResult())
+    steps.add("h", "full runs only", skip_quick=True)(lambda ctx: StepResult())
+    steps.add("i", "reads a", needs=("a",))(lambda ctx: StepResult(numbers={"n": len(ctx.result("a").claims)}))
+    recs = {r.name: r for r in run_report(steps=steps, quick=True, progress=False).records}
+    assert recs["a"].status == "ok"
+    assert recs["b"].status == "failed" and "claim id 'c' is already used by step 'a'" in recs["b"].error
+    assert recs["c"].status == "failed" and "refers to figure 'nope'" in recs["c"].error
+    assert recs["d"].status == "failed" and "z[1] is NaN" in recs["d"].error
+    assert recs["e"].status == "failed" and "must return a StepResult" in recs["e"].error
+    assert recs["f"].status == "failed" and "needs the result of step 'b', which is failed" in recs["f"].error
+    assert recs["g"].status == "skipped" and recs["g"].note == "runs only with --certified"
+    assert recs["h"].status == "skipped" and recs["h"].note == "not run with --quick"
+    assert recs["i"].status == "ok" and recs["i"].result.numbers == {"n": 1}
+    with pytest.raises(ValueError, match="already registered"):
+        steps.add("a", "again")
+    with pytest.raises(ValueError, match="not registered before it"):
+        steps.add("z", "needs later", needs=("later",))
+    with pytest.raises(ValueError, match="must match"):
+        steps.add("Bad Name", "x")
+
+
+# ---------------------------------------------------------------------------
+# another arm, --certified, --json
+# ---------------------------------------------------------------------------
+
+
+def test_params_other_arm(tmp_path, capsys):
+    p = tmp_path / "arm.toml"
+    p.write_text('[arm]\nname = "test arm"\nrho = 0.5\nlength = 1.2\nEI = 9.0\nhub_inertia = 0.03\n')
+    out = tmp_path / "report"
+    assert _run("--out", out, "--params", p, "--quick", "--json") == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["summary"]["verdicts"][NOT_APPLICABLE] == 3
+    res = json.loads((out / "results.json").read_text())
+    assert res["arm"]["name"] == "test arm" and not res["arm"]["is_paper_arm"]
+    assert res["options"]["params"] == str(p)
+    by = {c["id"]: c for c in res["claims"]}
+    from flexarm import Arm
+
+    arm = Arm(0.5, 1.2, 9.0, 0.03)
+    for n, expected in (("vxx0", 1.2 / 9.0), ("theta", 1.2**2 / (3 * 9.0)), ("tau", 1.2)):
+        c = by[f"final.{n}"]
+        assert c["verdict"] == NOT_APPLICABLE and c["difference"] is None
+        assert c["computed_value"] == pytest.approx(expected, rel=1e-14)
+        assert c["computed_value"] == pytest.approx(getattr(static_solution(1.0, arm), n), rel=1e-14)
+    assert by["final.lambda"]["verdict"] == AGREES  # lambda -> y_d for any arm
+    # Table 1 and the breakaways are dimensionless: still compared
+    assert sum(c["verdict"] == AGREES for i, c in by.items() if i.startswith("table1.")) == 66
+    assert by["breakaway.beta"]["verdict"] == DISAGREES
+    assert "not applicable" in (out / "index.html").read_text()
+    # an extreme arm (epsilon ~ 4e5): the final-value cross-check must still hold
+    from flexarm.steps import STEPS
+
+    extreme = Arm(0.03125, 0.0546875, 1.0, 2.0)
+    (rec,) = run_report(extreme, steps=[STEPS.get("final_values")], progress=False).records
+    assert rec.status == "ok", rec.error
+    assert rec.result.numbers["theta_final"] == pytest.approx(extreme.length**2 / 3.0, rel=1e-14)
+
+
+def test_certified_flag_is_recorded(tmp_path, capsys, monkeypatch):
+    from flexarm import steps as steps_mod
+
+    monkeypatch.setattr(steps_mod, "STEPS", _tiny_steps(1.0))
+    out = tmp_path / "r"
+    assert _run("--out", out, "--certified", "--json") == 0
+    cap = capsys.readouterr()
+    assert "no certified (interval-arithmetic) step is available yet" in cap.err
+    info = json.loads(cap.out)["certified"]
+    assert info["requested"] is True and info["steps"] == []
+    assert json.loads((out / "results.json").read_text())["options"]["certified"] is True
+
+
+# ---------------------------------------------------------------------------
+# verdict logic
+# ---------------------------------------------------------------------------
+
+
+def test_printed_decimals():
+    assert [printed_decimals(v) for v in (0.157, 4.439e-2, 1.0, 15.372, 0.85, 285.327, 7.533, 1e-5, 120.0)] == \
+        [3, 5, 0, 3, 2, 3, 3, 5, 0]
+
+
+def test_numeric_claim_verdicts():
+    def v(computed, printed=0.592, **kw):
+        return numeric_claim("x", "s", "w", printed, computed, **kw)
+
+    assert v(0.5924999).verdict == AGREES and v(0.5915001).verdict == AGREES
+    c = v(0.5925001)
+    assert c.verdict == DISAGREES and c.difference == pytest.approx(0.0005001) and c.tolerance == 0.0005
+    assert "truncated rather than rounded" in c.evidence["summary"]
+    assert "truncated" not in v(0.5914).evidence["summary"]
+    assert v(0.59, decimals=2).verdict == AGREES
+    na = v(0.7, applies=False)
+    assert na.verdict == NOT_APPLICABLE and na.difference is None
+    absent = v(None, absent="no real root")
+    assert absent.verdict == DISAGREES and absent.computed_value == "no real root"
+    with pytest.raises(ValueError, match="absent"):
+        v(None)
+    with pytest.raises(ValueError, match="finite"):
+        v(float("nan"))
+    assert qualitative_claim("q", "s", "w", "p", "c", True).verdict == HOLDS
+    assert qualitative_claim("q", "s", "w", "p", "c", False).verdict == DOES_NOT_HOLD
+    assert qualitative_claim("q", "s", "w", "p", "c", False, applies=False).verdict == NOT_APPLICABLE
+    with pytest.raises(ValueError, match="verdict"):
+        Claim("q", "s", "w", 1, 1, "maybe")
+
+
+def test_context_figure_needs_no_pyplot():
+    fig, ax = Context.figure()
+    ax.plot([0, 1])
+    assert type(fig).__name__ == "Figure" and fig.canvas is not None
