@@ -6,7 +6,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: reproduce test lint bench venv clean
+.PHONY: reproduce test lint bench venv clean browser-deps
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -19,7 +19,24 @@ venv: $(STAMP)
 reproduce: $(STAMP)
 	$(BIN)/flexarm reproduce --out report
 
-test: $(STAMP)
+# Headless Chromium for tests/test_browser.py, installed with apt-get when missing. Best effort: without
+# apt-get (or without root/sudo) nothing fails here and the browser test skips, saying why.
+browser-deps:
+	@if [ -x /usr/bin/chromium ] && [ -x /usr/bin/chromedriver ]; then :; \
+	elif ! command -v apt-get >/dev/null 2>&1; then \
+	  echo "note: apt-get not available; the browser test will skip (needs chromium and chromium-driver)"; \
+	else \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=; elif command -v sudo >/dev/null 2>&1; then SUDO="sudo -n"; \
+	  else SUDO=none; fi; \
+	  if [ "$$SUDO" = none ]; then echo "note: not root and no sudo; the browser test will skip"; \
+	  else echo "installing chromium and chromium-driver with apt-get (log: $(VENV)/apt-chromium.log)"; \
+	    { $$SUDO apt-get update && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y chromium \
+	      chromium-driver; } >$(VENV)/apt-chromium.log 2>&1 \
+	      || echo "note: apt-get could not install chromium; the browser test will skip"; \
+	  fi; \
+	fi
+
+test: $(STAMP) browser-deps
 	$(BIN)/python -m pytest -n 2 -q
 
 lint: $(STAMP)

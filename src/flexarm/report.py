@@ -534,10 +534,6 @@ class Report:
     def failed(self) -> list:
         return [r for r in self.records if r.status == "failed"]
 
-    @property
-    def certified_steps(self) -> list:
-        return [r.name for r in self.records if r.name in self.options.get("certified_steps", [])]
-
     def summary(self) -> dict:
         claims = self.claims
         verdicts = {v: sum(c.verdict == v for c in claims) for v in VERDICTS}
@@ -628,7 +624,9 @@ def check_out_dir(out) -> Path:
     out = Path(out)
     label = str(out)
     if out.exists() or out.is_symlink():
-        if not out.is_dir() or out.is_symlink():
+        if out.is_symlink():
+            raise InputError(f"--out {label!r} is a symbolic link; give the real directory")
+        if not out.is_dir():
             raise InputError(f"--out {label!r} exists and is not a directory; choose a directory for the report")
         cwd = Path.cwd().resolve()
         res = out.resolve()
@@ -681,9 +679,12 @@ def write_report(report: Report, out) -> Path:
 
     out = check_out_dir(out)
     parent = out.parent if str(out.parent) else Path(".")
-    parent.mkdir(parents=True, exist_ok=True)
     stage = parent / f".{out.name}.new-{os.getpid()}-{uuid.uuid4().hex[:8]}"
-    stage.mkdir()
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        stage.mkdir()
+    except OSError as e:
+        raise InputError(f"cannot write the report in {str(parent)!r}: {e.strerror or e}") from None
     try:
         files = []
 

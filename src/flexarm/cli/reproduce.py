@@ -27,7 +27,8 @@ def _command_line(out_dir, params, quick, certified) -> str:
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default="report", show_default=True,
               help="Report directory (created; a previous report there is replaced, any other directory is refused).")
 @click.option("--quick", is_flag=True, help="Smaller grids and fewer modes: the same claims and outputs, faster.")
-@click.option("--certified", is_flag=True, help="Also run the certified (interval-arithmetic) steps.")
+@click.option("--certified", is_flag=True,
+              help="Also run the certified (interval-arithmetic) steps, where available (results.json says which).")
 @arm_options
 def reproduce_cmd(out_dir, quick, certified, arm, as_json):
     """Reproduce and audit the paper: every table, figure and claim, as DIR/index.html.
