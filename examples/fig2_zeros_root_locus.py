@@ -27,6 +27,7 @@ force) as k -> 1.
 Run ``python examples/fig2_zeros_root_locus.py`` to write ``fig2_zeros_root_locus.png``.
 """
 
+from flexarm import paper
 from flexarm.minphase import fig2_figure, minimum_phase_analysis, zeros_root_locus
 
 locus = zeros_root_locus(pairs=6, exact=True)
@@ -37,6 +38,10 @@ six_pair_first_breakaway = locus.six_pair[0]["shat"]
 exact_first_breakaway = analysis.breakaways[0].shat
 exact_k1 = analysis.breakaways[0].k
 minimum_phase_k_max = analysis.minimum_phase_k_max
+
+#: the reproduced 6-pair breakaway must round to the printed 15.449j (half a unit of the last digit)
+HEADLINE = {"name": "6-pair first breakaway s_hat/j", "value": float(six_pair_first_breakaway),
+            "expected": paper.BREAKAWAYS_6PAIR[0][0], "rtol": 0.0005 / paper.BREAKAWAYS_6PAIR[0][0]}
 
 
 def visualize():
