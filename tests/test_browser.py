@@ -69,7 +69,7 @@ def test_report_in_chromium(browser, report_dir, tmp_path):
     assert errors == [], errors
     images = browser.execute_script(
         "return Array.from(document.images).map(i => [i.complete, i.naturalWidth, i.naturalHeight, i.alt])")
-    n_figures = sum(len(s["figures"]) for s in res["steps"].values())
+    n_figures = sum(len(s.get("figures", {})) for s in res["steps"].values())  # skipped steps have none
     assert len(images) >= n_figures >= 3
     for complete, w, h, alt in images:
         assert complete and w > 0 and h > 0, alt

@@ -116,6 +116,47 @@ def test_results_json_claims(quick_report):
     assert by["breakaway.k"]["verdict"] == DISAGREES
     assert "truncated rather than rounded" in by["breakaway.k"]["evidence"]["summary"]
     assert by["breakaway.ordering"]["verdict"] == DOES_NOT_HOLD
+    assert by["breakaway.none_below"]["verdict"] == DOES_NOT_HOLD  # (iii): k_3*, k_5*, ... < 0.592
+    # the minimum-phase condition: exact bound 2 - sqrt 2, the printed 0.592 misclassifies (2 - sqrt 2, 0.592]
+    mp = by["minphase.k_max"]
+    assert mp["verdict"] == DISAGREES and mp["paper_value"] == paper.MINIMUM_PHASE_K_MAX
+    assert mp["computed_value"] == pytest.approx(2 - math.sqrt(2), abs=1e-15)
+    assert mp["difference"] == pytest.approx(2 - math.sqrt(2) - 0.592, abs=1e-15)
+    assert mp["evidence"]["misclassified"]["interval"] == pytest.approx([2 - math.sqrt(2), 0.592])
+    assert mp["evidence"]["paper_claim_holds"] is False
+    assert "0.5857864376" in mp["evidence"]["summary"] and mp["evidence"]["figure"] == "minphase/zero_counts"
+    assert by["minphase.arm_independent"]["verdict"] == HOLDS
+    assert by["minphase.intervals_i"]["verdict"] == DOES_NOT_HOLD  # beta_3 < 5 pi/2 for k < -1288.49
+    assert by["minphase.intervals_i"]["evidence"]["crossings"]["3"] == pytest.approx(-1288.4856, abs=1e-3)
+    assert by["minphase.intervals_ii"]["verdict"] == DOES_NOT_HOLD  # beta_2 > 3 pi/2 for 1/2 < k < 0.50457
+    assert by["minphase.intervals_ii"]["evidence"]["crossings"]["2"] == pytest.approx(0.5045731, abs=1e-7)
+    # Fig. 2: the 6-pair frequencies reproduce the printed digits; the k's do not round to them
+    for n, (s_p, k_p) in enumerate(paper.BREAKAWAYS_6PAIR, start=1):
+        sc, kc = by[f"fig2.breakaway{n}.s_hat"], by[f"fig2.breakaway{n}.k"]
+        assert sc["verdict"] == AGREES and sc["paper_value"] == s_p, sc
+        assert kc["verdict"] == DISAGREES and kc["paper_value"] == k_p
+        assert ("truncated rather than rounded" in kc["evidence"]["summary"]) == (n > 1), kc["evidence"]["summary"]
+    assert by["fig2.breakaway1.k"]["computed_value"] == pytest.approx(0.5937175, abs=1e-7)
+    assert "exact k_1* = 0.5927228 of Eq. (22) truncated" in by["fig2.breakaway1.k"]["evidence"]["summary"]
+    assert by["fig2.eq21"]["verdict"] == DOES_NOT_HOLD
+    # passivity: the printed k < 0.5 holds as a sufficient condition (the exact set is k <= 1/2)
+    pa = by["passivity.k_sup"]
+    assert pa["verdict"] == HOLDS and pa["paper_value"].endswith(str(paper.PASSIVE_K_SUP))
+    assert "sufficient" in pa["computed_value"] and pa["evidence"]["exact_set"] == "-inf < k <= 1/2 (closed)"
+    for cid in ("passivity.interlacing", "passivity.A0", "passivity.mp_not_passive"):
+        assert by[cid]["verdict"] == HOLDS, by[cid]
+    eq27 = by["passivity.eq27"]
+    assert eq27["verdict"] == DOES_NOT_HOLD and eq27["paper_value"] == paper.EQ27
+    conv = {c["k"]: c for c in eq27["evidence"]["convergence"]}
+    assert conv[paper.K_SIM]["slope"] == pytest.approx(-4.0, abs=0.1)
+    assert conv[paper.K_SIM]["rows"][-1]["max_rel_error_printed"] == pytest.approx(1.466, abs=0.01)
+    # Table 1 revisited: the failing row against the 6-pair truncation (real roots where the exact ones are complex)
+    for n in range(1, 7):
+        ev = by[f"table1.k=0.592.n={n}"]["evidence"]
+        assert ev["truncated_beta"] is not None and "6-pair truncation" in ev["summary"]
+    assert by["table1.k=0.592.n=3"]["evidence"]["truncated_beta"] == pytest.approx(9.71174, abs=1e-5)
+    # no certified claims without --certified
+    assert not any(i.startswith("certified.") for i in by)
     # the final values of Sec. 3 hold for the paper's arm
     for n in ("lambda", "vxx0", "theta", "tau"):
         assert by[f"final.{n}"]["verdict"] == AGREES, by[f"final.{n}"]
@@ -131,19 +172,34 @@ def test_results_json_numbers_tables_timings(quick_report):
         assert math.isfinite(x)
     assert [t["step"] for t in res["timings"]] == list(res["steps"])
     for t in res["timings"]:
-        assert t["status"] == "ok" and 0 < t["seconds"] < 60
+        if t["step"] == "certified":  # runs only with --certified
+            assert t["status"] == "skipped" and res["steps"]["certified"]["note"] == "runs only with --certified"
+        else:
+            assert t["status"] == "ok" and 0 < t["seconds"] < 60, t
     assert res["total_seconds"] >= sum(t["seconds"] for t in res["timings"]) * 0.99
     for key in ("python", "numpy", "scipy", "matplotlib", "flexarm", "platform"):
         assert res["software"][key]
     assert res["arm"]["is_paper_arm"] and res["arm"]["epsilon"] == pytest.approx(0.01 / (0.307 * 0.85**3))
-    assert res["certified"]["steps"] == [] and "no certified" in res["certified"]["note"]
+    assert res["certified"] == {"requested": False, "steps": ["certified"]}
     # every table: CSV written, same header and shape, and its rows in results.json
     for step in res["steps"].values():
-        for tab in step["tables"].values():
+        for tab in step.get("tables", {}).values():  # a skipped step has none
             rows = list(csv.reader(io.StringIO((out / tab["csv"]).read_text())))
             assert rows[0] == tab["columns"] and len(rows) - 1 == tab["shape"][0] == len(tab["rows"])
     assert res["steps"]["breakaway"]["numbers"]["k_1"] == pytest.approx(0.5927228, abs=1e-7)
-    assert res["steps"]["table1"]["numbers"] == {"entries": 72, "agree": 66, "disagree": 6}
+    assert res["steps"]["table1"]["numbers"] == {"entries": 72, "agree": 66, "disagree": 6, "truncation_pairs": 6,
+                                                 "truncation_agree": 15}
+    assert list(res["steps"]) == ["arm", "table1", "fig2", "breakaway", "minphase", "passivity", "certified",
+                                  "final_values"]
+    # the argument-principle counts agree with the axis analysis on the whole regime grid
+    zc = res["steps"]["minphase"]["tables"]["zero_counts"]
+    cols = zc["columns"]
+    assert len({r[0] for r in zc["rows"]}) == 10 and all(r[cols.index("agree")] for r in zc["rows"])
+    for r in zc["rows"]:
+        assert r[cols.index("minimum phase")] == (r[1] <= 2 - math.sqrt(2))
+    bk = res["steps"]["breakaway"]["numbers"]["breakaways"]
+    assert [b["n"] for b in bk] == [1, 2, 3, 4, 5]  # --quick: 5 (the full run: 10)
+    assert all(max(b["residual_N"], b["residual_dN"]) <= 1e-12 for b in bk)
     marker = json.loads((out / MARKER).read_text())
     written = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file() and p.name != MARKER)
     assert marker["files"] == written
@@ -153,7 +209,7 @@ def test_html_figures_claims_errata(quick_report):
     _, out, res = quick_report
     page = _parse(out / "index.html")
     html = (out / "index.html").read_text()
-    figs = [f for s in res["steps"].values() for f in s["figures"].values()]
+    figs = [f for s in res["steps"].values() for f in s.get("figures", {}).values()]
     assert len(figs) >= 3
     for f in figs:
         png = (out / f["png"]).read_bytes()
@@ -167,7 +223,10 @@ def test_html_figures_claims_errata(quick_report):
     missing = [link for link in page.links if link not in page.ids]
     assert not missing, f"internal links without a target: {missing[:5]}"
     errata = [i for i in page.ids if i.startswith("erratum-")]
-    assert len(errata) == res["summary"]["errata"] == 10
+    assert len(errata) == res["summary"]["errata"] == 19
+    for step, fig in (("fig2", "locus"), ("breakaway", "first_double_root"), ("minphase", "zero_counts"),
+                      ("passivity", "residues"), ("passivity", "eq27_convergence")):
+        assert fig in res["steps"][step]["figures"], (step, fig)
     for section in ("summary", "claims", "results", "errata", "environment", "timings"):
         assert section in page.ids
     assert "flexarm roots output-zeros --k 0.592 --count 6" in html  # the command to rerun an erratum
@@ -347,6 +406,12 @@ def test_params_other_arm(tmp_path, capsys):
     # Table 1 and the breakaways are dimensionless: still compared
     assert sum(c["verdict"] == AGREES for i, c in by.items() if i.startswith("table1.")) == 66
     assert by["breakaway.beta"]["verdict"] == DISAGREES
+    # so are the minimum-phase and passivity verdicts; only the residues scale, with 1/l
+    assert by["minphase.k_max"]["verdict"] == DISAGREES and by["passivity.k_sup"]["verdict"] == HOLDS
+    assert by["passivity.A0"]["verdict"] == HOLDS and by["minphase.arm_independent"]["verdict"] == HOLDS
+    assert by["passivity.eq27"]["verdict"] == DOES_NOT_HOLD
+    by_k = {r["k"]: r for r in res["steps"]["passivity"]["numbers"]["by_k"]}
+    assert by_k[0.4]["residues"][:3] == pytest.approx([1 / 1.2, 2 / 1.2 * (1 - 2 * 0.4), 2 / 1.2], rel=1e-12)
     assert "not applicable" in (out / "index.html").read_text()
     # an extreme arm (epsilon ~ 4e5): the final-value cross-check must still hold
     from flexarm.steps import STEPS
@@ -355,6 +420,29 @@ def test_params_other_arm(tmp_path, capsys):
     (rec,) = run_report(extreme, steps=[STEPS.get("final_values")], progress=False).records
     assert rec.status == "ok", rec.error
     assert rec.result.numbers["theta_final"] == pytest.approx(extreme.length**2 / 3.0, rel=1e-14)
+
+
+def test_certified_step():
+    from flexarm.steps import STEPS
+
+    steps = [STEPS.get("breakaway"), STEPS.get("certified")]
+    rep = run_report(steps=steps, quick=True, certified=True, progress=False)
+    bk, cert = rep.records
+    assert bk.status == "ok" and cert.status == "ok", cert.error
+    by = {c.id: c for c in rep.claims}
+    assert by["certified.float_agrees"].verdict == HOLDS
+    assert by["certified.k_printed_bound"].verdict == DOES_NOT_HOLD
+    num = cert.result.numbers
+    assert num["decreasing_to_limit"] and num["k1_above_printed"] and num["k3_below_printed"]
+    assert num["k1"]["digits"] >= 12 and num["outside"] == []
+    assert num["table1_roots_enclosed"] == 67 and num["table1_origin_exact"] == 1 and num["table1_entries_absent"] == 4
+    k1 = bk.result.numbers["k_1"]
+    assert abs(k1 - num["k1"]["mid"]) <= num["k1"]["rad"] + 8 * 2.3e-16 * k1
+    rows = cert.result.tables["breakaway_enclosures"].rows
+    assert [r[0] for r in rows] == [1, 3, 5] and all(r[3] and r[7] for r in rows)
+    # without --certified the step is skipped, and so would be nothing else
+    rec = run_report(steps=steps, quick=True, progress=False).records
+    assert [r.status for r in rec] == ["ok", "skipped"]
 
 
 def test_certified_flag_is_recorded(tmp_path, capsys, monkeypatch):

@@ -16,7 +16,15 @@ import numpy as np
 from . import paper
 from .special import terms_real
 
-__all__ = ["breakaway_figure", "output_zero_locus", "static_shape_figure", "table1_figure"]
+__all__ = [
+    "breakaway_figure",
+    "eq27_convergence_figure",
+    "output_zero_locus",
+    "residues_figure",
+    "static_shape_figure",
+    "table1_figure",
+    "zero_count_figure",
+]
 
 #: where the k = -inf column of Table 1 is drawn on the symlog k axis
 _K_MINUS_INF_AT = -1.0e4
@@ -122,7 +130,8 @@ def breakaway_figure(count: int = 15):
         (a) the exact locus k(beta) near its first maximum: the double root
         is at beta = c_1 (the first clamped-pinned root), k = k_1*, with the
         printed point (3.921, 0.592) marked; (b) k_j* - (2 - sqrt 2) for odd
-        j on a log scale: the breakaway values decrease towards 2 - sqrt 2.
+        j on a log scale, with its two-term asymptote: the breakaway values
+        decrease towards 2 - sqrt 2.
     """
     from .roots import breakaway_values
 
@@ -146,6 +155,8 @@ def breakaway_figure(count: int = 15):
     d = kj[j] - lim
     show = d > 1e-13  # below this the difference is rounding noise of k_j*
     bx.semilogy(j[show], d[show], "o-", color="tab:purple", label="k_j* - (2 - sqrt 2), exact")
+    bx.semilogy(j, 2 * (3 - 2 * math.sqrt(2)) * np.exp(-c[j]), "--", color="0.4", lw=1,
+                label="asymptote 2(3 - 2 sqrt 2) exp(-c_j) (Eq. 23)")
     bx.axhline(pr["k"] - lim, color="tab:red", ls=":", label=f"printed k = {pr['k']} (minus 2 - sqrt 2)")
     bx.set_xlabel("j (odd): double root at beta = c_j")
     bx.set_ylabel("k_j* - (2 - sqrt 2)")
@@ -178,4 +189,127 @@ def static_shape_figure(solution):
     ax.set_ylabel("[mm]")
     ax.set_title(f"Static state at lambda = {solution.lam:g} N ({arm.name})")
     ax.legend(fontsize=8)
+    return fig
+
+
+def zero_count_figure(counts, located):
+    """The argument-principle check of the exact minimum-phase set (Sec. 2.2).
+
+    Parameters
+    ----------
+    counts : dict
+        ``label -> [ZeroCount, ...]`` (:func:`flexarm.minphase.count_rhp_zeros`
+        for m = 1..M) for each k of the regime grid; rows with the same counts
+        are drawn as one line.
+    located : dict
+        ``label -> complex array`` of right-half-plane zeros s_hat
+        (:func:`flexarm.minphase.rhp_zeros`) drawn in panel (b).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        (a) zeros in ``Re s_hat > 0, |s_hat| < c_2m^2`` counted by the argument
+        principle on the sector (dots) and predicted by the axis analysis
+        (crosses) against the radius; (b) where they are.
+    """
+    fig, (ax, bx) = _new_figure(2, figsize=(11.0, 4.4))
+    groups: dict = {}
+    for label, zc in counts.items():
+        groups.setdefault(tuple(z.rhp_sector for z in zc), []).append((label, zc))
+    for key, members in sorted(groups.items()):
+        zc = members[0][1]
+        r = [z.radius_shat for z in zc]
+        labels = ", ".join(lab for lab, _ in members)
+        (line,) = ax.plot(r, key, "o-", ms=5, lw=1.2, label=f"k = {labels}")
+        ax.plot(r, [z.predicted for z in zc], "x", ms=9, color=line.get_color())
+    ax.plot([], [], "x", color="0.3", label="predicted: 2 per pair that left the axis")
+    ax.set_xlabel("radius |s_hat| = c_2m^2 of the counting region")
+    ax.set_ylabel("zeros of G_yu with Re s_hat > 0")
+    ax.set_title("(a) right-half-plane zeros, argument principle", fontsize=10)
+    ax.legend(fontsize=7)
+    for label, s in located.items():
+        s = np.asarray(s, dtype=complex)
+        bx.plot(s.real, s.imag, "o", ms=5, mfc="none", label=f"k = {label}")
+    rmax = max((z.radius_shat for zc in counts.values() for z in zc), default=1.0)
+    th = np.linspace(-0.5 * np.pi, 0.5 * np.pi, 200)
+    bx.plot(rmax * np.cos(th), rmax * np.sin(th), ":", color="0.5", lw=1, label="largest counting radius")
+    bx.axvline(0, color="k", lw=0.5)
+    bx.set_xlim(-0.05 * rmax, 0.2 * rmax)
+    bx.set_ylim(-1.05 * rmax, 1.05 * rmax)
+    bx.set_xlabel("Re s_hat")
+    bx.set_ylabel("Im s_hat")
+    bx.set_title("(b) the zeros in Re s_hat > 0", fontsize=10)
+    bx.legend(fontsize=7, loc="upper right")
+    return fig
+
+
+def residues_figure(results, eq27_k=None):
+    """Residues of G_yu/s_hat (Eq. 26), scaled by l, for several k (Sec. 2.3).
+
+    Parameters
+    ----------
+    results : list of PassivityResult
+        From :func:`flexarm.passivity.passivity`; the arm's length scales
+        ``A_i`` (``l A_i = 2(1 - k + k(-1)^i)`` does not depend on the arm).
+    eq27_k : float, optional
+        Also draw the 6-pair Eq. (27) residues (corrected prefactor) of the
+        result with this k.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``l A_i`` against i: negative odd residues for k > 1/2 (not passive).
+    """
+    fig, ax = _new_figure(1, figsize=(7.5, 4.2))
+    n = len(results)
+    for j, r in enumerate(results):
+        length = 1.0 / r.A0  # A_0 = 1/l
+        i = np.arange(1, len(r.residues) + 1)
+        off = (j - (n - 1) / 2) * 0.08
+        ax.plot(i + off, length * r.residues, "o", ms=5,
+                label=f"k = {r.k:g} ({'passive' if r.passive else 'not passive'})")
+        if eq27_k is not None and r.k == eq27_k:
+            m = len(r.residues_eq27)
+            ax.plot(i[:m] + off, length * r.residues_eq27, "x", ms=8, color="0.2",
+                    label=f"Eq. (27), 6 pairs, k = {r.k:g}")
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_xlabel("i (pole at s_hat = +-j i^2 pi^2)")
+    ax.set_ylabel("l A_i")
+    ax.set_title("Residues of G_yu/s_hat: A_i = (2/l)(1 - k + k(-1)^i)", fontsize=10)
+    ax.legend(fontsize=7, ncol=2)
+    return fig
+
+
+def eq27_convergence_figure(convergences):
+    """The truncated residues of Eq. (27) against the exact ones, as the number of pairs N grows.
+
+    Parameters
+    ----------
+    convergences : list of dict
+        From :func:`flexarm.passivity.residue_convergence` (one per k).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Max relative error over i <= 6 against N (log-log): with the prefactor
+        1/(i^4 pi^4) it falls like N^-4; with the printed 1/omega_ai^2 it
+        stays O(1).
+    """
+    fig, ax = _new_figure(1, figsize=(7.5, 4.2))
+    for conv in convergences:
+        N = np.array([r["N"] for r in conv["rows"]], dtype=float)
+        e = np.array([r["max_rel_error"] for r in conv["rows"]])
+        ep = np.array([r["max_rel_error_printed"] for r in conv["rows"]])
+        (line,) = ax.loglog(N, e, "o-",
+                            label=f"k = {conv['k']:g}, prefactor 1/(i^4 pi^4) (slope {conv['slope']:.2f})")
+        ax.loglog(N, ep, "s--", color=line.get_color(), mfc="none",
+                  label=f"k = {conv['k']:g}, as printed (1/omega_ai^2)")
+    if convergences:
+        rows = convergences[0]["rows"]
+        N = np.array([r["N"] for r in rows], dtype=float)
+        ax.loglog(N, rows[0]["max_rel_error"] * (N / N[0]) ** -4.0, ":", color="0.5", label="N^-4")
+    ax.set_xlabel("pole-zero pairs N in Eq. (27)")
+    ax.set_ylabel("max_i<=6 |A_i^N - A_i| / max |A_i|")
+    ax.set_title("Eq. (27) with exact zeros vs the exact residues", fontsize=10)
+    ax.legend(fontsize=7)
     return fig

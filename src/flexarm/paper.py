@@ -14,14 +14,19 @@ from __future__ import annotations
 import math
 
 __all__ = [
+    "A0",
     "ARM",
     "BREAKAWAYS_6PAIR",
+    "EQ21",
+    "EQ27",
+    "FIG2_PAIRS",
     "FINAL_VALUES",
     "FIRST_DOUBLE_ROOT",
     "K_I",
     "K_SIM",
     "MINIMUM_PHASE_K_MAX",
     "PASSIVE_K_SUP",
+    "ROOT_INTERVALS",
     "TABLE1",
     "TABLE1_DECIMALS",
 ]
@@ -46,14 +51,43 @@ TABLE1 = {
 }
 TABLE1_DECIMALS = 3
 
+#: Sec. 2.2 and Fig. 2 caption: "the root locus of Eq. (21) ... based on a 6 pole-zero pair approximation"
+FIG2_PAIRS = 6
+
+#: Sec. 2.2, Eq. (21) as printed (the zeros of G_yu are its roots; delta stands for s_hat)
+EQ21 = "k/(1-k) * prod_n [1 + 4 s_hat^2/omega_2n^2] / prod_m [1 - s_hat^2/omega_2m^2] = -1"
+
 #: Sec. 2.2: breakaway points of the 6-pole-zero-pair root locus of Eq. (21): (s_hat/j, k)
+#: (the third k is printed "0861")
 BREAKAWAYS_6PAIR = [(15.449, 0.592), (105.826, 0.631), (285.327, 0.861)]
 
 #: Sec. 2.2: "the smallest real positive double roots beta = 3.921 (s_hat = +-15.372j) occur when k = 0.592"
 FIRST_DOUBLE_ROOT = {"beta": 3.921, "s_hat": 15.372, "k": 0.592}
 
-#: Sec. 2.2: "minimum phase iff -inf < k <= 0.592"
+#: Sec. 2.2: "minimum phase iff -inf < k <= 0.592"; Sec. 4 (Conclusions): "A necessary and sufficient condition
+#: for the new transfer function to be a minimum phase ... This minimum phase condition is ... independent on the
+#: physical parameters of the flexible link"
 MINIMUM_PHASE_K_MAX = 0.592
+
+#: Sec. 2.2, after Eq. (24): "there must exist one and only one s_hat = +-j omega_alpha_n(k) (i) with
+#: -inf < k < 0.5 in every interval 0 < beta < pi for n = 1, and (n - 1/2) pi < beta < n pi for n >= 2, (ii) with
+#: 0.5 < k <= 0.592 in every interval n pi < beta <= (n + 1/4) pi for n odd, and (n - 3/4) pi <= beta < (n - 1/2) pi
+#: for n even". Each bracket is (lower, upper) as an offset from n, in units of pi, with which ends are closed.
+ROOT_INTERVALS = {
+    "i": {"k": (-math.inf, 0.5), "k_closed": (False, False),
+          "n=1": {"bracket": (-1.0, 0.0), "closed": (False, False)},
+          "n>=2": {"bracket": (-0.5, 0.0), "closed": (False, False)}},
+    "ii": {"k": (0.5, 0.592), "k_closed": (False, True),
+           "odd": {"bracket": (0.0, 0.25), "closed": (False, True)},
+           "even": {"bracket": (-0.75, -0.5), "closed": (True, False)}},
+}
+
+#: Sec. 2.3, Eq. (26): "It is easy to show that A_0 = 1/l"
+A0 = "1/l"
+
+#: Sec. 2.3, Eq. (27) as printed: the residues of G_yu/s_hat in the N-pair product form
+EQ27 = ("A_i = -(A_0/omega_ai^2) prod_n (n^2 pi^2/omega_an)^2 prod_n (omega_an^2 - i^4 pi^4) "
+        "/ prod_{n != i} (n^4 pi^4 - i^4 pi^4)")
 
 #: Sec. 2.3: "G_yu/s_hat is a passive transfer function for -inf < k < 0.5"
 PASSIVE_K_SUP = 0.5

@@ -9,8 +9,12 @@ here) and returns its numbers, tables, figures and claims. See
 Steps present (the analyses of the other modules join as they land):
 
 ``arm``           the arm and its derived epsilon, T (Eq. 6, Sec. 3)
-``table1``        Table 1, every printed entry against the exact root (72 claims)
-``breakaway``     the first double root of Eq. (22) and the order of the later ones (Sec. 2.2)
+``table1``        Table 1, every printed entry against the exact root and the 6-pair truncation (72 claims)
+``fig2``          Fig. 2, the 6-pair and the exact root locus of the zeros, Eq. (21) (:mod:`.steps_minphase`)
+``breakaway``     the double roots of Eq. (22): (i) the first, (ii) their order, (iii) none below 0.592
+``minphase``      the exact minimum-phase set against k <= 0.592, argument-principle counts, root brackets
+``passivity``     passivity of G_yu/s_hat, residues, Eq. (27) (:mod:`.steps_passivity`)
+``certified``     arb enclosures, with --certified (:mod:`.steps_certified`)
 ``final_values``  the final values of the Fig. 5 run (Sec. 3) from the static solution
 """
 
@@ -20,11 +24,9 @@ import math
 
 import numpy as np
 
-from . import figures, paper
-from .claims import numeric_claim, qualitative_claim
+from . import figures, paper, steps_certified, steps_minphase, steps_passivity
+from .claims import numeric_claim
 from .report import Plot, StepList, StepResult, Table
-from .roots import breakaway_values, clamped_pinned_roots
-from .special import output_zero_function
 from .static import static_solution
 from .tables import table1
 from .transfer import G_lambda_u, G_tau_u, G_theta_u, G_yu
@@ -70,9 +72,13 @@ def arm_step(ctx):
 # ---------------------------------------------------------------------------
 @STEPS.add("table1", "Table 1: the zeros omega_alpha_n(k) = beta_n(k)^2 of G_yu")
 def table1_step(ctx):
-    """Each of the 72 printed entries of Table 1 against the exact root of Eq. (22)."""
+    """Each of the 72 printed entries of Table 1 against the exact root of Eq. (22) and the 6-pair truncation."""
+    from .minphase import table1_revisited
+
     t = table1()
     rows_by_k = {r.parameter["k"]: r for r in t.rows}
+    pairs = paper.FIG2_PAIRS
+    trunc = {(e["k"], e["n"]): e for e in table1_revisited(pairs)}
     claims = []
     for cmp in t.comparisons:
         kval = -math.inf if cmp["k"] == "-inf" else cmp["k"]
@@ -88,6 +94,14 @@ def table1_step(ctx):
             ev["complex_beta"] = [float(b.real), float(b.imag)]
             absent = (f"no real root: {cmp['reason'].split(' (')[0]}; the exact root is complex, "
                       f"beta = {b.real:.5f} {'+' if b.imag >= 0 else '-'} {abs(b.imag):.5f}j")
+        tr = trunc[(cmp["k"], n)]
+        ev["truncated_beta"] = tr["truncated_beta"]
+        if cmp["verdict"] != "agrees":  # what the paper's 6-pair truncation (corrected Eq. 21) gives instead
+            tb = "no real root" if tr["truncated_beta"] is None else f"beta = {tr['truncated_beta']:.5f}"
+            ev["summary"] = (f"the {pairs}-pair truncation (corrected Eq. 21) gives {tb} here, which "
+                             f"{'matches' if tr['truncated_matches_paper'] else 'does not match'} the printed value"
+                             + ("" if tr["truncated_matches_paper"] else
+                                ": the printed entry is neither the exact root nor the truncation's"))
         c = numeric_claim(
             f"table1.k={ks}.n={n}",
             f"omega_alpha{n}(k = {ks}) = {cmp['paper_beta']:.3f}^2: root {n} of Eq. (22)",
@@ -108,19 +122,33 @@ def table1_step(ctx):
     comparison = [[c["k"], c["n"], c["paper_beta"], c["computed_beta"], c["difference"], c["verdict"], c["reason"]]
                   for c in t.comparisons]
     nd = len(t.disagreements)
+    truncation = [[e["k"], e["n"], e["paper_beta"], e["exact_beta"], e["truncated_beta"],
+                   None if e["truncated_beta"] is None else e["truncated_beta"] - e["paper_beta"],
+                   e["truncated_matches_paper"]] for e in trunc.values()]
+    bad_tr = [e for e in trunc.values() if e["exact_verdict"] != "agrees"]
+    n_tr = sum(e["truncated_matches_paper"] for e in trunc.values())
     summary = (f"{t.n_agree} of {len(t.comparisons)} printed entries agree with the exact roots of N(beta, k) = 0 "
                f"to the printed three decimals; {nd} disagree, all in the row k = 0.592: the exact equation has two "
                "simple roots near 3.927 there (not a double root: 0.592 < k_1* = 0.59272) and roots 3-6 have "
                "already merged and left the real axis (k_3* = 0.585799 < 0.592). The roots are dimensionless: they "
-               "do not depend on the arm.")
+               f"do not depend on the arm. The paper's {pairs}-pair truncation (corrected Eq. 21) reproduces "
+               f"{n_tr} of the 72 entries to three decimals; in the failing row it gives "
+               + ", ".join("none" if e["truncated_beta"] is None else f"{e['truncated_beta']:.3f}" for e in bad_tr)
+               + f" ({sum(e['truncated_matches_paper'] for e in bad_tr)} of {len(bad_tr)} match the printed digits): "
+               "real roots where the exact ones are complex, since its pairs leave the axis only at larger k.")
     return StepResult(
         summary=summary,
-        numbers={"entries": len(t.comparisons), "agree": t.n_agree, "disagree": nd},
+        numbers={"entries": len(t.comparisons), "agree": t.n_agree, "disagree": nd, "truncation_pairs": pairs,
+                 "truncation_agree": n_tr},
         tables={
             "comparison": Table(["k", "n", "paper_beta", "computed_beta", "difference", "verdict", "reason"],
                                 comparison, "Every printed entry (beta to 3 decimals) against the exact root"),
             "roots": Table(["k", "n", "beta", "omega", "status", "beta_re", "beta_im"], roots,
                            "Exact roots beta_n(k) of Eq. (22), omega = beta^2; complex where roots have merged"),
+            "truncation": Table(["k", "n", "paper_beta", "exact_beta", f"{pairs}-pair beta", f"{pairs}-pair - paper",
+                                 f"{pairs}-pair rounds to paper"], truncation,
+                                f"Table 1 revisited: every entry against the {pairs}-pair truncation (corrected "
+                                "Eq. 21, exact a_n); exact_beta empty where the exact root is not real"),
         },
         figures={"roots_vs_k": Plot(figures.table1_figure(t, points=4000 if ctx.quick else 20_000),
                                     "Exact roots beta_n(k) of Eq. (22) (curve) with Table 1's printed entries "
@@ -132,77 +160,17 @@ def table1_step(ctx):
 
 
 # ---------------------------------------------------------------------------
-@STEPS.add("breakaway", "The first breakaway point: the double root of N(beta, k) = 0 (Sec. 2.2)")
-def breakaway_step(ctx):
-    """The printed first double root (beta, s_hat, k) and the claimed order of the later ones."""
-    count = 15  # k_j* reaches 2 - sqrt 2 to rounding by j = 9
-    c, g = breakaway_values(count)
-    kj = np.concatenate([[-np.inf], -g[1:] / (1.0 - g[1:])])  # j = 0: c_0 = 0, g = 1, k = -inf
-    c1 = float(clamped_pinned_roots(1).beta[0])
-    if abs(c1 - c[1]) > 4 * np.finfo(float).eps * c1:
-        raise AssertionError(f"breakaway_values c_1 = {c[1]!r} differs from clamped_pinned_roots {c1!r}")
-    k1 = float(kj[1])
-    # the double root: N = dN/dbeta = 0 at (c_1, k_1*) (scaled N, relative to its parts)
-    F, dF = output_zero_function(np.array([c1]), k1, derivative=True)
-    scale = float(np.abs(output_zero_function(np.array([c1]), 0.0)[0]))
-    res_N, res_dN = abs(float(F[0])) / scale, abs(float(dF[0])) / scale
-    if max(res_N, res_dN) > 1e-10:
-        raise AssertionError(f"(c_1, k_1*) is not a double root: |N| = {res_N:.2e}, |dN/dbeta| = {res_dN:.2e}")
-    pr = paper.FIRST_DOUBLE_ROOT
-    lim = 2.0 - math.sqrt(2.0)
-    odd = np.arange(1, len(c), 2)
-    ev = {"figure": "first_double_root", "N_residual": res_N, "dN_residual": res_dN}
-    claims = [
-        numeric_claim("breakaway.beta", "the smallest real positive double root of N(beta, k) = 0 is beta = 3.921",
-                      "Sec. 2.2 (i), Eq. (22)", pr["beta"], c1,
-                      evidence={**ev, "command": "flexarm roots clamped-pinned --count 1",
-                                "summary": "the exact double root is the first clamped-pinned root c_1 "
-                                           "(tan c = tanh c), where g = P/Q is stationary"}),
-        numeric_claim("breakaway.s_hat", "the first breakaway point is at s_hat = +-15.372j",
-                      "Sec. 2.2 (i)", pr["s_hat"], c1 * c1,
-                      evidence={**ev, "command": "flexarm roots clamped-pinned --count 1",
-                                "summary": "s_hat = +-j c_1^2 (the omega column)"}),
-        numeric_claim("breakaway.k", "the first double root occurs at k = 0.592", "Sec. 2.2 (i)", pr["k"], k1,
-                      evidence={**ev, "command": "python -c \"from flexarm.roots import breakaway_values; "
-                                                 "c, g = breakaway_values(1); print(-g[1] / (1 - g[1]))\"",
-                                "summary": "k_1* = -g(c_1)/(1 - g(c_1)), g = P/Q"}),
-    ]
-    dk = np.diff(kj[odd])
-    # differences of consecutive k_j* below 1e-13 are rounding noise (k_j* -> 2 - sqrt 2 super-exponentially)
-    resolved = np.abs(dk) > 1e-13
-    increasing = bool(resolved.any() and np.all(dk[resolved] > 0))
-    nres = int(np.count_nonzero(resolved))
-    claims.append(qualitative_claim(
-        "breakaway.ordering", "a larger value of real positive double roots occurs at a larger value of k",
-        "Sec. 2.2 (ii)", "k_j* increases with the double root beta = c_j",
-        f"k_j* decreases: k_1* = {kj[1]:.7f}, k_3* = {kj[3]:.7f}, k_5* = {kj[5]:.8f}, ... -> 2 - sqrt 2 = {lim:.8f}",
-        increasing,
-        evidence={"figure": "first_double_root",
-                  "command": "python -c \"from flexarm.roots import breakaway_values; c, g = breakaway_values(9); "
-                             "print([-g[j] / (1 - g[j]) for j in (1, 3, 5, 7, 9)])\"",
-                  "summary": f"of the first {len(odd)} double roots (odd j <= {odd[-1]}), the {nres} consecutive "
-                             f"differences of k_j* that exceed rounding (1e-13) are all "
-                             f"{'positive' if increasing else 'negative' if np.all(dk[resolved] < 0) else 'mixed'}: "
-                             f"k_1* - k_3* = {kj[1] - kj[3]:.3e}; the later k_j* equal 2 - sqrt 2 to rounding, the "
-                             "limit of Eq. (23) (sin b + cos b = -k/(1-k) has real roots iff k <= 2 - sqrt 2)"}))
-    table = Table(["j", "c_j", "s_hat_j = c_j^2", "k_j*", "k_j* - (2 - sqrt 2)"],
-                  [[int(j), float(c[j]), float(c[j] ** 2), float(kj[j]), float(kj[j] - lim)] for j in odd],
-                  "Double roots of N(beta, k) = 0 with k < 1: beta = c_j (odd j), at k = k_j*")
-    summary = (f"The first double root of Eq. (22) is exactly the first clamped-pinned root, beta = c_1 = {c1:.6f} "
-               f"(s_hat = +-{c1 * c1:.6f}j), at k = k_1* = {k1:.7f} (|N|, |dN/dbeta| <= {max(res_N, res_dN):.1e} "
-               f"there). The later double roots (odd j) occur at decreasing k, towards 2 - sqrt 2 = {lim:.7f}.")
-    return StepResult(
-        summary=summary,
-        numbers={"beta_1": c1, "s_hat_1": c1 * c1, "k_1": k1, "k_limit": lim, "N_residual": res_N,
-                 "dN_residual": res_dN, "double_roots_checked": int(len(odd))},
-        tables={"double_roots": table},
-        figures={"first_double_root": Plot(
-            figures.breakaway_figure(count),
-            "(a) The exact locus k(beta) of Eq. (22) peaks at the first clamped-pinned root c_1: that is the double "
-            "root; the printed point (3.921, 0.592) is off it. (b) The later double roots occur at smaller k, "
-            "decreasing to 2 - sqrt 2.")},
-        claims=claims,
-    )
+# Sec. 2.2-2.3 (issue 3): the step functions live in steps_minphase / steps_passivity / steps_certified;
+# registered here so that this file keeps the order of the report.
+STEPS.add("fig2", "Fig. 2: the root locus of the zeros, 6-pair truncation (Eq. 21) and exact")(
+    steps_minphase.fig2_step)
+STEPS.add("breakaway", "The breakaway points: the double roots of N(beta, k) = 0 (Sec. 2.2 (i)-(iii), Eqs. 22-23)")(
+    steps_minphase.breakaway_step)
+STEPS.add("minphase", "The minimum-phase condition on k (Sec. 2.2, Conclusions)")(steps_minphase.minphase_step)
+STEPS.add("passivity", "Passivity of G_yu/s_hat and the residues of Eqs. (26)-(27) (Sec. 2.3)")(
+    steps_passivity.passivity_step)
+STEPS.add("certified", "Certified enclosures (interval arithmetic, --certified)", needs=("breakaway",),
+          certified=True)(steps_certified.certified_step)
 
 
 # ---------------------------------------------------------------------------
