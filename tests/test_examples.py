@@ -49,11 +49,57 @@ def _theta_quadrature():
     return vl / a.length
 
 
+def _rhp_0592_mpmath():
+    # zeros of G_yu in Re s_hat > 0 with |beta| < c_6 at k = 0.592: the real roots of the unscaled N(beta)/cosh(beta)
+    # by sign changes; the missing ones located as complex roots by mpmath (each conjugate pair beta, conj(beta)
+    # gives the zeros +-j beta^2, +-j conj(beta)^2: two of them in Re s_hat > 0)
+    import mpmath as mp
+    from scipy.optimize import brentq
+
+    k = 0.592
+    c6 = brentq(lambda c: np.sin(c) - np.cos(c) * np.tanh(c), 6.1 * np.pi, 6.4 * np.pi, xtol=1e-14)
+    b = np.linspace(1e-9, c6, 400_001)
+    f = (1 - k) * (np.sin(b) + np.cos(b) * np.tanh(b)) + k * (np.sin(b) / np.cosh(b) + np.tanh(b))
+    real = int(np.count_nonzero(np.sign(f[1:]) != np.sign(f[:-1])))
+    found = set()
+    with mp.workdps(30):
+        def N(x):
+            return (1 - k) * (mp.cosh(x) * mp.sin(x) + mp.cos(x) * mp.sinh(x)) + k * (mp.sin(x) + mp.sinh(x))
+
+        for guess in np.arange(0.5, c6, 0.5):
+            try:
+                r = complex(mp.findroot(N, mp.mpc(guess, 0.3)))
+            except (ValueError, ZeroDivisionError):
+                continue
+            if abs(r) < c6 and r.imag > 1e-6 and r.real > 0:
+                found.add((round(r.real, 8), round(r.imag, 8)))
+    assert real + 2 * len(found) == 6, (real, found)  # every root of |beta| < c_6 accounted for
+    return 2 * len(found)
+
+
+def _a1_mpmath():
+    # A_1 of G_yu/s_hat at k = 0.55: lim (s^2 + pi^4) G_yu(s)/s^2 at s = j pi^2 (1 + d), d -> 0, 50 digits
+    import mpmath as mp
+
+    from flexarm import PAPER_ARM
+
+    k = mp.mpf("0.55")
+    with mp.workdps(50):
+        d = mp.mpf("1e-30")
+        w = mp.pi**2 * (1 + d)
+        b = mp.sqrt(w)
+        N = (1 - k) * (mp.cosh(b) * mp.sin(b) + mp.cos(b) * mp.sinh(b)) + k * (mp.sin(b) + mp.sinh(b))
+        G = b * N / (2 * mp.mpf(PAPER_ARM.length) * mp.sin(b) * mp.sinh(b))
+        return float(((1 + d) ** 2 - 1) / (1 + d) ** 2 * G)
+
+
 #: script stem -> (independent computation, rtol)
 INDEPENDENT = {
     "table1_roots": (_beta_half_naive, 1e-13),
     "first_breakaway": (_c1_mpmath, 1e-14),
     "final_values": (_theta_quadrature, 1e-12),
+    "minimum_phase_zero_counts": (_rhp_0592_mpmath, 0.0),
+    "passivity_residues": (_a1_mpmath, 1e-12),
 }
 
 
