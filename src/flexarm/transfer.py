@@ -40,7 +40,7 @@ from .roots import (
     output_zero_roots,
     pinned_roots,
 )
-from .special import beta_from_shat, force_pole_function, sin_scaled, sinh_scaled, terms
+from .special import _SER, SERIES_RADIUS, beta_from_shat, force_pole_function, sin_scaled, sinh_scaled, terms
 from .validation import InputError, check_count, check_k
 
 __all__ = [
@@ -134,6 +134,63 @@ class ExactTF:
             if key == "lambda/tau":
                 return t.Qr / (l * (2.0 * t.Sr + eps * shat**2 * t.Rr))
         raise AssertionError(key)
+
+    def num_den(self, shat, *, derivative: bool = False):
+        """Scaled entire numerator and denominator, ``G = num/den``, and their ``s_hat``-derivatives.
+
+        Both are multiplied by the same positive factor ``exp(-(|Re beta| +
+        |Im beta|))`` (so their ratio is exact and neither overflows) and are
+        entire functions of ``s_hat`` (reduced forms ``P/beta``, ``S/beta^2``,
+        ...): y: ``N/beta``, ``2l S/beta^2``; lambda: ``Q/beta``, ``2l S/beta^2``;
+        shear: ``-P/beta``, ``2l S/beta^2``; theta: ``l R/beta^3``,
+        ``2EI S/beta^2``; tau: ``2S/beta^2 + eps s^2 R/beta^3``, ``2S/beta^2``;
+        lambda/tau (Eq. 16): ``Q/beta``, ``l(2S/beta^2 + eps s^2 R/beta^3)``.
+
+        With ``derivative=True`` returns ``(num, den, dnum, dden)``, the
+        derivatives d/d s_hat of the unscaled functions times the same factor.
+        Used by :mod:`flexarm.closedloop` (characteristic function
+        ``s den + k_I l num``).
+        """
+        shat = np.asarray(shat, dtype=complex)
+        beta = beta_from_shat(shat)
+        t = terms(beta)
+        scale = np.exp(-t.log_scale)
+        l, EI, eps = self.arm.length, self.arm.EI, self.arm.epsilon
+        key = self.key
+        s2 = shat * shat
+        if key == "y":
+            k = self.k
+            parts = (2.0 * scale + (1.0 - k) * t.Pr2 + k * t.Qr2, 2.0 * l * t.Sr)
+        elif key == "lambda":
+            parts = (t.Qr, 2.0 * l * t.Sr)
+        elif key == "shear":
+            parts = (-t.Pr, 2.0 * l * t.Sr)
+        elif key == "theta":
+            parts = (l * t.Rr, 2.0 * EI * t.Sr)
+        elif key == "tau":
+            parts = (2.0 * t.Sr + eps * s2 * t.Rr, 2.0 * t.Sr)
+        elif key == "lambda/tau":
+            parts = (t.Qr, l * (2.0 * t.Sr + eps * s2 * t.Rr))
+        else:  # pragma: no cover
+            raise AssertionError(key)
+        if not derivative:
+            return parts
+        d = _reduced_derivatives(shat, beta, t, scale)
+        if key == "y":
+            dn, dd = (1.0 - self.k) * d["Pr"] + self.k * d["Qr"], 2.0 * l * d["Sr"]
+        elif key == "lambda":
+            dn, dd = d["Qr"], 2.0 * l * d["Sr"]
+        elif key == "shear":
+            dn, dd = -d["Pr"], 2.0 * l * d["Sr"]
+        elif key == "theta":
+            dn, dd = l * d["Rr"], 2.0 * EI * d["Sr"]
+        elif key == "tau":
+            dd = 2.0 * d["Sr"]
+            dn = dd + eps * (2.0 * shat * t.Rr + s2 * d["Rr"])
+        else:  # lambda/tau
+            dn = d["Qr"]
+            dd = l * (2.0 * d["Sr"] + eps * (2.0 * shat * t.Rr + s2 * d["Rr"]))
+        return (*parts, dn, dd)
 
     def at_s(self, s):
         """Value at the physical Laplace variable ``s`` [1/s] (``s_hat = T s``)."""
@@ -306,6 +363,36 @@ def G_tau_u(arm: Arm = PAPER_ARM) -> ExactTF:
 def G_lambda_tau(arm: Arm = PAPER_ARM) -> ExactTF:
     """G_lambda_tau(s_hat) of Eq. (16) (depends on epsilon)."""
     return transfer_function("lambda", "tau", arm=arm)
+
+
+def _reduced_derivatives(shat, beta, t, scale) -> dict:
+    """d/d s_hat of P/beta, Q/beta, R/beta^3, S/beta^2 (scaled like ``t``).
+
+    ``d/ds = (-j / (2 beta)) d/dbeta`` with ``S' = P, P' = 2C, R' = 2S``,
+    ``Q' = cos + cosh``; for ``|beta| <= SERIES_RADIUS`` the derivative of the
+    Taylor series in ``z = beta^4 = -s_hat^2`` (``dz/ds = -2 s_hat``) is used
+    instead, which avoids the cancellation of the closed forms near 0.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        b2 = beta * beta
+        b3 = b2 * beta
+        b4 = b2 * b2
+        f = -0.5j
+        out = {
+            "Sr": f * (t.P / b3 - 2.0 * t.S / b4),
+            "Pr": f * (2.0 * t.C / b2 - t.P / b3),
+            "Qr": f * (t.Qp / b2 - t.Q / b3),
+            "Rr": f * (2.0 * t.S / b4 - 3.0 * t.R / (b4 * beta)),
+        }
+    out = {k: np.array(v, dtype=complex, copy=True).reshape(beta.shape) for k, v in out.items()}
+    small = np.abs(beta) <= SERIES_RADIUS
+    if np.any(small):
+        s = shat[small]
+        z = -s * s
+        for name in out:
+            dc = np.polyder(_SER[name])
+            out[name][small] = np.polyval(dc, z) * (-2.0 * s) * scale[small]
+    return out
 
 
 @dataclass(frozen=True)
