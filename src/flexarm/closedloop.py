@@ -106,6 +106,8 @@ __all__ = [
     "characteristic",
     "check_ki",
     "closed_loop_poles",
+    "gain_root_locus",
+    "GainRootLocus",
     "high_mode_study",
     "k_regime",
     "stability_degree",
@@ -119,6 +121,7 @@ K_MINIMUM_PHASE = 2.0 - math.sqrt(2.0)
 K_PASSIVE = 0.5
 
 _NEWTON_TOL = 1e-14
+_TAIL_NMAX = 1_000_000
 
 
 class PoleCountError(RuntimeError):
@@ -230,6 +233,19 @@ class YuPlant:
     def tail(self, ki: float, n_from: int) -> TailBound:
         return yu_tail(self.k, ki, n_from)
 
+    def tail_modes_needed(self, ki: float, best: float) -> int:
+        """Smallest n_max beyond which the asymptotic tail bound exceeds ``best``."""
+        K = float(ki)
+        n = 3.0 * K / math.pi
+        for sig in (-1.0, 1.0):
+            c = 1.0 - self.k + self.k * sig
+            q = 5.0 * self.k**2 + (self.k**2 - self.k) * sig - 8.0 * self.k + 4.0
+            if c > 0 and K * c > best:
+                n = max(n, math.sqrt(K**3 * c * q / (12.0 * (K * c - best))) / math.pi)
+            elif c > 0:
+                n = math.inf
+        return int(min(math.ceil(n) + 2, _TAIL_NMAX))
+
     def describe(self) -> str:
         return f"G_yu (Eq. 20), k = {self.k:g}"
 
@@ -275,6 +291,8 @@ def yu_tail(k: float, ki: float, n_from: int) -> TailBound:
         limits[parity] = K * c
         B = n0 * math.pi
         corr = K**3 * abs(c) * q / (24.0 * B * B)
+        if B < 3.0 * K:  # the expansion in K/B is not yet valid: no bound
+            corr = math.inf
         if c > 0:  # from below, increasing: the tail's values are >= the first one's lower bound
             val = K * c - 2.0 * corr
             notes.append(f"{parity} modes: decay -> {K * c:.6g} from below")
@@ -438,7 +456,8 @@ def truncated_plant(k: float, count: int, *, kind: str = "pairs", arm: Arm = PAP
     A = np.empty(count)
     for ii in range(count):
         r = w2[ii]
-        lz = np.sum(np.log(np.abs(1.0 - r / z)))
+        with np.errstate(divide="ignore"):
+            lz = np.sum(np.log(np.abs(1.0 - r / z)))
         sz = np.prod(np.sign(1.0 - r / z))
         mask = np.arange(count) != ii
         lp = np.sum(np.log(np.abs(1.0 - r / w2[mask])))
@@ -475,7 +494,7 @@ def _residual(plant, s, ki):
     return np.where(np.isfinite(r), r, np.inf)
 
 
-def _newton(plant, ki, s, *, maxstep=None, maxiter=40, real=None):
+def _newton(plant, ki, s, *, maxstep=None, maxiter=40, real=None, tol=_NEWTON_TOL):
     """Vectorised Newton on chi; returns (s, converged). ``real`` marks roots kept on the real axis."""
     s = np.array(s, dtype=complex, copy=True)
     conv = np.zeros(s.shape, bool)
@@ -498,48 +517,56 @@ def _newton(plant, ki, s, *, maxstep=None, maxiter=40, real=None):
             ra = real[active]
             sn[ra] = sn[ra].real
         s[active] = sn
-        done = (np.abs(step) <= _NEWTON_TOL * np.maximum(1.0, np.abs(sn))) & ~bad
+        done = (np.abs(step) <= tol * np.maximum(1.0, np.abs(sn))) & ~bad
         conv[active[done]] = True
         stop = done | bad
         active = active[~stop]
     return s, conv
 
 
-def _continuation(plant, ki_target, p0, scale, real):
-    """Track the roots ``p0`` (at k_I = 0) to ``k_I = ki_target``; all together, adaptive step."""
+def _continuation(plant, ki_target, p0, scale, real, k0=0.0):
+    """Track the roots ``p0`` (at ``k_I = k0``) to ``k_I = ki_target``; all together, adaptive step.
+
+    Euler predictor along ``dp/dk_I = -l num / chi'``, loose Newton corrector
+    (relative 1e-9) on the way and a tight one (1e-14) at the end. A step is
+    refused (and shortened) when the corrector does not converge, moves a
+    root by more than a fraction of its length scale, pushes a complex root
+    into the lower half-plane or makes two roots coincide.
+    """
     p = np.array(p0, dtype=complex, copy=True)
-    k = 0.0
-    h = ki_target / 8.0
+    k = float(k0)
+    span = ki_target - k
+    h = span / 4.0
     steps = 0
     while k < ki_target:
         h = min(h, ki_target - k)
         _, dchi, dk, _ = characteristic(plant, p, k, derivative=True)
         tangent = -dk / dchi
-        # limit the predicted move to a fraction of each root's length scale
+        lim = 0.3 * np.maximum(scale, 0.1 * np.abs(p))
         move = np.abs(tangent) * h
-        lim = 0.15 * np.maximum(scale, 0.1 * np.abs(p))
         if np.any(move > lim):
             h = min(h, float(np.min(lim / np.maximum(np.abs(tangent), 1e-300))))
         pred = p + h * tangent
         pred[real] = pred[real].real
-        knew = k + h if k + h < ki_target * (1 - 1e-15) else ki_target
-        q, conv = _newton(plant, knew, pred, maxiter=8, maxstep=0.5 * lim, real=real)
-        ok = np.all(conv) and np.all(np.abs(q - pred) <= 0.5 * lim)
-        ok = ok and np.all(q.imag[~real] > -1e-9 * np.abs(q[~real]))
+        knew = k + h if k + h < ki_target - 1e-15 * abs(ki_target) else ki_target
+        q, conv = _newton(plant, knew, pred, maxiter=6, maxstep=0.5 * lim, real=real, tol=1e-9)
+        ok = bool(np.all(conv)) and bool(np.all(np.abs(q - pred) <= 0.5 * lim))
+        ok = ok and bool(np.all(q.imag[~real] > -1e-9 * np.abs(q[~real])))
         if ok and q.size > 1:
             d = np.abs(q[:, None] - q[None, :]) + np.eye(q.size) * 1e300
             ok = bool(np.min(d) > 1e-8 * (1.0 + np.min(np.abs(q))))
         if ok:
             p, k = q, knew
-            h *= 1.8
+            h *= 2.0
         else:
-            h *= 0.35
-            if h < 1e-12 * max(ki_target, 1.0):
+            h *= 0.3
+            if h < 1e-12 * max(abs(span), 1.0):
                 raise PoleCountError("continuation in k_I stalled (two closed-loop poles meet?); "
                                      "try a slightly different k_I")
         steps += 1
         if steps > 20000:  # pragma: no cover
             raise PoleCountError("continuation in k_I did not finish in 20000 steps")
+    p, _ = _newton(plant, ki_target, p, maxiter=10, real=real)
     return p, steps
 
 
@@ -550,43 +577,57 @@ def _guesses(plant, n, ki):
     return p - ki * plant.length * plant.residues(n) / p
 
 
-def _mode_poles(plant, ki, nmax, *, hard_limit=None):
-    """Closed-loop poles of the integrator and modes 1..nmax (Im >= 0), with labels."""
-    n = np.arange(1, nmax + 1)
-    p_open = plant.poles(n) if nmax else np.zeros(0, complex)
-    # spacing of the open-loop poles (and to the origin for the first)
-    allp = np.concatenate([[0.0], p_open, [2 * p_open[-1] - p_open[-2] if nmax >= 2 else 4 * (p_open[-1]
-                                                                                            if nmax else 1.0)]])
-    gap = np.minimum(np.abs(allp[1:-1] - allp[:-2]), np.abs(allp[2:] - allp[1:-1])) if nmax else np.zeros(0)
-    shift = np.abs(ki * plant.length * plant.residues(n) / p_open) if nmax else np.zeros(0)
+def _solve_modes(plant, ki, n, integrator=False):
+    """Closed-loop poles of the modes with indices ``n`` (array, increasing).
+
+    A mode is *easy* when its first-order shift ``k_I l |r_n / p_n|`` is below
+    8% of the spacing of the open-loop poles around it: then Newton from
+    ``mode_guess`` (checked not to wander off), otherwise continuation in k_I.
+    Returns (poles, continuation steps, number continued).
+    """
+    n = np.asarray(n, dtype=int)
+    if n.size == 0:
+        if integrator:
+            p0, st = _continuation(plant, ki, np.array([0j]), np.array([1.0]), np.array([True]))
+            return p0, st, 0
+        return np.zeros(0, complex), 0, 0
+    p_open = plant.poles(n)
+    below = plant.poles(n - 1) if n[0] > 1 else np.concatenate([[0.0], plant.poles(n[1:] - 1)])
+    below = np.where(n == 1, 0.0, below)
+    above = plant.poles(n + 1)
+    gap = np.minimum(np.abs(p_open - below), np.abs(above - p_open))
+    shift = np.abs(ki * plant.length * plant.residues(n) / p_open)
     easy = shift < 0.08 * gap
-    # easy modes must be a tail: everything below the last hard mode is hard
-    if nmax and not np.all(easy):
-        last_hard = int(np.max(np.flatnonzero(~easy)))
-        easy[: last_hard + 1] = False
-    if hard_limit is not None and np.sum(~easy) > hard_limit:  # pragma: no cover
-        raise PoleCountError(f"{np.sum(~easy)} modes need continuation; k_I is very large")
-    hard_idx = np.flatnonzero(~easy)
-    first_gap = abs(p_open[0]) if nmax else 1.0
-    starts = np.concatenate([[0.0 + 0.0j], p_open[hard_idx]])
-    scale = np.concatenate([[first_gap], gap[hard_idx]])
-    real = np.zeros(starts.size, bool)
-    real[0] = True
-    hard, steps = _continuation(plant, ki, starts, scale, real)
-    easy_idx = np.flatnonzero(easy)
-    if easy_idx.size:
-        g = _guesses(plant, n[easy_idx], ki)
-        pe, conv = _newton(plant, ki, g, maxstep=0.1 * gap[easy_idx])
-        moved = np.abs(pe - g) > 0.2 * gap[easy_idx]
-        if np.any(~conv | moved):  # fall back to continuation for the doubtful ones
-            bad = easy_idx[~conv | moved]
-            pb, _ = _continuation(plant, ki, p_open[bad], gap[bad], np.zeros(bad.size, bool))
-            pe[~conv | moved] = pb
-    else:
-        pe = np.zeros(0, complex)
-    poles = np.concatenate([hard, pe])
-    labels = np.concatenate([[0], n[hard_idx], n[easy_idx]]).astype(int)
-    return poles, labels, {"continued": int(hard.size), "newton_only": int(pe.size), "continuation_steps": steps}
+    out = np.zeros(n.size, complex)
+    steps = 0
+    if np.any(easy):
+        e = np.flatnonzero(easy)
+        g = _guesses(plant, n[e], ki)
+        pe, conv = _newton(plant, ki, g, maxstep=0.1 * gap[e])
+        moved = ~conv | (np.abs(pe - g) > 0.2 * gap[e])
+        out[e] = pe
+        easy[e[moved]] = False
+    hard = np.flatnonzero(~easy)
+    starts, scale, real = p_open[hard], gap[hard], np.zeros(hard.size, bool)
+    if integrator:
+        starts = np.concatenate([[0j], starts])
+        scale = np.concatenate([[abs(p_open[0])], scale])
+        real = np.concatenate([[True], real])
+    if starts.size:
+        ph, steps = _continuation(plant, ki, starts, scale, real)
+        if integrator:
+            out = np.concatenate([ph[:1], out])
+            ph = ph[1:]
+            hard = hard + 1
+        out[hard] = ph
+    return out, steps, int(hard.size)
+
+
+def _mode_poles(plant, ki, nmax):
+    """Closed-loop poles of the integrator (label 0) and modes 1..nmax (Im >= 0), with labels."""
+    poles, steps, hard = _solve_modes(plant, ki, np.arange(1, nmax + 1), integrator=True)
+    labels = np.arange(0, nmax + 1)
+    return poles, labels, {"continued": hard + 1, "newton_only": int(nmax - hard), "continuation_steps": steps}
 
 
 # ---------------------------------------------------------------------------
@@ -855,24 +896,26 @@ def stability_degree(plant_or_k, ki: float, *, arm: Arm = PAPER_ARM, _poles=None
     best, who = float(decay[i]), ("integrator" if labels[i] == 0 else f"mode {int(labels[i])}")
     nmax = int(np.max(labels)) if labels.size else 0
     tail = None
+    attained = True
     if hasattr(plant, "tail"):
-        for _ in range(12):
+        while True:
             tail = plant.tail(ki, nmax + 1)
-            if tail.infimum >= best or not tail.attained or nmax >= 200_000:
+            if tail.infimum >= best or not tail.attained or nmax >= _TAIL_NMAX:
                 break
-            new = np.arange(nmax + 1, min(4 * nmax, 200_000) + 1)
-            g = _guesses(plant, new, ki)
-            p, conv = _newton(plant, ki, g)
-            d = -p.real
-            j = int(np.argmin(d))
-            if d[j] < best:
-                best, who = float(d[j]), f"mode {int(new[j])}"
-            nmax = int(new[-1])
-        attained = True
+            need = plant.tail_modes_needed(ki, best) if hasattr(plant, "tail_modes_needed") else 4 * nmax
+            top = int(min(max(need, 2 * nmax), _TAIL_NMAX))
+            for lo in range(nmax + 1, top + 1, 50_000):  # chunks keep the memory small
+                new = np.arange(lo, min(lo + 50_000, top + 1))
+                p, _, _ = _solve_modes(plant, ki, new)
+                d = -p.real
+                j = int(np.argmin(d))
+                if d[j] < best:
+                    best, who = float(d[j]), f"mode {int(new[j])}"
+            nmax = top
         if tail.infimum < best:
             best, who, attained = tail.infimum, "high-mode limit", tail.attained
-    else:
-        attained = True
+            if tail.attained:
+                who = f"tail bound beyond mode {nmax} (lower bound)"
     return StabilityDegree(best, best / T, attained, who, nmax, tail)
 
 
@@ -1052,3 +1095,167 @@ def high_mode_study(k: float, ki: float, count: int = 500, *, arm: Arm = PAPER_A
         warnings.simplefilter("ignore")
         asym = yu_asymptotic_decay(n, plant.k, ki)
     return HighModeStudy(n, s, -s.real, ki * c, asym, plant.k, ki)
+
+
+# ---------------------------------------------------------------------------
+# root locus in k_I (Fig. 4)
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class GainRootLocus:
+    """Closed-loop poles against k_I (Fig. 4), exact and for N-pair truncations.
+
+    Attributes
+    ----------
+    k : float
+    ki : ndarray
+        Gains (increasing).
+    exact : list of ClosedLoopPoles
+        One per gain (``|s_hat| <= radius``).
+    truncated : dict
+        ``{N: ndarray (len(ki), 2N+1)}`` closed-loop poles of the N-pair model.
+    stability_degree : ndarray
+        Exact stability degree per gain (all poles, with the high-mode tail).
+    truncated_stability_degree : dict
+        ``{N: ndarray}``.
+    zeros : ndarray
+        ``w_an = beta_n(k)^2`` (the branches end at ``+-j w_an``).
+    """
+
+    k: float
+    ki: np.ndarray
+    exact: list
+    truncated: dict
+    stability_degree: np.ndarray
+    truncated_stability_degree: dict
+    zeros: np.ndarray
+    radius: float
+    kind: str = "pairs"
+
+    @property
+    def stable_for_all(self) -> bool:
+        """All computed poles in Re < 0 at every gain (exact)."""
+        return bool(np.all(self.stability_degree > 0))
+
+    def verdict(self) -> str:
+        if self.k < K_PASSIVE:
+            return (f"k = {self.k:g} < 1/2: every closed-loop pole is in Re s < 0 for every k_I > 0 and the loop is "
+                    f"exponentially stable (stability degree > 0; here {np.min(self.stability_degree):.4g} to "
+                    f"{np.max(self.stability_degree):.4g} over k_I in [{self.ki[0]:g}, {self.ki[-1]:g}]), but the "
+                    "margin vanishes as k_I -> 0 (~ k_I (1 - 2k)) and as k_I -> inf (the first pair ends on j w_a1)")
+        if self.k == K_PASSIVE:
+            return "k = 1/2: the odd pinned modes stay on the imaginary axis for every k_I (stability degree 0)"
+        return (f"k = {self.k:g} > 1/2: unstable for every k_I > 0 (odd high modes grow at rate -> k_I (2k - 1))")
+
+    def to_dict(self) -> dict:
+        return {
+            "k": self.k, "ki": self.ki, "radius": self.radius, "verdict": self.verdict(),
+            "stable_for_all": self.stable_for_all, "stability_degree": self.stability_degree,
+            "exact": [{"ki": float(r.ki), "poles": [[float(p.real), float(p.imag)] for p in r.s_hat],
+                       "mode": [int(m) for m in r.mode]} for r in self.exact],
+            "truncated": {str(N): {"poles": [[[float(p.real), float(p.imag)] for p in row] for row in P],
+                                   "stability_degree": self.truncated_stability_degree[N]}
+                          for N, P in self.truncated.items()},
+            "zeros_omega": self.zeros,
+        }
+
+    def __str__(self) -> str:
+        lines = [f"Root locus in k_I (Fig. 4), k = {self.k:g}, |s_hat| <= {self.radius:g}: {self.verdict()}",
+                 f"{'k_I':>10} {'exact SD':>12} " + " ".join(f"{str(N) + '-pair SD':>12}" for N in self.truncated)]
+        for i, x in enumerate(self.ki):
+            lines.append(f"{x:10.4g} {self.stability_degree[i]:12.6g} "
+                         + " ".join(f"{self.truncated_stability_degree[N][i]:12.6g}" for N in self.truncated))
+        return "\n".join(lines)
+
+    def plot(self, ax=None, *, ylim=None):
+        """Fig. 4: branches of the exact loop (lines) and of the truncations (dashed), upper half-plane."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(6, 6))
+        modes = sorted({int(m) for r in self.exact for m in r.mode})
+        for m in modes:
+            pts = [r.s_hat[r.mode == m][0] for r in self.exact if np.any(r.mode == m)]
+            pts = np.array(pts)
+            ax.plot(pts.real, pts.imag, "-", color="k", lw=1.2, label="exact" if m == modes[0] else None)
+        for j, (N, P) in enumerate(self.truncated.items()):
+            up = np.where(P.imag >= 0, P, np.nan)
+            ax.plot(up.real, up.imag, ".", ms=2, color=f"C{j}", label=f"{N}-pair model")
+        w = (np.arange(1, 40) * np.pi) ** 2
+        w = w[w <= self.radius]
+        ax.plot(0 * w, w, "x", color="C3", label="open-loop poles j n^2 pi^2")
+        ax.plot([0], [0], "x", color="C3")
+        z = self.zeros[self.zeros <= self.radius]
+        ax.plot(0 * z, z, "o", mfc="none", color="C2", label="zeros j w_an(k)")
+        ax.axvline(0, color="0.3", lw=0.6)
+        ax.set_xlabel("Re s_hat")
+        ax.set_ylabel("Im s_hat")
+        if ylim is not None:
+            ax.set_ylim(*ylim)
+        ax.set_title(f"Fig. 4: closed-loop poles, k = {self.k:g}, k_I = {self.ki[0]:g} .. {self.ki[-1]:g}")
+        ax.legend(fontsize="small", loc="upper left")
+        return ax
+
+    def figure(self):
+        """Fig. 4 as a two-panel matplotlib Figure: root locus and stability degree vs k_I."""
+        import matplotlib.pyplot as plt
+
+        fig, (a, b) = plt.subplots(1, 2, figsize=(12, 5.5))
+        self.plot(a)
+        b.semilogx(self.ki, self.stability_degree, "-", color="k", label="exact (all poles)")
+        for j, (N, v) in enumerate(self.truncated_stability_degree.items()):
+            b.semilogx(self.ki, v, "--", color=f"C{j}", label=f"{N}-pair model")
+        b.semilogx(self.ki, self.ki * (1 - 2 * self.k), ":", color="0.5", label="k_I (1 - 2k) (high-mode limit)")
+        b.set_ylim(bottom=min(0.0, float(np.min(self.stability_degree))) * 1.1,
+                   top=1.3 * float(np.max(self.stability_degree)))
+        b.set_xlabel("k_I")
+        b.set_ylabel("stability degree -max Re p (1/T)")
+        b.legend(fontsize="small")
+        b.set_title("stability degree")
+        fig.tight_layout()
+        return fig
+
+
+def gain_root_locus(k: float, ki_values=None, *, pairs=(1, 2, 6), radius: float = 400.0,
+                    arm: Arm = PAPER_ARM) -> GainRootLocus:
+    """Root locus of Eq. (29) in k_I (Fig. 4): exact poles and N-pair truncations.
+
+    Parameters
+    ----------
+    k : float
+        Output weight.
+    ki_values : array_like, optional
+        Gains (> 0); default 60 log-spaced values from 0.01 to 1000.
+    pairs : sequence of int
+        Truncation orders N of Eq. (25) to compare.
+    radius : float
+        Region of the exact poles listed.
+    """
+    from .validation import check_count
+
+    k = check_k(k)
+    if ki_values is None:
+        ki_values = np.geomspace(0.01, 1000.0, 61)
+    ki = np.sort(np.array([check_ki(x) for x in np.atleast_1d(ki_values)], dtype=float))
+    if ki.size == 0:
+        raise InputError("ki_values must not be empty")
+    radius = check_positive("radius", radius)
+    pairs = [check_count("pairs", N, maximum=2000) for N in pairs]
+    exact = [closed_loop_poles(k, x, radius=radius, arm=arm) for x in ki]
+    sd = np.array([r.stability_degree.value for r in exact])
+    trunc, tsd = {}, {}
+    for N in pairs:
+        tp = truncated_plant(k, N, arm=arm)
+        P = np.array([tp.closed_loop_poles(x) for x in ki])
+        trunc[N] = P
+        tsd[N] = -np.max(P.real, axis=1)
+    z = output_zero_omega(k, 60)
+    return GainRootLocus(k, ki, exact, trunc, sd, tsd, z, radius)
+
+
+def output_zero_omega(k, count):
+    """``w_an = beta_n(k)^2`` of the real zeros (NaN where a pair has left the axis)."""
+    from .roots import output_zero_roots
+
+    return output_zero_roots(count, k).omega

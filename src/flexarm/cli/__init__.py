@@ -19,6 +19,7 @@ from ..validation import InputError
 COMMAND_MODULES = [
     "roots",
     "rootlocus",
+    "closedloop",
     "reproduce",
 ]
 
