@@ -375,8 +375,17 @@ class TruncatedPlant:
     def mode_count(self, radius: float) -> int:
         return int(np.sum(self.omega <= radius))
 
+    @property
+    def max_modes(self) -> int:
+        """Finite plant: only modes 1..N exist (indices beyond give +j inf, for spacing only)."""
+        return self.size
+
     def poles(self, n):
-        return 1j * self.omega[np.asarray(n, dtype=int) - 1]
+        n = np.asarray(n, dtype=int)
+        w = np.concatenate([self.omega, [np.inf]])[np.minimum(n, self.size + 1) - 1]
+        out = np.zeros(w.shape, complex)
+        out.imag = w
+        return out
 
     def residues(self, n):
         i = np.asarray(n, dtype=int) - 1
@@ -524,49 +533,65 @@ def _newton(plant, ki, s, *, maxstep=None, maxiter=40, real=None, tol=_NEWTON_TO
     return s, conv
 
 
-def _continuation(plant, ki_target, p0, scale, real, k0=0.0):
+_GAMMA = 0.318309886  # imaginary detour of the gain path (1/pi; any generic value)
+
+
+def _continuation(plant, ki_target, p0, scale, k0=0.0):
     """Track the roots ``p0`` (at ``k_I = k0``) to ``k_I = ki_target``; all together, adaptive step.
 
-    Euler predictor along ``dp/dk_I = -l num / chi'``, loose Newton corrector
-    (relative 1e-9) on the way and a tight one (1e-14) at the end. A step is
+    The gain follows the complex path ``k(t) = k0 + (ki - k0)(t + j g t(1-t))``,
+    ``t: 0 -> 1`` (``g = 1/pi``): it is real only at the ends, so two roots
+    generically never meet on the way (the "gamma trick" of homotopy
+    continuation) -- a real-axis break-in/breakaway of the real-gain locus
+    (e.g. the first pair and the integrator pole at k = -2) is passed without
+    a double root. Roots are tracked in both half-planes (pass conjugates
+    too). Euler predictor along ``dp/dt = -l num k'(t) / chi'``, loose Newton
+    corrector (1e-9) on the way and a tight one (1e-14) at the end; a step is
     refused (and shortened) when the corrector does not converge, moves a
-    root by more than a fraction of its length scale, pushes a complex root
-    into the lower half-plane or makes two roots coincide.
+    root by more than a fraction of its length scale or makes two roots
+    coincide.
     """
     p = np.array(p0, dtype=complex, copy=True)
-    k = float(k0)
-    span = ki_target - k
-    h = span / 4.0
+    span = ki_target - k0
+
+    def kof(t):
+        return k0 + span * (t + 1j * _GAMMA * t * (1.0 - t))
+
+    t = 0.0
+    h = 0.25
     steps = 0
-    while k < ki_target:
-        h = min(h, ki_target - k)
-        _, dchi, dk, _ = characteristic(plant, p, k, derivative=True)
-        tangent = -dk / dchi
+    while t < 1.0:
+        h = min(h, 1.0 - t)
+        kt = kof(t)
+        _, dchi, dk, _ = characteristic(plant, p, kt, derivative=True)
+        tangent = -dk * span * (1.0 + 1j * _GAMMA * (1.0 - 2.0 * t)) / dchi
         lim = 0.3 * np.maximum(scale, 0.1 * np.abs(p))
         move = np.abs(tangent) * h
         if np.any(move > lim):
             h = min(h, float(np.min(lim / np.maximum(np.abs(tangent), 1e-300))))
         pred = p + h * tangent
-        pred[real] = pred[real].real
-        knew = k + h if k + h < ki_target - 1e-15 * abs(ki_target) else ki_target
-        q, conv = _newton(plant, knew, pred, maxiter=6, maxstep=0.5 * lim, real=real, tol=1e-9)
+        tnew = t + h if t + h < 1.0 - 1e-15 else 1.0
+        q, conv = _newton(plant, kof(tnew) if tnew < 1.0 else ki_target, pred, maxiter=6, maxstep=0.5 * lim, tol=1e-9)
         ok = bool(np.all(conv)) and bool(np.all(np.abs(q - pred) <= 0.5 * lim))
-        ok = ok and bool(np.all(q.imag[~real] > -1e-9 * np.abs(q[~real])))
         if ok and q.size > 1:
             d = np.abs(q[:, None] - q[None, :]) + np.eye(q.size) * 1e300
             ok = bool(np.min(d) > 1e-8 * (1.0 + np.min(np.abs(q))))
         if ok:
-            p, k = q, knew
+            p, t = q, tnew
             h *= 2.0
         else:
             h *= 0.3
-            if h < 1e-12 * max(abs(span), 1.0):
+            if h < 1e-13:
                 raise PoleCountError("continuation in k_I stalled (two closed-loop poles meet?); "
                                      "try a slightly different k_I")
         steps += 1
         if steps > 20000:  # pragma: no cover
             raise PoleCountError("continuation in k_I did not finish in 20000 steps")
-    p, _ = _newton(plant, ki_target, p, maxiter=10, real=real)
+    p, _ = _newton(plant, ki_target, p, maxiter=10)
+    near_real = np.abs(p.imag) <= 1e-9 * np.maximum(1.0, np.abs(p))
+    if np.any(near_real):  # polish on the real axis (chi is real there)
+        pr, _ = _newton(plant, ki_target, p[near_real].real + 0j, maxiter=10, real=np.ones(int(near_real.sum()), bool))
+        p[near_real] = pr.real
     return p, steps
 
 
@@ -588,8 +613,8 @@ def _solve_modes(plant, ki, n, integrator=False):
     n = np.asarray(n, dtype=int)
     if n.size == 0:
         if integrator:
-            p0, st = _continuation(plant, ki, np.array([0j]), np.array([1.0]), np.array([True]))
-            return p0, st, 0
+            p0, st = _continuation(plant, ki, np.array([0j]), np.array([1.0]))
+            return (p0, np.zeros(1, int)), st, 0
         return np.zeros(0, complex), 0, 0
     p_open = plant.poles(n)
     below = plant.poles(n - 1) if n[0] > 1 else np.concatenate([[0.0], plant.poles(n[1:] - 1)])
@@ -608,25 +633,41 @@ def _solve_modes(plant, ki, n, integrator=False):
         out[e] = pe
         easy[e[moved]] = False
     hard = np.flatnonzero(~easy)
-    starts, scale, real = p_open[hard], gap[hard], np.zeros(hard.size, bool)
+    # track each hard mode and its conjugate (and the integrator), in the whole plane
+    starts = np.concatenate([p_open[hard], np.conj(p_open[hard])])
+    scale = np.concatenate([gap[hard], gap[hard]])
+    origin = np.concatenate([hard, hard])
     if integrator:
         starts = np.concatenate([[0j], starts])
         scale = np.concatenate([[abs(p_open[0])], scale])
-        real = np.concatenate([[True], real])
+        origin = np.concatenate([[-1], origin])
     if starts.size:
-        ph, steps = _continuation(plant, ki, starts, scale, real)
-        if integrator:
-            out = np.concatenate([ph[:1], out])
-            ph = ph[1:]
-            hard = hard + 1
-        out[hard] = ph
-    return out, steps, int(hard.size)
+        ph, steps = _continuation(plant, ki, starts, scale)
+        # the tracked set must be closed under conjugation; keep the upper half (reals as they are)
+        up, lo = np.sort_complex(ph[ph.imag > 0]), np.sort_complex(np.conj(ph[ph.imag < 0]))
+        if up.size != lo.size or (up.size and np.max(np.abs(up - lo) / np.maximum(1.0, np.abs(up))) > 1e-8):
+            raise PoleCountError("continuation lost the conjugate symmetry of the roots; try a slightly different k_I")
+        keep = ph.imag >= 0
+        ph, origin = ph[keep], origin[keep]
+        lab = np.where(origin < 0, 0, n[np.maximum(origin, 0)])
+        hard_out = ph
+        hard_lab = lab
+    else:
+        hard_out, hard_lab = np.zeros(0, complex), np.zeros(0, int)
+    out_lab = n.copy()
+    easy_idx = np.flatnonzero(easy)
+    out = np.concatenate([hard_out, out[easy_idx]])
+    labels_all = np.concatenate([hard_lab, out_lab[easy_idx]])
+    order = np.argsort(labels_all, kind="stable")
+    out, labels_all = out[order], labels_all[order]
+    if not integrator:
+        return out, steps, int(hard.size)
+    return (out, labels_all), steps, int(hard.size)
 
 
 def _mode_poles(plant, ki, nmax):
     """Closed-loop poles of the integrator (label 0) and modes 1..nmax (Im >= 0), with labels."""
-    poles, steps, hard = _solve_modes(plant, ki, np.arange(1, nmax + 1), integrator=True)
-    labels = np.arange(0, nmax + 1)
+    (poles, labels), steps, hard = _solve_modes(plant, ki, np.arange(1, nmax + 1), integrator=True)
     return poles, labels, {"continued": hard + 1, "newton_only": int(nmax - hard), "continuation_steps": steps}
 
 
@@ -645,6 +686,10 @@ def _rect_path(x0, x1, y0, y1):
         return corners[i] + f * (corners[i + 1] - corners[i])
 
     return path
+
+
+def _circle(r):
+    return lambda t: r * np.exp(2j * np.pi * np.asarray(t, float))
 
 
 def _count(plant, ki, path, n0=256):
@@ -958,6 +1003,7 @@ def closed_loop_poles(plant_or_k, ki: float, *, radius: float = 2000.0, arm: Arm
     T = getattr(getattr(plant, "arm", arm), "T", arm.T)
     msgs = _plant_warnings(plant)
     nmax = plant.mode_count(radius * 1.05 + 4.0 * ki * plant.length * 2.0 + 50.0) + 2
+    nmax = min(nmax, getattr(plant, "max_modes", nmax))
     poles, labels, info = _mode_poles(plant, ki, nmax)
     keep_all = (poles, labels)
     sel = np.abs(poles) <= radius
@@ -968,8 +1014,8 @@ def closed_loop_poles(plant_or_k, ki: float, *, radius: float = 2000.0, arm: Arm
         w = None
         for attempt in range(4):
             try:
-                w = winding_number(lambda z: characteristic(plant, z, ki), lambda t: r_used * np.exp(
-                    2j * np.pi * np.asarray(t, float)), n0=max(512, 8 * (2 * nmax + 1)))
+                w = winding_number(lambda z: characteristic(plant, z, ki), _circle(r_used),
+                                   n0=max(512, 8 * (2 * nmax + 1)))
                 break
             except ContourError:
                 r_used = radius * (1.0 + 1e-4 * (attempt + 1))
@@ -1048,12 +1094,14 @@ class HighModeStudy:
         return out
 
     def to_dict(self) -> dict:
+        half = len(self.n) // 2
         return {"k": self.k, "ki": self.ki, "n": self.n, "decay": self.decay, "limit": self.limit,
                 "asymptotic": self.asymptotic, "approach": self.approach,
-                "max_asymptotic_error_last_half": float(np.max(np.abs(self.decay - self.asymptotic)[len(self.n) // 2:]))}
+                "max_asymptotic_error_last_half": float(np.max(np.abs(self.decay - self.asymptotic)[half:]))}
 
     def __str__(self) -> str:
-        lines = [f"High-mode decay rates, k = {self.k:g}, k_I = {self.ki:g} (limits: odd {self.ki * (1 - 2 * self.k):.6g},"
+        lim = self.ki * (1 - 2 * self.k)
+        lines = [f"High-mode decay rates, k = {self.k:g}, k_I = {self.ki:g} (limits: odd {lim:.6g},"
                  f" even {self.ki:.6g}; approach {self.approach})", f"{'n':>6} {'decay':>16} {'limit-decay':>14} "
                  f"{'asym-exact':>12}"]
         idx = sorted(set(list(range(min(8, len(self.n)))) + list(range(max(0, len(self.n) - 4), len(self.n)))))
