@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 from flexarm import PAPER_ARM, InputError
-from flexarm.fileio import json_ready
 from flexarm.closedloop import (
     K_MINIMUM_PHASE,
     YuPlant,
@@ -25,6 +24,7 @@ from flexarm.closedloop import (
     truncated_plant,
     yu_asymptotic_pole,
 )
+from flexarm.fileio import json_ready
 
 ROOT = Path(__file__).resolve().parents[1]
 

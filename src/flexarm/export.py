@@ -41,6 +41,11 @@ def require_control():
     return control
 
 
+def _name(text: str) -> str:
+    """python-control system names may not contain '.'."""
+    return text.replace(".", "p").replace("-", "m")
+
+
 def _check_time(time):
     if time not in ("dimensionless", "physical"):
         raise InputError(f"time must be 'dimensionless' or 'physical', got {time!r}")
@@ -77,7 +82,7 @@ def to_statespace(k: float, count: int, *, kind: str = "pairs", time: str = "dim
     A, B, C, D = statespace(plant)
     if time == "physical":
         A, B = A / arm.T, B / arm.T
-    sys = control.ss(A, B, C, D, name=f"G_yu k={k:g} {plant.describe()}", inputs="u", outputs="y")
+    sys = control.ss(A, B, C, D, name=_name(f"G_yu_k{k:g}_{count}{kind}"), inputs="u", outputs="y")
     return sys
 
 
@@ -106,7 +111,7 @@ def to_transfer_function(k: float, count: int, *, kind: str = "pairs", time: str
             deg = len(num) - 1
             num = num * arm.T ** np.arange(deg, -1, -1)
             den = den * arm.T ** np.arange(deg, -1, -1)
-        return control.tf(num, den, name=f"G_yu k={k:g} {count}-pair", inputs="u", outputs="y")
+        return control.tf(num, den, name=_name(f"G_yu_k{k:g}_{count}pairs"), inputs="u", outputs="y")
     return control.ss2tf(to_statespace(k, count, kind=kind, time=time, arm=arm))
 
 
@@ -122,4 +127,4 @@ def integral_controller(ki: float, *, time: str = "dimensionless", arm: Arm = PA
     ki = check_ki(ki)
     g = ki * arm.length
     den = [1.0, 0.0] if time == "dimensionless" else [arm.T, 0.0]
-    return control.tf([g], den, name=f"integral k_I={ki:g}", inputs="e", outputs="u")
+    return control.tf([g], den, name=_name(f"integral_kI{ki:g}"), inputs="e", outputs="u")
