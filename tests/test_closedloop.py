@@ -50,8 +50,12 @@ def test_poles_against_mpmath_unscaled_equation():
     k, ki = 0.4, 7.533
     l = PAPER_ARM.length
     cl = closed_loop_poles(k, ki, radius=300)
-    mp.mp.dps = 30
-    for p in cl.s_hat:
+    with mp.workdps(30):
+        _check_mp(cl.s_hat, k, ki, l)
+
+
+def _check_mp(poles, k, ki, l):
+    for p in poles:
         s = mp.mpc(p.real, p.imag)
         b = mp.sqrt(-1j * s)
         N = (1 - k) * (mp.cosh(b) * mp.sin(b) + mp.sinh(b) * mp.cos(b)) + k * (mp.sin(b) + mp.sinh(b))
