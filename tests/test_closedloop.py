@@ -230,3 +230,30 @@ def test_example_fig4():
     assert ns["SD_PAPER"] == pytest.approx(stability_degree(tp, 7.533).value, abs=1e-6)
     fig = ns["visualize"]()
     assert len(fig.axes) == 2
+
+
+def test_grid_equals_pointwise():
+    from flexarm.closedloop import stability_degree_grid
+
+    ks = [-1.0, 0.4]
+    kis = [0.5, 3.0, 12.0]
+    g = stability_degree_grid(ks, kis)
+    ref = np.array([[stability_degree(k, x).value for x in kis] for k in ks])
+    np.testing.assert_allclose(g, ref, rtol=1e-12, atol=1e-14)
+
+
+def test_real_axis_breakaway_k_minus_two():
+    """At k = -2 the first pair reaches the real axis (k_I ~ 1.6) and leaves it again: tracked exactly."""
+    for ki in (1.5, 1.7, 3.0):
+        cl = closed_loop_poles(-2.0, ki, radius=300)
+        assert cl.count_check["agree"] and np.max(cl.residual) < 1e-10
+        ev = truncated_plant(-2.0, 60).closed_loop_poles(ki)
+        low = cl.s_hat[np.abs(cl.s_hat) < 30]
+        assert all(np.min(np.abs(ev - p)) < 1e-3 * (1 + abs(p)) for p in low)
+
+
+def test_integrator_pole_runs_to_minus_ki_squared():
+    """On the negative real axis the integrator pole tends to -k_I^2 (1-k)^2 / 2 (docs/closedloop.md)."""
+    cl = closed_loop_poles(0.4, 100.0, radius=3000, count_check=False)
+    p = cl.s_hat[cl.mode == 0][0]
+    assert p.imag == 0 and p.real == pytest.approx(-100.0**2 * 0.6**2 / 2, rel=1e-4)

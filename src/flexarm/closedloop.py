@@ -111,6 +111,7 @@ __all__ = [
     "high_mode_study",
     "k_regime",
     "stability_degree",
+    "stability_degree_grid",
     "truncated_plant",
     "yu_asymptotic_pole",
 ]
@@ -962,6 +963,71 @@ def stability_degree(plant_or_k, ki: float, *, arm: Arm = PAPER_ARM, _poles=None
             if tail.attained:
                 who = f"tail bound beyond mode {nmax} (lower bound)"
     return StabilityDegree(best, best / T, attained, who, nmax, tail)
+
+
+def _classify(plant, ki, n):
+    """Open-loop poles, their spacing and the easy/hard split of :func:`_solve_modes` for modes ``n``."""
+    p_open = plant.poles(n)
+    below = np.where(n == 1, 0.0, plant.poles(np.maximum(n - 1, 1)))
+    above = plant.poles(n + 1)
+    gap = np.minimum(np.abs(p_open - below), np.abs(above - p_open))
+    shift = np.abs(ki * plant.length * plant.residues(n) / p_open)
+    return p_open, gap, shift < 0.08 * gap
+
+
+def stability_degree_grid(k_values, ki_values, *, arm: Arm = PAPER_ARM) -> np.ndarray:
+    """Exact stability degrees on a (k, k_I) grid, shape ``(len(k_values), len(ki_values))``.
+
+    The same numbers as :func:`stability_degree` point by point, computed
+    faster: along each row (fixed k, increasing k_I) the low modes that need
+    continuation are continued from the previous gain, not from k_I = 0; the
+    high modes are solved by Newton from the asymptotic guess as usual.
+    """
+    ks = [check_k(v) for v in np.atleast_1d(k_values)]
+    kis = np.array([check_ki(v) for v in np.atleast_1d(ki_values)], dtype=float)
+    out = np.empty((len(ks), kis.size))
+    order = np.argsort(kis)
+    for i, k in enumerate(ks):
+        plant = YuPlant(k, arm)
+        prev_k, track, track_lab, upper = 0.0, np.array([0j]), np.array([0]), {}
+        for j in order:
+            ki = float(kis[j])
+            n_base = max(plant.mode_count(max(200.0, 4.0 * ki * ki)), 2)
+            n = np.arange(1, n_base + 1)
+            p_open, gap, easy = _classify(plant, ki, n)
+            e = np.flatnonzero(easy)
+            pe = np.zeros(0, complex)
+            if e.size:
+                g = _guesses(plant, n[e], ki)
+                pe, conv = _newton(plant, ki, g, maxstep=0.1 * gap[e])
+                bad = ~conv | (np.abs(pe - g) > 0.2 * gap[e])
+                easy[e[bad]] = False
+                e, pe = e[~bad], pe[~bad]
+            hard_lab = n[~easy]
+            new = np.array([m for m in hard_lab if m not in set(track_lab.tolist())], dtype=int)
+            starts, labs = [track], [track_lab]
+            if new.size:  # newly hard modes: their root at the previous gain (Newton from the guess there)
+                if prev_k == 0.0:
+                    q = plant.poles(new)
+                else:
+                    q = np.array([upper[m] if m in upper else np.nan for m in new], dtype=complex)
+                    miss = ~np.isfinite(q)
+                    if np.any(miss):
+                        q[miss], _, _ = _solve_modes(plant, prev_k, new[miss])
+                starts += [q, np.conj(q)]
+                labs += [new, new]
+            starts = np.concatenate(starts)
+            labs = np.concatenate(labs)
+            scale = np.where(labs == 0, abs(p_open[0]), gap[np.maximum(labs, 1) - 1])
+            track, _ = _continuation(plant, ki, starts, scale, k0=prev_k)
+            track_lab = labs
+            up = track.imag >= 0
+            poles = np.concatenate([track[up], pe])
+            labels = np.concatenate([labs[up], n[e]])
+            upper = {int(m): p for m, p in zip(labels, poles, strict=True) if m > 0}
+            out[i, j] = stability_degree(plant, ki, arm=arm, _poles=(poles, labels)).value
+            prev_k = ki
+    return out
 
 
 def closed_loop_poles(plant_or_k, ki: float, *, radius: float = 2000.0, arm: Arm = PAPER_ARM,

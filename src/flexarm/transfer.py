@@ -365,6 +365,9 @@ def G_lambda_tau(arm: Arm = PAPER_ARM) -> ExactTF:
     return transfer_function("lambda", "tau", arm=arm)
 
 
+_SER_DERIV = {name: np.polyder(_SER[name]) for name in ("Sr", "Pr", "Qr", "Rr")}
+
+
 def _reduced_derivatives(shat, beta, t, scale) -> dict:
     """d/d s_hat of P/beta, Q/beta, R/beta^3, S/beta^2 (scaled like ``t``).
 
@@ -390,8 +393,7 @@ def _reduced_derivatives(shat, beta, t, scale) -> dict:
         s = shat[small]
         z = -s * s
         for name in out:
-            dc = np.polyder(_SER[name])
-            out[name][small] = np.polyval(dc, z) * (-2.0 * s) * scale[small]
+            out[name][small] = np.polyval(_SER_DERIV[name], z) * (-2.0 * s) * scale[small]
     return out
 
 
