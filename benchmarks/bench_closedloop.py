@@ -85,7 +85,8 @@ def main():
     report("closedloop", rows, notes=(
         f"targets: poles in |s_hat| <= 2000 < 1 s (measured {t_flex:.4f} s, {len(exact)} upper-half poles, "
         f"count {cl.count_check['winding_number']}); 50x50 grid < 30 s (measured {t_grid:.2f} s, "
-        f"k in [-1, 0.45], k_I in [0.5, 30]; grid vs point-by-point max diff {spot:.1e}); peer_max_error = distance of the peer's poles / stability "
+        f"k in [-1, 0.45], k_I in [0.5, 30]; grid vs point-by-point max diff {spot:.1e}); "
+        "peer_max_error = distance of the peer's poles / stability "
         "degrees from the exact ones"))
 
 
