@@ -1294,7 +1294,7 @@ class GainRootLocus:
             pts = np.array(pts)
             ax.plot(pts.real, pts.imag, "-", color="k", lw=1.2, label="exact" if m == modes[0] else None)
         for j, (N, P) in enumerate(self.truncated.items()):
-            up = np.where(P.imag >= 0, P, np.nan)
+            up = P[P.imag >= 0]
             ax.plot(up.real, up.imag, ".", ms=2, color=f"C{j}", label=f"{N}-pair model")
         w = (np.arange(1, 40) * np.pi) ** 2
         w = w[w <= self.radius]
@@ -1303,8 +1303,11 @@ class GainRootLocus:
         z = self.zeros[self.zeros <= self.radius]
         ax.plot(0 * z, z, "o", mfc="none", color="C2", label="zeros j w_an(k)")
         ax.axvline(0, color="0.3", lw=0.6)
-        ax.set_xlabel("Re s_hat")
+        ax.set_xlabel("Re s_hat (the integrator pole runs off to the left, ~ -k_I^2 (1-k)^2 / 2)")
         ax.set_ylabel("Im s_hat")
+        cplx = np.concatenate([r.s_hat[r.s_hat.imag > 0] for r in self.exact])
+        left = 1.3 * float(np.max(-cplx.real)) if cplx.size else 10.0
+        ax.set_xlim(-max(left, 1.0), 0.1 * max(left, 1.0))
         if ylim is not None:
             ax.set_ylim(*ylim)
         ax.set_title(f"Fig. 4: closed-loop poles, k = {self.k:g}, k_I = {self.ki[0]:g} .. {self.ki[-1]:g}")
