@@ -20,12 +20,18 @@ Run: ``python examples/fig4_gain_root_locus.py`` (writes fig4_gain_root_locus.pn
 
 import numpy as np
 
+from flexarm import paper
 from flexarm.closedloop import gain_root_locus, stability_degree
+from flexarm.design import design_ki
 
 K = 0.4
 KI_PAPER = 7.533
 LOCUS = gain_root_locus(K, np.geomspace(0.05, 500.0, 41), pairs=(1, 2, 6), radius=400.0)
 SD_PAPER = stability_degree(K, KI_PAPER).value  # exact, over all poles
+TWO_PAIR = design_ki(K, pairs=(2,)).truncated[0]
+#: the paper's unexplained k_I = 7.533 is reproduced as the 2-pair model's optimum (to the printed digits)
+HEADLINE = {"name": "2-pair optimal k_I", "value": float(TWO_PAIR["ki"]), "expected": paper.K_I,
+            "rtol": 0.0005 / paper.K_I}
 print(LOCUS.verdict())
 print(f"stability degree at the paper's k_I = {KI_PAPER}: {SD_PAPER:.6f} (1/T)")
 
