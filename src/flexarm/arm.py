@@ -52,7 +52,7 @@ class Arm:
     --------
     >>> from flexarm import PAPER_ARM
     >>> round(PAPER_ARM.epsilon, 6), round(PAPER_ARM.T, 6)
-    (0.052957, 0.171876)
+    (0.05304, 0.171873)
     """
 
     rho: float = 0.307

@@ -365,7 +365,7 @@ def output_zero_roots(count: int, k: float) -> RootSet:
     Examples
     --------
     >>> r = output_zero_roots(3, 0.0)
-    >>> [round(b, 4) for b in r.beta]
+    >>> [round(float(b), 4) for b in r.beta]
     [2.365, 5.4978, 8.6394]
     """
     count = check_count("count", count, maximum=MAX_COUNT)
