@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml
 venv: $(STAMP)
 
 reproduce: $(STAMP)
-	$(BIN)/flexarm reproduce --out report
+	$(BIN)/flexarm reproduce --certified --out report
 
 # Headless Chromium for tests/test_browser.py, installed with apt-get when missing. Best effort: without
 # apt-get (or without root/sudo) nothing fails here and the browser test skips, saying why.
