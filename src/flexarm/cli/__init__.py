@@ -20,6 +20,7 @@ COMMAND_MODULES = [
     "roots",
     "rootlocus",
     "reproduce",
+    "simulate",
 ]
 
 

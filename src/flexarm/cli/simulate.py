@@ -1,0 +1,131 @@
+"""``flexarm simulate``: time response of the closed loop (Figs. 5 and 6) with the three engines."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from ..fileio import save_figure, write_atomic
+from ..validation import InputError
+from ._common import KType, arm_options, console, emit, warn
+
+#: above this many mode-samples (modes x samples x runs) a progress bar is shown
+PROGRESS_WORK = 2e7
+
+
+def register(group: click.Group) -> None:
+    group.add_command(simulate_cmd)
+
+
+def _check_plot_path(path):
+    if path is None:
+        return
+    suffix = Path(path).suffix.lower()
+    if suffix not in (".png", ".svg", ".pdf"):
+        raise InputError(f"--plot file must end in .png, .svg or .pdf, got {str(path)!r}")
+
+
+def _progress_runner(work: float, enabled: bool):
+    """A context manager yielding a progress callback (a rich bar on stderr for long runs)."""
+    import contextlib
+
+    if not enabled or work < PROGRESS_WORK:
+        return contextlib.nullcontext(None)
+    con = console()
+    if not con.is_terminal:
+        return contextlib.nullcontext(None)
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    @contextlib.contextmanager
+    def bar():
+        with Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+                      TimeElapsedColumn(), console=con, transient=True) as prog:
+            task = prog.add_task("sim", total=1.0)
+            yield lambda f: prog.update(task, completed=f)
+
+    return bar()
+
+
+@click.command("simulate")
+@click.option("--k", type=KType(), default=0.4, show_default=True, help="Output weight k of Eq. (18), k < 1.")
+@click.option("--ki", type=float, default=7.533, show_default=True, help="Integral gain k_I of Eq. (28).")
+@click.option("--t-end", "t_end", type=float, default=2.0, show_default=True, help="Final time [s].")
+@click.option("--method", type=click.Choice(["modal", "product", "fem"]), default="modal", show_default=True,
+              help="Engine: exact modal expansion, the paper's truncated products, or finite elements.")
+@click.option("--modes", type=int, default=128, show_default=True, help="Modes (modal) or pole-zero pairs (product).")
+@click.option("--elements", type=int, default=32, show_default=True, help="Finite elements (fem).")
+@click.option("--reference", default=None, metavar="EXPR|FILE",
+              help="y_d(t) [N]: a formula in t (e.g. '1 - exp(-10*t)', the default) or a CSV file (t, y_d).")
+@click.option("--disturbance-theta", "delta_theta", type=float, default=0.0, show_default=True,
+              help="Fig. 6: initial joint-angle offset from the steady state [rad] (paper: -0.2).")
+@click.option("--perturbation", type=click.Choice(["issue", "bumpless", "smooth"]), default="issue",
+              show_default=True, help="Reading of the Fig. 6 offset (docs/simulation.md, section 6).")
+@click.option("--steady-lambda", "steady_lambda", type=float, default=None,
+              help="Start from the closed-loop steady state with this contact force [N].")
+@click.option("--disturbance", "disturbance", default=None, metavar="EXPR|FILE",
+              help="Additive input disturbance d(t) [N m] at the plant input.")
+@click.option("--dt", type=float, default=None, help="Output step [s] (default min(1 ms, t_end/1000)).")
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False), default=None, help="Write the signals as CSV.")
+@click.option("--plot", "plot_path", type=click.Path(dir_okay=False), default=None,
+              help="Save the Fig. 5/6 three-panel figure (.png, .svg, .pdf).")
+@click.option("--compare", is_flag=True, help="Run all three engines on the case and print their largest differences.")
+@click.option("--no-error-estimate", "no_estimate", is_flag=True,
+              help="Skip the runs at doubled/halved resolution (faster; no error estimate).")
+@arm_options
+def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, perturbation, steady_lambda,
+                 disturbance, dt, csv_path, plot_path, compare, no_estimate, arm, as_json):
+    """Closed-loop time response: contact force, joint torque, root moment, joint angle.
+
+    Defaults reproduce Fig. 5 (y_d = 1 - exp(-10 t), k = 0.4, k_I = 7.533, 0..2 s).
+    `--disturbance-theta -0.2` gives Fig. 6 (start at the 1 N steady state with the
+    joint angle offset). JSON has the final values, metrics (rise time, 2% settling
+    time, overshoot, peak torque, steady-state error), the contact-loss flag and the
+    engine's error estimate (change when the resolution is doubled).
+    """
+    from ..simulate import simulate, time_grid
+    from ..simulate.compare import compare_engines
+
+    _check_plot_path(plot_path)
+    times = time_grid(t_end, dt)  # checks t_end and dt first
+    case = dict(k=k, ki=ki, arm=arm, reference=reference, modes=modes, elements=elements, t=times,
+                steady_lambda=steady_lambda, delta_theta=delta_theta, perturbation=perturbation,
+                disturbance=disturbance, estimate_error=not no_estimate)
+    runs = 3.5 if not no_estimate else 1.0
+    work = (modes if method != "fem" else 4 * elements) * times.size * runs * (3 if compare else 1)
+    with _progress_runner(work, not as_json) as prog:
+        if compare:
+            cmp = compare_engines(**case)
+            results = cmp["results"]
+            res = results.get(method) or results["modal"]
+        else:
+            res = simulate(method=method, progress=prog, **case)
+            cmp = None
+    if csv_path:
+        write_atomic(csv_path, res.to_csv())
+    if plot_path:
+        import matplotlib
+
+        matplotlib.use("Agg", force=False)
+        fig = None
+        for r in (cmp["results"].values() if cmp else [res]):
+            fig = r.plot(fig)
+        save_figure(fig, plot_path)
+    if as_json:
+        d = res.to_dict()
+        if cmp:
+            d["compare"] = {"differences": cmp["differences"], "unavailable": cmp["unavailable"],
+                            "engines": {m: {"resolution": r.resolution, "final": r.final,
+                                            "error_estimate": r.error_estimate}
+                                        for m, r in cmp["results"].items()}}
+        emit(d)
+    else:
+        click.echo(res.summary(warnings=False))
+        if cmp:
+            click.echo("\nLargest differences between engines:")
+            for pair, diffs in cmp["differences"].items():
+                click.echo(f"  {pair:<15} " + "  ".join(f"{key} {v:.3e}" for key, v in diffs.items()))
+            for m, why in cmp["unavailable"].items():
+                click.echo(f"  {m}: not run ({why})")
+    for w in res.warnings:
+        warn(w)

@@ -1,0 +1,406 @@
+r"""Time-domain simulation of the closed loop (issue 5): modal, product and finite-element engines.
+
+One entry point, :func:`simulate`, behind which three engines compute the same case:
+
+``"modal"`` (default)
+    Exact Mittag-Leffler residues of the transfer functions, N modes, closed with the
+    integral controller of Eq. (28) and propagated exactly mode by mode
+    (:mod:`~flexarm.simulate.modal`, :mod:`~flexarm.simulate.engine`).
+``"product"``
+    The paper's N-pair truncated products (Eq. 25 and its companions), same exact
+    propagation (:mod:`~flexarm.simulate.product`).
+``"fem"``
+    Cubic Hermite finite elements of Eqs. (1)-(5) (:mod:`flexarm.simulate.fem`), an
+    independent check that does not use the transfer functions.
+
+>>> from flexarm.simulate import simulate
+>>> r = simulate(0.4, 7.533, 2.0, modes=32, estimate_error=False)
+>>> round(float(r.lam[-1]), 4), round(float(r.theta[-1]), 5)
+(1.0, 0.04439)
+
+The conventions (dimensionless time ``t/T``, ``u = EI v_xx(0,t)``, the controller
+``u(t) = (k_I l/T) int (y_d - y) dt``) and the derivations are in ``docs/simulation.md``.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+
+import numpy as np
+
+from ..arm import PAPER_ARM, Arm
+from ..static import static_solution
+from ..validation import InputError, check_count, check_finite, check_k
+from .engine import closed_loop_response
+from .initial import READINGS, InitialState, modal_initial
+from .metrics import contact_check, peak, step_metrics
+from .modal import modal_plant
+from .product import product_plant
+from .reference import (
+    FunctionReference,
+    Reference,
+    SampledReference,
+    as_reference,
+    constant,
+    exponential,
+    expression,
+    from_csv,
+    ramp,
+    samples,
+    sinusoid,
+    step,
+)
+from .result import CSV_COLUMNS, SIGNALS, SimulationResult
+
+__all__ = [
+    "CSV_COLUMNS",
+    "InitialState",
+    "METHODS",
+    "READINGS",
+    "Reference",
+    "SIGNALS",
+    "SimulationResult",
+    "as_reference",
+    "constant",
+    "exponential",
+    "expression",
+    "fem_available",
+    "from_csv",
+    "ramp",
+    "samples",
+    "simulate",
+    "sinusoid",
+    "step",
+    "time_grid",
+]
+
+METHODS = ("modal", "product", "fem")
+MAX_MODES = 10_000
+MAX_SAMPLES = 5_000_000
+_ESTIMATED = ("lambda", "y", "u", "tau", "theta", "shear", "theta_dot", "theta_ddot")
+
+
+def fem_available() -> bool:
+    """True when the finite-element engine :mod:`flexarm.simulate.fem` is installed."""
+    try:
+        from . import fem  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def time_grid(t_end, dt=None) -> np.ndarray:
+    """Output times 0..t_end [s] with step <= dt (default min(1 ms, t_end/1000)), t_end included."""
+    t_end = check_finite("t_end", t_end)
+    if t_end <= 0:
+        raise InputError(f"t_end must be > 0 s, got {t_end:g}")
+    if dt is None:
+        dt = min(1e-3, t_end / 1000)
+    dt = check_finite("dt", dt)
+    if dt <= 0:
+        raise InputError(f"dt must be > 0 s, got {dt:g}")
+    if dt > t_end:
+        raise InputError(f"dt must be <= t_end = {t_end:g} s, got {dt:g}")
+    n = math.ceil(t_end / dt - 1e-9)
+    if n + 1 > MAX_SAMPLES:
+        raise InputError(f"t_end/dt = {t_end / dt:.3g} gives more than {MAX_SAMPLES} samples; increase dt")
+    return np.linspace(0.0, t_end, n + 1)
+
+
+def _check_times(t):
+    t = np.asarray(t, dtype=float).ravel()
+    if t.size < 2 or not np.all(np.isfinite(t)):
+        raise InputError("t must hold at least 2 finite times")
+    if t[0] != 0.0:
+        raise InputError(f"t must start at 0, got t[0] = {t[0]:g} s")
+    if np.any(np.diff(t) <= 0):
+        raise InputError("t must be strictly increasing")
+    if t.size > MAX_SAMPLES:
+        raise InputError(f"t has {t.size} samples, more than {MAX_SAMPLES}")
+    return t
+
+
+def _check_ki(ki, method):
+    x = check_finite("ki", ki)
+    if x < 0 or (method == "fem" and x == 0):
+        need = "> 0" if method == "fem" else ">= 0 (0 = open loop)"
+        raise InputError(f"ki must be {need}, got {ki!r}")
+    return x
+
+
+def _positions(x, arm):
+    if x is None:
+        return None
+    xs = np.atleast_1d(np.asarray(x, dtype=float))
+    if xs.ndim != 1 or not np.all(np.isfinite(xs)) or np.any(xs < 0) or np.any(xs > arm.length):
+        raise InputError(f"x must lie in [0, l] = [0, {arm.length:g}] m, got {x!r}")
+    return xs
+
+
+def _run_series(method, arm, k, ki, t, ref, dist, N, xs, opts, progress):
+    """One modal/product run at N modes -> dict of signals."""
+    if method == "modal":
+        plant = modal_plant(arm, k, N, xs)
+    else:
+        plant = product_plant(arm, k, N)
+    d0 = float(dist(np.zeros(1))[0]) if dist is not None else 0.0
+    ini = modal_initial(arm, k, N, steady_lambda=opts["steady_lambda"], delta_theta=opts["delta_theta"],
+                        reading=opts["perturbation"], initial=opts["initial"], d0=d0)
+    res = closed_loop_response(plant, ki, t, ref, disturbance=dist, initial=ini,
+                               tail_correction=opts["tail_correction"] and method == "modal", progress=progress)
+    res["mismatch"] = ini.mismatch
+    return res
+
+
+def _run_fem(arm, k, ki, t, ref, dist, E, xs, opts):
+    try:
+        from .fem import simulate_fem
+    except ImportError:
+        raise InputError("method 'fem' needs the finite-element engine flexarm.simulate.fem, which is not "
+                         "part of this installation; use method 'modal' or 'product'") from None
+    if opts["initial"] is not None:
+        raise InputError("the fem engine starts from rest, a steady state or the Fig. 6 perturbation only; "
+                         "a custom initial state needs method 'modal'")
+    steady, dth = opts["steady_lambda"], opts["delta_theta"]
+    if dth != 0.0 and opts["perturbation"] == "bumpless":
+        steady = (0.0 if steady is None else steady) + 3 * arm.EI * dth / arm.length**2
+        dth = 0.0
+    elif dth != 0.0 and opts["perturbation"] == "smooth":
+        raise InputError("the fem engine implements the 'issue' and 'bumpless' Fig. 6 readings, not 'smooth'")
+    yd = ref(t)
+    d = dist(t) if dist is not None else None
+    extra = {}
+    try:  # the agreed interface has no such flag; skip the engine's own second run if it offers one
+        if "estimate_error" in inspect.signature(simulate_fem).parameters:
+            extra["estimate_error"] = False
+    except (TypeError, ValueError):  # pragma: no cover
+        pass
+    out = simulate_fem(arm, k, ki, t, yd, elements=E, steady_lambda=steady, delta_theta=dth, disturbance=d,
+                       residual_inertia=opts["residual_inertia"], x=xs, **extra)
+    out = dict(out)
+    if "theta_ddot" not in out:
+        out["theta_ddot"] = (out["tau"] - out["u"]) / (arm.hub_inertia - opts["residual_inertia"])
+    out["mismatch"] = -3 * arm.EI * dth / arm.length if dth != 0.0 else 0.0
+    return out
+
+
+def _estimate(runs, keys):
+    """Per-signal change between resolutions: runs = [coarse, main, fine] (coarse may be None)."""
+    coarse, main, fine = runs
+    est = {}
+    for key in keys:
+        if key not in main or key not in fine:
+            continue
+        a, b = np.asarray(main[key]), np.asarray(fine[key])
+        c1 = float(np.max(np.abs(a - b)))
+        scale = float(np.max(np.abs(a))) or 1.0
+        e = {"max_abs_change": c1, "relative": c1 / scale}
+        if coarse is not None and key in coarse:
+            c0 = float(np.max(np.abs(np.asarray(coarse[key]) - a)))
+            tiny = 1e-12 * scale
+            e["observed_order"] = (math.log2(c0 / c1) if c1 > tiny and c0 > tiny else None)
+            e["converging"] = bool(c1 <= tiny or c1 < 0.7 * c0)
+        est[key] = e
+    return est
+
+
+def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm = PAPER_ARM, reference=None,
+             method: str = "modal", modes: int = 128, elements: int = 32, dt: float | None = None, t=None,
+             steady_lambda: float | None = None, delta_theta: float = 0.0, perturbation: str = "issue",
+             initial: InitialState | None = None, disturbance=None, residual_inertia: float = 0.0, x=None,
+             estimate_error: bool = True, tail_correction: bool = True, progress=None) -> SimulationResult:
+    r"""Simulate the closed loop of Eq. (28) on the arm.
+
+    Parameters
+    ----------
+    k : float
+        Output weight of Eq. (18), k < 1 (paper: 0.4).
+    ki : float
+        Integral gain k_I of Eq. (28) (paper: 7.533); ``u(t) = (k_I l/T) int (y_d - y) dt``.
+        0 gives the open loop (modal/product only).
+    t_end : float
+        Final time [s] (> 0).
+    arm : Arm
+    reference : number, str, Reference or (t, y), optional
+        y_d(t) [N]: a formula in t (``"1 - exp(-10*t)"``), a CSV file name, samples, or a
+        :class:`Reference`. Default: Eq. (31), ``1 - exp(-10 t)``; with ``steady_lambda``
+        or ``delta_theta`` the constant steady force.
+    method : {"modal", "product", "fem"}
+    modes : int
+        N modes (modal) or pole-zero pairs (product), 1..10000.
+    elements : int
+        Finite elements (fem).
+    dt : float, optional
+        Output step [s] (default min(1 ms, t_end/1000)); or give the times ``t`` directly.
+    steady_lambda : float, optional
+        Start from the closed-loop steady state with this contact force [N] instead of rest.
+    delta_theta : float
+        Fig. 6: initial joint-angle offset from the steady state [rad] (paper: -0.2).
+    perturbation : {"issue", "bumpless", "smooth"}
+        How the offset is realised (``docs/simulation.md`` §6,
+        :mod:`~flexarm.simulate.initial`); "issue" is the issue's reading.
+    initial : InitialState, optional
+        Any initial beam shape, velocity and integrator state (modal/product).
+    disturbance : number, str, Reference or (t, d), optional
+        Additive input disturbance d(t) [N m] at the plant input (u = u_c + d).
+    residual_inertia : float
+        ``I_h - I_h_hat`` [kg m^2] (fem only; the transfer-function engines assume 0).
+    x : array_like, optional
+        Positions [m] for the deflection v(x, t) (modal, fem).
+    estimate_error : bool
+        Also run with 2N and N/2 modes (fem: E/2 and E/4 elements) and report the change
+        per signal (:attr:`SimulationResult.error_estimate`).
+    tail_correction : bool
+        Static correction for the modes beyond N (modal).
+    progress : callable, optional
+        ``progress(fraction)`` while computing.
+
+    Returns
+    -------
+    SimulationResult
+    """
+    if method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if not isinstance(arm, Arm):
+        raise InputError(f"arm must be a flexarm.Arm, got {type(arm).__name__}")
+    k = check_k(k)
+    ki = _check_ki(ki, method)
+    times = _check_times(t) if t is not None else time_grid(t_end, dt)
+    N = check_count("modes", modes, maximum=MAX_MODES)
+    E = check_count("elements", elements)
+    if perturbation not in READINGS:
+        raise InputError(f"perturbation must be one of {', '.join(READINGS)}, got {perturbation!r}")
+    dth = check_finite("delta_theta", delta_theta)
+    dI = check_finite("residual_inertia", residual_inertia)
+    if dI != 0.0 and method != "fem":
+        raise InputError("residual_inertia is modelled by the fem engine only (the transfer-function engines "
+                         "assume the control law cancels the hub inertia exactly)")
+    if steady_lambda is not None:
+        steady_lambda = check_finite("steady_lambda", steady_lambda)
+    xs = _positions(x, arm)
+    if xs is not None and method == "product":
+        raise InputError("v(x, t) is not available from the product engine (the paper gives no product form "
+                         "for the deflection); use method 'modal'")
+    if reference is None:
+        if steady_lambda is None and dth == 0.0:
+            ref = exponential(1.0, 10.0)
+        else:
+            ref = constant(1.0 if steady_lambda is None else steady_lambda)
+    else:
+        ref = as_reference(reference, name="reference")
+    dist = None if disturbance is None else as_reference(disturbance, name="disturbance")
+    if dth != 0.0 and steady_lambda is None and initial is None:
+        steady_lambda = float(ref(np.zeros(1))[0])
+    opts = {"steady_lambda": steady_lambda, "delta_theta": dth, "perturbation": perturbation, "initial": initial,
+            "tail_correction": bool(tail_correction), "residual_inertia": dI}
+    # sampled references: sample once on the output grid so that all resolutions see the same signal
+    if isinstance(ref, FunctionReference):
+        ref = ref.sampled(times)
+    if isinstance(dist, FunctionReference):
+        dist = dist.sampled(times)
+
+    weights = [1.0, 2.0, 0.5] if estimate_error else [1.0]
+    total = sum(weights)
+    done = [0.0]
+
+    def sub(wt):
+        if progress is None:
+            return None
+        return lambda f: progress(min(1.0, (done[0] + wt * f) / total))
+
+    if method == "fem":
+        main = _run_fem(arm, k, ki, times, ref, dist, E, xs, opts)
+        resolution = {"elements": E}
+        runs = None
+        if estimate_error and E >= 2:
+            half = _run_fem(arm, k, ki, times, ref, dist, max(1, E // 2), xs, opts)
+            quarter = _run_fem(arm, k, ki, times, ref, dist, E // 4, xs, opts) if E >= 4 else None
+            runs = [quarter, half, main]  # change from E/2 to E estimates the error of E/2 -> conservative
+        cl_info = dict(main.get("info", {}))
+    else:
+        main = _run_series(method, arm, k, ki, times, ref, dist, N, xs, opts, sub(1.0))
+        done[0] += 1.0
+        resolution = {"modes": N}
+        runs = None
+        if estimate_error:
+            fine = _run_series(method, arm, k, ki, times, ref, dist, 2 * N, xs, opts, sub(2.0))
+            done[0] += 2.0
+            coarse = (_run_series(method, arm, k, ki, times, ref, dist, N // 2, xs, opts, sub(0.5))
+                      if N >= 2 else None)
+            runs = [coarse, main, fine]
+        cl = main["modes"]
+        slow = cl.p[np.argmax(cl.p.real)]
+        cl_info = {"stability_degree": -float(np.max(cl.p.real)) / arm.T, "slowest_pole": complex(slow) / arm.T,
+                   "root_checks": {k_: (float(v) if isinstance(v, (float, np.floating)) else v)
+                                   for k_, v in cl.checks.items()},
+                   "closed_loop_modes": int(np.sum(cl.weight))}
+    if progress is not None:
+        progress(1.0)
+    keys = _ESTIMATED + (("v",) if xs is not None else ())
+    est = None
+    if runs is not None:
+        if method == "fem":
+            est = _estimate([runs[0], runs[1], runs[2]], keys)
+            for e in est.values():
+                e["note"] = "change from E/2 to E elements"
+        else:
+            est = _estimate(runs, keys)
+    lost_all = None
+    if runs is not None:
+        lost_all = [contact_check(r["t"], r["lambda"])["lost"] for r in runs if r is not None]
+    return _finish(method, arm, k, ki, ref, dist, main, resolution, est, cl_info, opts, xs, lost_all)
+
+
+def _finish(method, arm, k, ki, ref, dist, out, resolution, est, cl_info, opts, xs, lost_all=None):
+    t = np.asarray(out["t"], dtype=float)
+    sig = {key: np.asarray(out[key], dtype=float) for key in
+           ("lambda", "y", "y_d", "u", "tau", "theta", "shear", "theta_dot", "theta_ddot", "vxx0")}
+    warnings = []
+    info = {"engine": method, **cl_info, "tail_correction": opts["tail_correction"] and method == "modal"}
+    if opts["delta_theta"] != 0.0:
+        info["fig6_reading"] = opts["perturbation"]
+    if isinstance(ref, SampledReference):
+        info["reference_hold"] = "linear between samples, held after the last sample"
+    mismatch = float(out.get("mismatch", 0.0))
+    if abs(mismatch) > 1e-9 * (abs(arm.EI / arm.length) + 1):
+        info["initial_moment_mismatch"] = mismatch
+        warnings.append(f"the initial state violates the boundary condition u = -EI w_xx(0) by {mismatch:.4g} N m: "
+                        "lambda, y, the root shear and tau have no pointwise limit as the resolution grows")
+    if est is not None:
+        bad = [key for key, e in est.items() if e.get("converging") is False]
+        if bad:
+            warnings.append(f"not converging with the resolution: {', '.join(bad)} (see error_estimate)")
+    if "stability_degree" in cl_info and cl_info["stability_degree"] <= 0:
+        warnings.append(f"the closed loop is not asymptotically stable (stability degree "
+                        f"{cl_info['stability_degree']:.3g} 1/s)")
+    final = {key: float(v[-1]) for key, v in sig.items()}
+    static = None
+    lam_f = ref.final_value
+    d_f = None if dist is None else dist.final_value
+    stable = cl_info.get("stability_degree", 1.0) > 0
+    if lam_f is not None and (dist is None or d_f is not None) and stable and ki > 0:
+        s = static_solution(lam_f, arm)
+        static = {"lambda": s.lam, "y": s.y(k), "u": s.u, "tau": s.tau, "vxx0": s.vxx0, "shear": s.shear,
+                  "theta": s.theta, "theta_dot": 0.0, "theta_ddot": 0.0}
+    lam = sig["lambda"]
+    target = static["lambda"] if static is not None else float(lam[-1])
+    metrics = step_metrics(t, lam, final=target, initial=float(lam[0]))
+    pk = peak(t, sig["tau"])
+    metrics.update({"peak_torque": pk["abs"], "peak_torque_time": pk["time"],
+                    "steady_state_error": float(sig["y_d"][-1] - lam[-1])})
+    contact = contact_check(t, lam)
+    if contact["lost"]:
+        msg = (f"lambda(t) < 0 (min {contact['min_lambda']:.4g} N at t = {contact['min_time']:.4g} s): "
+               "a real arm would lose contact with the surface")
+        if lost_all and all(lost_all):
+            msg += f" -- for every resolution tested ({len(lost_all)})"
+        if est is not None and est.get("lambda", {}).get("converging") is False:
+            msg += "; lambda does not converge here, the exact response is not a function"
+        warnings.append(msg)
+    return SimulationResult(
+        t=t, lam=lam, y=sig["y"], y_d=sig["y_d"], u=sig["u"], tau=sig["tau"], theta=sig["theta"],
+        shear=sig["shear"], theta_dot=sig["theta_dot"], theta_ddot=sig["theta_ddot"], vxx0=sig["vxx0"],
+        method=method, arm=arm, k=k, ki=ki, resolution=resolution, reference=str(ref) or "y_d",
+        v=None if xs is None else np.asarray(out["v"], dtype=float), x=xs, error_estimate=est, metrics=metrics,
+        contact=contact, final=final, static=static, warnings=warnings, info=info)

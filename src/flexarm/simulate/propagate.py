@@ -1,0 +1,162 @@
+r"""Exact convolution of first-order modes with the reference signals.
+
+A closed-loop mode ``c' = p c + g(t)`` (dimensionless time) has the response
+``c(t) = c(0) e^{pt} + \int_0^t e^{p(t-s)} g(s) ds``. For the two kinds of
+:mod:`~flexarm.simulate.reference` the integral is evaluated in closed form:
+
+* a term ``H(t - t0)(t - t0)^m e^{z (t - t0)}`` gives, with ``tau = t - t0 >= 0`` and
+  ``w = (p - z) tau``,
+
+  .. math:: \int_{t_0}^t e^{p(t-s)} (s - t_0)^m e^{z(s - t_0)} ds
+            = m!\, \tau^{m+1} e^{z\tau} \varphi_{m+1}(w),
+            \qquad \varphi_k(w) = \sum_{n \ge 0} \frac{w^n}{(n+k)!},
+
+  evaluated from its Taylor series for ``|w| < 2 + m`` and otherwise as
+  ``m! (e^{p\tau} - e^{z\tau} \sum_{n \le m} w^n/n!) / (p - z)^{m+1}`` (no cancellation
+  in either branch, no overflow for stable modes);
+* a piecewise-linear signal (first-order hold) gives on each interval of length h
+  ``c_{k+1} = e^{ph} c_k + h(\varphi_1 - \varphi_2)(ph)\, y_k + h \varphi_2(ph)\, y_{k+1}``
+  -- exact, not a discretisation: only the hold of the samples is an assumption.
+"""
+
+from __future__ import annotations
+
+from math import factorial
+
+import numpy as np
+from scipy.signal import lfilter
+
+from .reference import ExpPolyReference, FunctionReference, SampledReference
+
+__all__ = ["mode_response", "phi"]
+
+_NSERIES = 40
+
+
+def phi(k: int, w):
+    r"""``phi_k(w) = sum_n w^n/(n+k)!`` (phi_0 = exp), accurate for every complex w."""
+    w = np.asarray(w, dtype=complex)
+    out = np.empty(w.shape, dtype=complex)
+    small = np.abs(w) < 2.0 + k
+    if np.any(small):
+        ws = w[small]
+        acc = np.full(ws.shape, 1.0 / factorial(_NSERIES + k), dtype=complex)
+        for n in range(_NSERIES - 1, -1, -1):
+            acc = acc * ws + 1.0 / factorial(n + k)
+        out[small] = acc
+    big = ~small
+    if np.any(big):
+        wb = w[big]
+        poly = np.zeros(wb.shape, dtype=complex)
+        for n in range(k - 1, -1, -1):
+            poly = poly * wb + 1.0 / factorial(n)
+        out[big] = (np.exp(wb) - poly) / wb**k
+    return out
+
+
+def _term_response(p, term, t, E):
+    """m! tau^{m+1} e^{z tau} phi_{m+1}((p - z) tau) for tau = t - t0 >= 0 (0 before), shape (M, nt)."""
+    m, z, t0 = term.power, term.rate, term.delay
+    tau = t - t0
+    on = tau >= 0
+    out = np.zeros((p.size, t.size), dtype=complex)
+    if not np.any(on):
+        return out
+    tau_on = tau[on]
+    dz = p - z
+    ez = np.exp(z * tau_on)[None, :]
+    ep = E[:, on] if (t0 == 0.0 and E is not None) else np.exp(p[:, None] * tau_on[None, :])
+    fm = factorial(m)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if m == 0:
+            res = (ep - ez) / dz[:, None]
+        else:
+            w = dz[:, None] * tau_on[None, :]
+            poly = np.zeros(w.shape, dtype=complex)
+            for n in range(m, -1, -1):
+                poly = poly * w + 1.0 / factorial(n)
+            res = fm * (ep - ez * poly) / (dz ** (m + 1))[:, None]
+    # |w| < 2 + m: Taylor series (tau sorted, so a prefix of each row)
+    lim = (2.0 + m) / np.maximum(np.abs(dz), 1e-300)
+    small = tau_on[None, :] < lim[:, None]
+    if np.any(small):
+        rows, cols = np.nonzero(small)
+        taub = tau_on[cols]
+        ws = dz[rows] * taub
+        acc = np.full(ws.shape, 1.0 / factorial(_NSERIES + m + 1), dtype=complex)
+        for n in range(_NSERIES - 1, -1, -1):
+            acc = acc * ws + 1.0 / factorial(n + m + 1)
+        res[rows, cols] = fm * taub ** (m + 1) * np.exp(z * taub) * acc
+    out[:, on] = res
+    return out
+
+
+def _foh_at_knots(p, tk, yk):
+    """Unit response of each mode at the knots of a piecewise-linear input (exact), shape (M, K)."""
+    h = np.diff(tk)
+    M, K = p.size, tk.size
+    out = np.zeros((M, K), dtype=complex)
+    if K < 2:
+        return out
+    uniform = np.allclose(h, h[0], rtol=1e-10, atol=0.0)
+    if uniform:
+        ph = p * h[0]
+        a = np.exp(ph)
+        f1 = h[0] * phi(1, ph)
+        f2 = h[0] * phi(2, ph)
+        b1, b0 = f2, f1 - f2  # coefficient of y_{k+1}, y_k
+        for j in range(M):
+            # out[n] = a out[n-1] + b0 y_{n-1} + b1 y_n, out[0] = 0
+            out[j] = lfilter([b1[j], b0[j]], [1.0, -a[j]], yk, zi=np.array([-b1[j] * yk[0]]))[0]
+        return out
+    ph = p[:, None] * h[None, :]
+    a = np.exp(ph)
+    f1 = h * phi(1, ph)
+    f2 = h * phi(2, ph)
+    c0 = (f1 - f2) * yk[None, :-1]
+    c1 = f2 * yk[None, 1:]
+    acc = np.zeros(M, dtype=complex)
+    for k in range(K - 1):
+        acc = a[:, k] * acc + c0[:, k] + c1[:, k]
+        out[:, k + 1] = acc
+    return out
+
+
+def _foh_response(p, tk, yk, t):
+    """Unit response at arbitrary times t of a piecewise-linear input through knots (tk, yk), held after."""
+    Yk = _foh_at_knots(p, tk, yk)
+    idx = np.clip(np.searchsorted(tk, t, side="right") - 1, 0, tk.size - 1)
+    hh = t - tk[idx]
+    if np.all(np.abs(hh) <= 1e-13 * np.maximum(np.abs(t), 1.0)):
+        return Yk[:, idx]
+    slope = np.concatenate([np.diff(yk) / np.diff(tk), [0.0]])
+    w = p[:, None] * hh[None, :]
+    return (np.exp(w) * Yk[:, idx] + yk[idx][None, :] * hh[None, :] * phi(1, w)
+            + slope[idx][None, :] * hh[None, :] ** 2 * phi(2, w))
+
+
+def mode_response(p, ref, t_hat, T: float, E=None):
+    r"""``\int_0^t e^{p(t-s)} r(s) ds`` for every mode p and time (dimensionless), shape (M, nt).
+
+    Parameters
+    ----------
+    p : complex ndarray (M,)
+    ref : Reference
+        In physical time (scaled here by T).
+    t_hat : ndarray (nt,)
+        Dimensionless times, increasing, starting at 0.
+    E : ndarray (M, nt), optional
+        ``exp(p t_hat)`` if already computed.
+    """
+    p = np.asarray(p, dtype=complex)
+    if isinstance(ref, ExpPolyReference):
+        out = np.zeros((p.size, t_hat.size), dtype=complex)
+        for term in ref.terms:
+            out += term.scaled(T).coef * _term_response(p, term.scaled(T), t_hat, E)
+        return out
+    if isinstance(ref, FunctionReference):
+        ref = ref.sampled(t_hat * T)
+    if isinstance(ref, SampledReference):
+        tk, yk = ref.knots(t_hat[-1] * T)
+        return _foh_response(p, tk / T, yk, t_hat)
+    raise TypeError(f"unsupported reference {type(ref).__name__}")
