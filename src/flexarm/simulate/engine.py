@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .openloop import OUTPUT_KEYS, OpenLoopModel
-from .propagate import mode_response
+from .propagate import exp_grid, mode_parts
 from .secular import closed_loop_modes
 
 __all__ = ["InitialModal", "closed_loop_response"]
@@ -184,14 +184,26 @@ def closed_loop_response(plant: OpenLoopModel, ki: float, t, reference, *, distu
     out = np.zeros((coef.shape[0], t.size))
     blocks = _blocks(M, t.size)
     for n, blk in enumerate(blocks):
+        # Z = cinit E + beta Y + delta D with Y, D = s E - W Ez + dense + sparse: never formed, only coef @ Z
         pb = p[blk]
-        E = np.exp(pb[:, None] * th[None, :])
-        Z = cinit[blk, None] * E
-        if reference is not None:
-            Z += beta[blk, None] * mode_response(pb, reference, th, T, E)
-        if disturbance is not None:
-            Z += dlt[blk, None] * mode_response(pb, disturbance, th, T, E)
-        out += (coef[:, blk] @ Z).real
+        cb = coef[:, blk]
+        E = exp_grid(pb, th)
+        a = cinit[blk].copy()
+        acc = np.zeros((coef.shape[0], t.size), dtype=complex)
+        for src, gain in ((reference, beta[blk]), (disturbance, dlt[blk])):
+            if src is None:
+                continue
+            parts = mode_parts(pb, src, th, T, E)
+            a += gain * parts.s
+            if parts.W.shape[1]:
+                acc -= (cb @ (gain[:, None] * parts.W)) @ parts.Ez
+            if parts.dense is not None:
+                acc += cb @ (gain[:, None] * parts.dense)
+            if parts.rows.size:
+                contrib = cb[:, parts.rows] * (gain[parts.rows] * parts.vals)[None, :]
+                np.add.at(acc.T, parts.cols, contrib.T)
+        acc += (cb * a[None, :]) @ E
+        out += acc.real
         if progress is not None:
             progress((n + 1) / len(blocks))
 

@@ -1,0 +1,79 @@
+r"""Fig. 6 of Liu & Lin (2013): disturbance rejection -- and why its set-up must be read carefully.
+
+Problem
+-------
+The loop of Fig. 5 (k = 0.4, k_I = 7.533) at its 1 N steady state, with an initial
+joint-angle offset ``theta(0) - theta_ss = Delta_theta = -0.2 rad``, "the flexible link
+remaining in the steady state". With the tip pinned, the link must deform; three readings
+(docs/simulation.md §6, ``flexarm.simulate.initial``):
+
+``issue``
+    ``w(x,0) = w_ss + Delta_theta phi(x)``, ``phi = x - 3x^2/(2l) + x^3/(2l^2)``, zero
+    velocities, integrator unchanged. phi is the static shape of the root moment
+    ``3 EI/l``, so the initial root moment ``u_ss + 3 EI Delta_theta/l`` differs from the
+    controller output ``u(0) = u_ss``: in modal coordinates ``eta_m(0) - u(0) =
+    3 EI Delta_theta/l`` for every m. The residues of lambda, y and the shear have constant
+    magnitude and the high closed-loop modes decay at bounded rates (``k_I b_m/2``), so
+    the modal series of lambda(t) has terms that do not decay: the exact response is
+    not a function, and every truncation is N-dependent.
+``bumpless``
+    The same shape with the integrator set to its root moment (the arm held at the
+    offset angle and handed to the controller): lambda, y, shear, u, theta converge;
+    tau does not (the control error jumps at t = 0 and the joint-torque residues grow
+    like the mode frequency).
+``smooth``
+    ``w(x,0) = w_ss + Delta_theta psi(x)``, psi a combination of the first two
+    pinned-pinned modes with ``psi'(0) = 1`` that leaves the root moment and y unchanged;
+    integrator unchanged. Compatible with the closed loop: every output converges like N^-3.
+
+The figure shows the ``smooth`` reading: it is the only one whose panels (a)-(c),
+including the joint torque of panel (b), are functions that the engines can converge
+to. The table printed below shows the N-dependence of all three.
+"""
+
+
+from flexarm import static_solution
+from flexarm.simulate import simulate
+from flexarm.simulate.scenarios import FIG6_READING, fig6
+
+readings = ("issue", "bumpless", "smooth")
+results = {r: simulate(**fig6(r), modes=128) for r in readings}
+shown = results[FIG6_READING]
+static = static_solution(1.0)
+
+convergence = {r: {key: (e["max_abs_change"], e["converging"]) for key, e in res.error_estimate.items()}
+               for r, res in results.items()}
+issue_min_lambda = {n: float(simulate(**fig6("issue"), modes=n, estimate_error=False).lam.min())
+                    for n in (16, 64, 256)}
+theta_final = float(shown.theta[-1])
+initial_contact_force = {r: float(res.lam[0]) for r, res in results.items()}
+
+
+def visualize():
+    """Fig. 6 panels for the shown reading, plus lambda(t) of the issue's reading for three N."""
+    import matplotlib.pyplot as plt
+
+    fig = shown.plot(label=f"{FIG6_READING} reading, modal N = 128")
+    fig.suptitle("Fig. 6: theta(0) - theta_ss = -0.2 rad (smooth reading); k = 0.4, k_I = 7.533", fontsize=10)
+    fig2, ax = plt.subplots(figsize=(7, 3))
+    for n in (16, 64, 256):
+        r = simulate(**{**fig6("issue"), "t_end": 0.2}, modes=n, estimate_error=False, dt=2e-4)
+        ax.plot(r.t, r.lam, lw=0.8, label=f"N = {n}")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("lambda [N]")
+    ax.set_title("issue reading: lambda(t) depends on N (no limit)", fontsize=10)
+    ax.legend(fontsize=8)
+    fig2.tight_layout()
+    return fig, fig2
+
+
+if __name__ == "__main__":
+    for r, res in results.items():
+        print(f"\n== reading '{r}' ==")
+        print(res)
+    print("\nissue reading, min lambda vs N:", {n: round(v, 2) for n, v in issue_min_lambda.items()})
+    print(f"theta(2 s) = {theta_final:.6g} rad (steady state {static.theta:.6g} rad)")
+    import matplotlib.pyplot as plt
+
+    visualize()
+    plt.show()
