@@ -109,3 +109,17 @@ def test_bad_reference_file_keeps_existing_output(run_cli, tmp_path, text, fragm
     assert code == 2 and fragment in err and err.count("\n") == 1
     assert out_csv.read_text() == "previous result\n"
     assert not list(tmp_path.glob(".out.csv.*"))  # no temporary left behind
+
+
+def test_params_file_and_disturbance(run_cli, tmp_path):
+    from flexarm import load_arm, static_solution
+
+    toml = tmp_path / "arm.toml"
+    toml.write_text("[arm]\nrho = 0.5\nlength = 1.2\nEI = 9.0\nhub_inertia = 0.02\n")
+    code, out, err = run_cli("simulate", "--params", toml, "--modes", "16", "--t-end", "6", "--dt", "0.01",
+                             "--disturbance", "0.2*step(t - 1)", "--no-error-estimate", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    s = static_solution(1.0, load_arm(toml))
+    assert d["final"]["theta"] == pytest.approx(s.theta, rel=1e-5)  # integral action rejects the step disturbance
+    assert d["final"]["u"] == pytest.approx(s.u, rel=1e-5)

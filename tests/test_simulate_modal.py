@@ -22,16 +22,19 @@ K, KI = paper.K_SIM, paper.K_I
 
 
 # ------------------------------------------------------------------------------------------------ roots
-@pytest.mark.parametrize("k, ki, N", [(0.4, 7.533, 60), (-3.0, 2.0, 40), (0.45, 80.0, 50), (0.2, 0.01, 30)])
+@pytest.mark.parametrize("k, ki, N", [(0.4, 7.533, 60), (-3.0, 2.0, 40), (0.45, 80.0, 50), (0.2, 0.01, 30),
+                                      (0.9, 7.533, 40), (-10.0, 300.0, 40)])
 def test_roots_match_eigenvalues_and_identities(k, ki, N):
     m = np.arange(1, N + 1)
     kb = ki * 2 * (1 - k + k * (-1.0) ** m)
     cl = closed_loop_modes(m, kb, ki)
     ev = np.linalg.eigvals(_closed_matrix(m, kb, ki))
-    ev = np.sort_complex(ev[ev.imag >= -1e-9 * np.abs(ev)])
-    got = np.sort_complex(cl.p)
+    ev = ev[ev.imag >= -1e-9 * np.abs(ev)]
+    got = cl.p
     assert got.size == ev.size
-    assert np.max(np.abs(got - ev) / np.abs(ev)) < 1e-9  # eig itself is the less accurate of the two
+    dist = np.abs(ev[:, None] - got[None, :])
+    # each eigenvalue has a root next to it and vice versa (eig itself is the less accurate of the two)
+    assert np.max(dist.min(axis=1) / np.abs(ev)) < 1e-9 and np.max(dist.min(axis=0) / np.abs(got)) < 1e-9
     assert cl.checks["trace_residual"] < 1e-12 and cl.checks["inverse_sum_residual"] < 1e-10
     F, dF = secular(cl.p, m, kb, ki)
     assert np.max(np.abs(cl.rho * dF - 1)) < 1e-7  # naive evaluation of F' for the check
@@ -315,8 +318,11 @@ def test_bad_input(kwargs, fragment):
     assert fragment in str(e.value)
 
 
-@pytest.mark.skipif(fem_available(), reason="checks the message while the FE engine is absent")
-def test_fem_absent_message():
+def test_fem_absent_message(monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "flexarm.simulate.fem", None)  # as in a build without the FE engine
+    assert not fem_available()
     with pytest.raises(InputError, match="finite-element engine"):
         simulate(method="fem")
 
