@@ -47,6 +47,9 @@ products = {n: simulate(**fig5(), method="product", modes=n, estimate_error=Fals
 product_vs_modal = {n: {key: float(np.max(np.abs(p[key] - result[key]))) for key in ("lambda", "tau", "theta")}
                     for n, p in products.items()}
 
+#: the simulated joint angle settles on the closed-form static value (printed: 4.439e-2 rad)
+HEADLINE = {"name": "theta(8 s) [rad]", "value": final_values["theta"], "expected": static.theta, "rtol": 1e-9}
+
 
 def visualize():
     """The three panels of Fig. 5 (exact modal response) with the paper's N = 1 and N = 4 products."""
@@ -71,7 +74,6 @@ if __name__ == "__main__":
     print("\nproduct (paper's model) vs exact, largest difference:")
     for n, d in product_vs_modal.items():
         print(f"  N = {n}: " + ", ".join(f"{k} {v:.2e}" for k, v in d.items()))
-    import matplotlib.pyplot as plt
+    from flexarm.fileio import save_figure
 
-    visualize()
-    plt.show()
+    save_figure(visualize(), "fig5_force_regulation.png")

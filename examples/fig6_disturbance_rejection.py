@@ -48,14 +48,23 @@ issue_min_lambda = {n: float(simulate(**fig6("issue"), modes=n, estimate_error=F
 theta_final = float(shown.theta[-1])
 initial_contact_force = {r: float(res.lam[0]) for r, res in results.items()}
 
+#: the disturbance is rejected: theta returns to the static value (decay 5.4 1/s: ~2e-5 left after 2 s)
+HEADLINE = {"name": "theta(2 s) [rad]", "value": theta_final, "expected": static.theta, "rtol": 1e-3}
+
 
 def visualize():
-    """Fig. 6 panels for the shown reading, plus lambda(t) of the issue's reading for three N."""
-    import matplotlib.pyplot as plt
-
+    """Fig. 6 panels (a) lambda, (b) tau and EI v_xx(0,t), (c) theta for the shown (smooth) reading."""
     fig = shown.plot(label=f"{FIG6_READING} reading, modal N = 128")
     fig.suptitle("Fig. 6: theta(0) - theta_ss = -0.2 rad (smooth reading); k = 0.4, k_I = 7.533", fontsize=10)
-    fig2, ax = plt.subplots(figsize=(7, 3))
+    return fig
+
+
+def visualize_issue_reading():
+    """lambda(t) of the issue's reading for three N: it has no limit as N grows."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7, 3))
+    ax = fig.subplots()
     for n in (16, 64, 256):
         r = simulate(**{**fig6("issue"), "t_end": 0.2}, modes=n, estimate_error=False, dt=2e-4)
         ax.plot(r.t, r.lam, lw=0.8, label=f"N = {n}")
@@ -63,8 +72,8 @@ def visualize():
     ax.set_ylabel("lambda [N]")
     ax.set_title("issue reading: lambda(t) depends on N (no limit)", fontsize=10)
     ax.legend(fontsize=8)
-    fig2.tight_layout()
-    return fig, fig2
+    fig.tight_layout()
+    return fig
 
 
 if __name__ == "__main__":
@@ -73,7 +82,7 @@ if __name__ == "__main__":
         print(res)
     print("\nissue reading, min lambda vs N:", {n: round(v, 2) for n, v in issue_min_lambda.items()})
     print(f"theta(2 s) = {theta_final:.6g} rad (steady state {static.theta:.6g} rad)")
-    import matplotlib.pyplot as plt
+    from flexarm.fileio import save_figure
 
-    visualize()
-    plt.show()
+    save_figure(visualize(), "fig6_disturbance_rejection.png")
+    save_figure(visualize_issue_reading(), "fig6_issue_reading.png")

@@ -5,8 +5,6 @@ import json
 import numpy as np
 import pytest
 
-from flexarm.simulate import fem_available
-
 
 def test_default_run_csv_json(run_cli, tmp_path):
     csv = tmp_path / "fig5.csv"
@@ -64,11 +62,9 @@ def test_compare(run_cli):
     assert code == 0, err
     d = json.loads(out)["compare"]
     assert d["differences"]["modal-product"]["lambda"] < 1e-3
-    if not fem_available():
-        assert "fem" in d["unavailable"]
+    assert d["differences"]["modal-fem"]["lambda"] < 1e-2
 
 
-@pytest.mark.skipif(not fem_available(), reason="flexarm.simulate.fem (finite-element engine) not in this build")
 def test_compare_with_fem(run_cli):
     code, out, err = run_cli("simulate", "--compare", "--modes", "64", "--elements", "32", "--no-error-estimate",
                              "--json")

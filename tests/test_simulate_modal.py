@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from flexarm import PAPER_ARM, Arm, G_lambda_u, G_yu, InputError, paper, static_solution
-from flexarm.simulate import fem_available, samples, simulate
+from flexarm.simulate import samples, simulate
 from flexarm.simulate.engine import InitialModal, closed_loop_response
 from flexarm.simulate.initial import modal_initial
 from flexarm.simulate.modal import modal_plant
@@ -318,16 +318,6 @@ def test_bad_input(kwargs, fragment):
     assert fragment in str(e.value)
 
 
-def test_fem_absent_message(monkeypatch):
-    import sys
-
-    monkeypatch.setitem(sys.modules, "flexarm.simulate.fem", None)  # as in a build without the FE engine
-    assert not fem_available()
-    with pytest.raises(InputError, match="finite-element engine"):
-        simulate(method="fem")
-
-
-@pytest.mark.skipif(not fem_available(), reason="flexarm.simulate.fem (finite-element engine) not in this build")
 def test_modal_vs_fem_fig5():
     m = simulate(**fig5(), modes=128, estimate_error=False)
     f = simulate(**fig5(), method="fem", elements=32, estimate_error=False)
@@ -335,7 +325,6 @@ def test_modal_vs_fem_fig5():
     assert np.max(np.abs(m.theta - f.theta)) < 1e-5
 
 
-@pytest.mark.skipif(not fem_available(), reason="flexarm.simulate.fem (finite-element engine) not in this build")
 def test_modal_vs_fem_fig6_bumpless():
     m = simulate(**fig6("bumpless"), modes=128, estimate_error=False)
     f = simulate(**fig6("bumpless"), method="fem", elements=32, estimate_error=False)

@@ -114,7 +114,7 @@ def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, 
     if as_json:
         d = res.to_dict()
         if cmp:
-            d["compare"] = {"differences": cmp["differences"], "unavailable": cmp["unavailable"],
+            d["compare"] = {"differences": cmp["differences"],
                             "engines": {m: {"resolution": r.resolution, "final": r.final,
                                             "error_estimate": r.error_estimate}
                                         for m, r in cmp["results"].items()}}
@@ -125,7 +125,5 @@ def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, 
             click.echo("\nLargest differences between engines:")
             for pair, diffs in cmp["differences"].items():
                 click.echo(f"  {pair:<15} " + "  ".join(f"{key} {v:.3e}" for key, v in diffs.items()))
-            for m, why in cmp["unavailable"].items():
-                click.echo(f"  {m}: not run ({why})")
     for w in res.warnings:
         warn(w)

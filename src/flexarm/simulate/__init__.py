@@ -24,7 +24,6 @@ The conventions (dimensionless time ``t/T``, ``u = EI v_xx(0,t)``, the controlle
 
 from __future__ import annotations
 
-import inspect
 import math
 
 import numpy as np
@@ -65,7 +64,6 @@ __all__ = [
     "constant",
     "exponential",
     "expression",
-    "fem_available",
     "from_csv",
     "ramp",
     "samples",
@@ -79,15 +77,6 @@ METHODS = ("modal", "product", "fem")
 MAX_MODES = 10_000
 MAX_SAMPLES = 5_000_000
 _ESTIMATED = ("lambda", "y", "u", "tau", "theta", "shear", "theta_dot", "theta_ddot")
-
-
-def fem_available() -> bool:
-    """True when the finite-element engine :mod:`flexarm.simulate.fem` is installed."""
-    try:
-        from . import fem  # noqa: F401
-    except ImportError:
-        return False
-    return True
 
 
 def time_grid(t_end, dt=None) -> np.ndarray:
@@ -154,11 +143,8 @@ def _run_series(method, arm, k, ki, t, ref, dist, N, xs, opts, progress):
 
 
 def _run_fem(arm, k, ki, t, ref, dist, E, xs, opts):
-    try:
-        from .fem import simulate_fem
-    except ImportError:
-        raise InputError("method 'fem' needs the finite-element engine flexarm.simulate.fem, which is not "
-                         "part of this installation; use method 'modal' or 'product'") from None
+    from .fem import simulate_fem
+
     if opts["initial"] is not None:
         raise InputError("the fem engine starts from rest, a steady state or the Fig. 6 perturbation only; "
                          "a custom initial state needs method 'modal'")
@@ -170,14 +156,9 @@ def _run_fem(arm, k, ki, t, ref, dist, E, xs, opts):
         raise InputError("the fem engine implements the 'issue' and 'bumpless' Fig. 6 readings, not 'smooth'")
     yd = ref(t)
     d = dist(t) if dist is not None else None
-    extra = {}
-    try:  # the agreed interface has no such flag; skip the engine's own second run if it offers one
-        if "estimate_error" in inspect.signature(simulate_fem).parameters:
-            extra["estimate_error"] = False
-    except (TypeError, ValueError):  # pragma: no cover
-        pass
+    # the error estimate (E/2, E/4) is made by simulate() itself, not by the engine
     out = simulate_fem(arm, k, ki, t, yd, elements=E, steady_lambda=steady, delta_theta=dth, disturbance=d,
-                       residual_inertia=opts["residual_inertia"], x=xs, **extra)
+                       residual_inertia=opts["residual_inertia"], x=xs, estimate_error=False)
     out = dict(out)
     if "theta_ddot" not in out:
         out["theta_ddot"] = (out["tau"] - out["u"]) / (arm.hub_inertia - opts["residual_inertia"])

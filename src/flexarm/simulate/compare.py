@@ -15,17 +15,13 @@ COMPARED = ("lambda", "y", "u", "tau", "theta", "shear", "theta_dot")
 def compare_engines(methods=("modal", "product", "fem"), **case) -> dict:
     """Simulate ``case`` (keyword arguments of :func:`flexarm.simulate.simulate`) with each engine.
 
-    Engines that are not installed (the FE engine in a build without it) are
-    listed under ``unavailable``. Returns ``{"results": {method: SimulationResult},
-    "differences": {"a-b": {signal: max |a - b|}}, "unavailable": {method: reason}}``.
+    Returns ``{"results": {method: SimulationResult},
+    "differences": {"a-b": {signal: max |a - b|}}}``.
     """
-    from . import fem_available, simulate
+    from . import simulate
 
-    results, unavailable = {}, {}
+    results = {}
     for m in methods:
-        if m == "fem" and not fem_available():
-            unavailable[m] = "flexarm.simulate.fem is not installed"
-            continue
         opts = dict(case)
         if m == "product":
             opts.pop("x", None)
@@ -34,4 +30,4 @@ def compare_engines(methods=("modal", "product", "fem"), **case) -> dict:
     for a, b in itertools.combinations(results, 2):
         ra, rb = results[a], results[b]
         diffs[f"{a}-{b}"] = {key: float(np.max(np.abs(ra[key] - rb[key]))) for key in COMPARED}
-    return {"results": results, "differences": diffs, "unavailable": unavailable}
+    return {"results": results, "differences": diffs}
