@@ -30,5 +30,5 @@ def test_fig6_example():
     mins = g["issue_min_lambda"]
     assert mins[256] < mins[16] < 0  # issue reading: lambda < 0 and N-dependent
     assert all(conv for _, conv in g["convergence"]["smooth"].values())
-    figs = g["visualize"]()
-    assert len(figs) == 2
+    assert len(g["visualize"]().axes) >= 3  # panels (a)-(c)
+    assert len(g["visualize_issue_reading"]().axes[0].lines) == 3  # lambda(t) for N = 16, 64, 256
