@@ -629,15 +629,19 @@ def _solve_modes(plant, ki, n, integrator=False):
     if np.any(easy):
         e = np.flatnonzero(easy)
         g = _guesses(plant, n[e], ki)
-        pe, conv = _newton(plant, ki, g, maxstep=0.1 * gap[e])
+        on_axis = p_open[e].imag == 0  # real open-loop poles (perturbed plants): keep Newton on the real axis
+        g = np.where(on_axis, g.real + 0j, g)
+        pe, conv = _newton(plant, ki, g, maxstep=0.1 * gap[e], real=on_axis if np.any(on_axis) else None)
         moved = ~conv | (np.abs(pe - g) > 0.2 * gap[e])
         out[e] = pe
         easy[e[moved]] = False
     hard = np.flatnonzero(~easy)
-    # track each hard mode and its conjugate (and the integrator), in the whole plane
-    starts = np.concatenate([p_open[hard], np.conj(p_open[hard])])
-    scale = np.concatenate([gap[hard], gap[hard]])
-    origin = np.concatenate([hard, hard])
+    # track each hard mode and its conjugate (and the integrator), in the whole plane; a real open-loop
+    # pole (a perturbed plant, flexarm.robust) is its own conjugate and is started once
+    cj = hard[p_open[hard].imag != 0]
+    starts = np.concatenate([p_open[hard], np.conj(p_open[cj])])
+    scale = np.concatenate([gap[hard], gap[cj]])
+    origin = np.concatenate([hard, cj])
     if integrator:
         starts = np.concatenate([[0j], starts])
         scale = np.concatenate([[abs(p_open[0])], scale])
@@ -949,7 +953,7 @@ def stability_degree(plant_or_k, ki: float, *, arm: Arm = PAPER_ARM, _poles=None
             if tail.infimum >= best or not tail.attained or nmax >= _TAIL_NMAX:
                 break
             need = plant.tail_modes_needed(ki, best) if hasattr(plant, "tail_modes_needed") else 4 * nmax
-            top = int(min(max(need, 2 * nmax), _TAIL_NMAX))
+            top = int(min(max(need, 2 * nmax), _TAIL_NMAX, getattr(plant, "max_modes", _TAIL_NMAX)))
             for lo in range(nmax + 1, top + 1, 50_000):  # chunks keep the memory small
                 new = np.arange(lo, min(lo + 50_000, top + 1))
                 p, _, _ = _solve_modes(plant, ki, new)
@@ -1096,8 +1100,8 @@ def closed_loop_poles(plant_or_k, ki: float, *, radius: float = 2000.0, arm: Arm
         if w.count != counted:
             full = np.concatenate([poles, np.conj(poles[poles.imag > 0])])
             extra = np.array(_search_missing(plant, ki, full, r_used), dtype=complex)
+            extra = np.where(np.abs(extra.imag) < 1e-12 * np.abs(extra), extra.real + 0j, extra)  # snap reals first
             extra = extra[(extra.imag >= 0) & (np.abs(extra) <= r_used)]
-            extra = np.where(np.abs(extra.imag) < 1e-12 * np.abs(extra), extra.real + 0j, extra)
             found_extra = int(extra.size)
             poles = np.concatenate([poles, extra])
             labels = np.concatenate([labels, -np.ones(extra.size, int)])

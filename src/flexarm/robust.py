@@ -1,0 +1,629 @@
+r"""Robustness model: the integral force loop under implementation errors, exactly.
+
+The paper's loop (Eqs. 18-20, 28) assumes exact hub-inertia compensation
+``tau = I_h theta_ddot + u``, exact force and shear sensors and no delay. This
+module builds the plant from the input u with the main implementation errors
+as an exact (infinite-dimensional) transfer function in the plant protocol of
+:mod:`flexarm.closedloop`, so that :func:`flexarm.closedloop.closed_loop_poles`
+and :func:`flexarm.closedloop.stability_degree` give its closed-loop poles and
+stability degree over all modes (derivations in ``docs/robustness.md``):
+
+* **Hub-inertia estimate error** ``tau = I_h_hat theta_ddot + u``: the hub
+  equation (5) becomes ``dI theta_ddot = u + EI w_xx(0)``, ``dI = I_h - I_h_hat``
+  (either sign), so the root moment is ``u - dI s^2 theta`` and, with
+  ``theta/M = (l/(2 EI beta)) R/S`` (derivation Sec. 4),
+
+  .. math:: G(\hat s) = \frac{\beta}{2l}\,\frac{N(\beta,k)}{S - (\Delta\varepsilon/2)\beta^3 R},
+            \qquad \Delta\varepsilon = \frac{\Delta I}{\rho l^3},
+
+  i.e. ``num = N/beta``, ``den = 2l (S/beta^2 + (d_eps/2) s_hat^2 R/beta^3)``.
+  The poles are the roots of ``D_d = 2S - d_eps beta^3 R``: for ``dI > 0`` the
+  force poles of Eq. (16) with ``eps = d_eps`` (in ``(c_{n-1}, n pi)``); for
+  ``dI < 0`` one root in each ``(n pi, c_n)`` plus one real pair ``+-sigma``
+  (a negative point inertia), ``sigma ~ (sqrt 2/|d_eps|)^(2/3)``.
+* **Sensor gain errors** ``y = (k-1)[g_s EI v_xxx(0) + g_lambda lambda] + g_lambda lambda``:
+  ``G = g G_yu(k')`` with the effective weight ``k' = k g_lambda / g`` and gain
+  ``g = (1-k) g_s + k g_lambda`` (:func:`effective_weight`).
+* **Loop delay** ``tau_d``: ``num`` times ``exp(-s_hat tau_d/T)``.
+* **Structural damping** (optional, Kelvin-Voigt ``EI -> EI(1 + c d/dt)``):
+  every formula above holds with ``beta^4 = -s_hat^2/(1 + c_hat s_hat)``,
+  ``c_hat = c/T`` (the sensor forces and the root moment carry the same factor,
+  which cancels): stiffness-proportional modal damping ``zeta_n = c_hat w_n/2``.
+  It is given as ``damping = zeta_1 = c_hat pi^2/2``, the damping ratio of the
+  first pinned-pinned mode.
+
+High modes (first order in k_I, exact up to ``O(e^{-2 beta})``): with
+``beta_n = n pi + eta_n`` the open-loop poles solve
+``tan eta = x/(x-1)``, ``x = d_eps beta^3/2``, and with ``u = eta + pi/4``
+
+.. math:: \text{decay}_n = k_I\,g\,\cos u\,\bigl[2(1-k')\sin u + \sqrt2\,(-1)^n k'\bigr]
+          \;(\times\cos(\omega_n\hat\tau_d)) \;+\; \zeta_n\omega_n,
+
+which is ``k_I (1 - k + k(-1)^n)`` at ``u = pi/4`` (the exact compensation of
+:mod:`flexarm.closedloop`). ``dI > 0`` drives u from ``pi/4`` towards
+``-pi/2`` as n grows: every mode past the zero crossing (pole below the zero
+of N, broken interlacing) grows; ``dI < 0`` drives u to ``pi/2``: the decay
+tends to 0. See :class:`RobustPlant.tail`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .arm import PAPER_ARM, Arm
+from .closedloop import (
+    K_MINIMUM_PHASE,
+    K_PASSIVE,
+    ClosedLoopPoles,
+    StabilityDegree,
+    TailBound,
+    check_ki,
+    closed_loop_poles,
+    stability_degree,
+    yu_asymptotic_pole,
+    yu_tail,
+)
+from .roots import _clamped_pinned, _newton_bracketed
+from .special import beta_from_shat, force_pole_function, terms
+from .transfer import _reduced_derivatives
+from .validation import InputError, check_finite, check_k, check_positive
+
+__all__ = [
+    "MAX_DAMPING",
+    "RobustPlant",
+    "effective_weight",
+    "perturbed_plant",
+    "robust_poles",
+    "robust_stability_degree",
+    "asymptotic_decay",
+]
+
+#: largest first-mode damping ratio accepted (structural damping of a metal link is 1e-4 .. 1e-2)
+MAX_DAMPING = 0.05
+_SQRT2 = math.sqrt(2.0)
+_TAIL_NMAX = 1_000_000
+
+
+def effective_weight(k: float, g_lambda: float = 1.0, g_shear: float = 1.0) -> tuple[float, float]:
+    r"""Effective output weight ``k'`` and overall gain ``g`` under sensor gain errors.
+
+    The measured output ``y = (k-1)[g_s EI v_xxx(0) + g_lambda lambda] + g_lambda lambda``
+    is ``(beta/2l)[(1-k) g_s P + k g_lambda Q]/S = g G_yu(k')`` with
+    ``g = (1-k) g_s + k g_lambda`` and ``k' = k g_lambda / g`` (derivation: Eq. 20
+    with ``shear/u = -(beta/2l) P/S``, ``lambda/u = (beta/2l) Q/S``).
+
+    Examples
+    --------
+    >>> effective_weight(0.4, 1.1, 1.0)
+    (0.423076923076923..., 1.04)
+    """
+    k = check_k(k)
+    gl = check_positive("g_lambda", g_lambda)
+    gs = check_positive("g_shear", g_shear)
+    g = (1.0 - k) * gs + k * gl
+    if g == 0.0:
+        raise InputError(f"the effective sensor gain (1-k) g_shear + k g_lambda is 0 (k = {k:g}, "
+                         f"g_lambda = {gl:g}, g_shear = {gs:g}): the loop is open")
+    return k * gl / g, g
+
+
+def _check_nonneg(name, value, unit):
+    x = check_finite(name, value)
+    if x < 0:
+        raise InputError(f"{name} must be >= 0 [{unit}], got {value!r}")
+    return x
+
+
+@dataclass(frozen=True)
+class RobustPlant:
+    r"""The plant from u with implementation errors, in the plant protocol of :mod:`flexarm.closedloop`.
+
+    Parameters
+    ----------
+    k : float
+        Designed output weight (Eq. 18), k < 1.
+    arm : Arm
+        The true arm.
+    delta_inertia : float
+        Residual hub inertia ``dI = I_h - I_h_hat`` [kg m^2], ``dI <= I_h``
+        (``dI = I_h``: no acceleration feedback at all).
+    g_lambda, g_shear : float
+        Gains (> 0) of the contact-force and root-shear sensors (1 = exact).
+    delay : float
+        Loop delay tau_d [s] (>= 0) between the measured output and the input.
+    damping : float
+        Kelvin-Voigt damping as the damping ratio of the first pinned-pinned
+        mode, ``zeta_1 = c pi^2/(2T)``, ``0 <= zeta_1 <= 0.05``.
+
+    Mode labels: for ``dI < 0`` labels 1 and 2 are the real pair (``+sigma``
+    side, ``-sigma`` side), label ``m + 2`` is the m-th oscillatory mode; else
+    label m is the m-th oscillatory mode.
+    """
+
+    k: float
+    arm: Arm = PAPER_ARM
+    delta_inertia: float = 0.0
+    g_lambda: float = 1.0
+    g_shear: float = 1.0
+    delay: float = 0.0
+    damping: float = 0.0
+    _cache: dict = field(default_factory=dict, compare=False, repr=False, hash=False)
+
+    def __post_init__(self):
+        if not isinstance(self.arm, Arm):
+            raise InputError(f"arm must be a flexarm.Arm, got {type(self.arm).__name__}")
+        object.__setattr__(self, "k", check_k(self.k))
+        dI = check_finite("delta_inertia", self.delta_inertia)
+        if dI > self.arm.hub_inertia:
+            raise InputError(f"delta_inertia = I_h - I_h_hat must be <= I_h = {self.arm.hub_inertia:g} kg m^2 "
+                             f"(the estimate I_h_hat cannot be negative), got {self.delta_inertia!r}")
+        object.__setattr__(self, "delta_inertia", dI)
+        object.__setattr__(self, "delay", _check_nonneg("delay", self.delay, "s"))
+        z = _check_nonneg("damping", self.damping, "damping ratio of mode 1")
+        if z > MAX_DAMPING:
+            raise InputError(f"damping (zeta_1) must be <= {MAX_DAMPING:g}, got {self.damping!r}")
+        object.__setattr__(self, "damping", z)
+        ke, g = effective_weight(self.k, self.g_lambda, self.g_shear)
+        object.__setattr__(self, "g_lambda", float(self.g_lambda))
+        object.__setattr__(self, "g_shear", float(self.g_shear))
+        self._cache.update(k_eff=ke, gain=g)
+
+    # -- derived ------------------------------------------------------------
+    @property
+    def length(self) -> float:
+        return self.arm.length
+
+    @property
+    def k_eff(self) -> float:
+        """Effective output weight ``k'`` (:func:`effective_weight`)."""
+        return self._cache["k_eff"]
+
+    @property
+    def gain(self) -> float:
+        """Overall sensor gain ``g``: ``G = g G_yu(k')`` without inertia error."""
+        return self._cache["gain"]
+
+    @property
+    def delta_eps(self) -> float:
+        """``d_eps = dI / (rho l^3)``."""
+        return self.delta_inertia / (self.arm.rho * self.arm.length**3)
+
+    @property
+    def tau_hat(self) -> float:
+        """Delay in units of T."""
+        return self.delay / self.arm.T
+
+    @property
+    def c_hat(self) -> float:
+        """Kelvin-Voigt coefficient c/T (``zeta_n = c_hat w_n / 2``)."""
+        return 2.0 * self.damping / math.pi**2
+
+    @property
+    def n_real(self) -> int:
+        """Number of labels taken by the real open-loop pole pair (2 for dI < 0, else 0)."""
+        return 2 if self.delta_inertia < 0 else 0
+
+    @property
+    def omega_cut(self) -> float:
+        """Highest undamped frequency treated as an oscillatory mode (inf without damping).
+
+        With damping ``zeta_n <= 1/4`` (``w <= 0.5/c_hat``) and, with a delay as
+        well, ``zeta_n w_n tau_hat <= 1``.
+        """
+        c = self.c_hat
+        if c == 0:
+            return math.inf
+        w = 0.5 / c
+        if self.tau_hat > 0:
+            w = min(w, math.sqrt(2.0 / (c * self.tau_hat)))
+        return w
+
+    @property
+    def max_modes(self) -> int:
+        """Damped plants only: labels up to the oscillatory modes with ``w_n <= omega_cut``."""
+        if not math.isfinite(self.omega_cut):
+            return _TAIL_NMAX + 10
+        return self.n_real + self._count_omega(self.omega_cut)
+
+    @property
+    def is_nominal(self) -> bool:
+        return (self.delta_inertia == 0 and self.g_lambda == 1 and self.g_shear == 1 and self.delay == 0
+                and self.damping == 0)
+
+    # -- open-loop poles ------------------------------------------------------
+    def _omega(self, count: int) -> np.ndarray:
+        """Undamped frequencies ``w_m = beta_m^2`` of the oscillatory modes 1..count (cached)."""
+        have = self._cache.get("omega")
+        if have is not None and have.size >= count:
+            return have[:count]
+        n = max(count, 64, 2 * (0 if have is None else have.size))
+        w = _perturbed_frequencies(n, self.delta_eps)
+        self._cache["omega"] = w
+        return w[:count]
+
+    def _count_omega(self, radius: float) -> int:
+        if radius <= 0:
+            return 0
+        guess = int(math.sqrt(radius) / math.pi) + 3
+        w = self._omega(guess)
+        return int(np.sum(w <= radius))
+
+    def real_pole(self) -> float:
+        """``sigma > 0``: the real open-loop pole pair ``+-sigma`` of the undamped plant (dI < 0 only)."""
+        if self.delta_inertia >= 0:
+            raise InputError("the plant has a real pole pair only for delta_inertia < 0")
+        if "sigma" not in self._cache:
+            self._cache["sigma"] = _real_root(self.delta_eps)
+        return self._cache["sigma"]
+
+    def _damped(self, w):
+        """Open-loop poles (Im >= 0) of the undamped oscillatory frequencies ``w`` with damping."""
+        w = np.asarray(w, dtype=float)
+        c = self.c_hat
+        if c == 0:
+            return 1j * w
+        zeta = 0.5 * c * w
+        with np.errstate(invalid="ignore"):
+            out = w * (-zeta + 1j * np.sqrt(1.0 - zeta * zeta))
+        return np.where(np.isfinite(w), out, 1j * np.inf)
+
+    def _real_poles(self):
+        sig = self.real_pole()
+        c = self.c_hat
+        if c == 0:
+            return sig, -sig
+        a = c * sig * sig  # roots of s^2 - c sig^2 s - sig^2 = 0
+        r = math.sqrt(a * a + 4.0 * sig * sig)
+        return 0.5 * (a + r), -2.0 * sig * sig / (a + r)
+
+    def mode_count(self, radius: float) -> int:
+        n = self.n_real + self._count_omega(min(radius, self.omega_cut))
+        return min(n, self.max_modes)
+
+    def poles(self, n):
+        n = np.asarray(n, dtype=int)
+        out = np.zeros(n.shape, complex)
+        if n.size == 0:
+            return out
+        m = n - self.n_real
+        osc = m >= 1
+        if np.any(osc):
+            mm = m[osc]
+            top = int(np.max(mm))
+            w = self._omega(top)[mm - 1]
+            if math.isfinite(self.omega_cut):
+                w = np.where(w <= self.omega_cut * 1.0000001, w, np.inf)
+            out[osc] = self._damped(w)
+        if self.n_real:
+            p1, p2 = self._real_poles()
+            out[n == 1] = p1
+            out[n == 2] = p2
+        return out
+
+    def residues(self, n):
+        """Residues of G at the open-loop poles: ``num / den'`` (exact)."""
+        p = self.poles(n)
+        out = np.full(p.shape, np.nan + 0j)
+        ok = np.isfinite(p)
+        if np.any(ok):
+            num, _, _, dden = self.num_den(p[ok], derivative=True)
+            out[ok] = num / dden
+        return out
+
+    # -- the transfer function ----------------------------------------------
+    def num_den(self, shat, derivative: bool = False):
+        r"""Scaled entire ``(num, den)`` of G (and d/d s_hat with ``derivative=True``).
+
+        ``num = g N(beta, k')/beta [exp(-s tau)]``, ``den = 2l (S/beta^2 +
+        (d_eps/2) s_e^2 R/beta^3)`` with ``beta = sqrt(-j s_e)`` and ``s_e =
+        s_hat / sqrt(1 + c_hat s_hat)`` (``s_e = s_hat`` undamped); both times
+        ``exp(-(|Re beta| + |Im beta|))`` and, with a delay, ``exp(min(0, Re s) tau)``.
+        """
+        s = np.asarray(shat, dtype=complex)
+        c, tau = self.c_hat, self.tau_hat
+        if c > 0:
+            wsq = np.sqrt(1.0 + c * s)
+            se = s / wsq
+            dse = (1.0 + 0.5 * c * s) / wsq**3
+        else:
+            se, dse = s, 1.0
+        beta = beta_from_shat(se)
+        t = terms(beta)
+        scale = np.exp(-t.log_scale)
+        ke, g, de, l = self.k_eff, self.gain, self.delta_eps, self.length
+        z2 = se * se
+        num = g * (2.0 * scale + (1.0 - ke) * t.Pr2 + ke * t.Qr2)
+        den = 2.0 * l * (t.Sr + 0.5 * de * z2 * t.Rr)
+        if derivative:
+            d = _reduced_derivatives(se, beta, t, scale)
+            dnum = g * ((1.0 - ke) * d["Pr"] + ke * d["Qr"]) * dse
+            dden = 2.0 * l * (d["Sr"] + 0.5 * de * (2.0 * se * t.Rr + z2 * d["Rr"])) * dse
+        if tau > 0:
+            extra = np.exp(np.minimum(0.0, s.real) * tau)
+            E = np.exp(-s * tau) * extra
+            if derivative:
+                dnum = (dnum - tau * num) * E
+                dden = dden * extra
+            num = num * E
+            den = den * extra
+        if not derivative:
+            return num, den
+        return num, den, dnum, dden
+
+    def __call__(self, shat):
+        """``G(s_hat)`` (1/m)."""
+        num, den = self.num_den(shat)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return num / den
+
+    # -- high modes -----------------------------------------------------------
+    def mode_beta(self, m):
+        """``beta_m`` of oscillatory mode m (undamped frequency ``w_m = beta_m^2``)."""
+        m = np.asarray(m, dtype=int)
+        return np.sqrt(self._omega(int(np.max(m)))[m - 1])
+
+    @property
+    def _sensor_only(self) -> bool:
+        """Only sensor gain errors: G = g G_yu(k'), whose high modes closedloop knows exactly."""
+        return self.delta_inertia == 0 and self.delay == 0 and self.damping == 0
+
+    def mode_guess(self, n, ki):
+        """Closed-loop pole guess of label n (the two-term formula of G_yu when only sensor gains are off)."""
+        if self._sensor_only:
+            return yu_asymptotic_pole(n, self.k_eff, float(ki) * self.gain)
+        p = self.poles(n)
+        return p - float(ki) * self.length * self.residues(n) / p
+
+    def _asym_parts(self, beta, sigma):
+        """First-order decay per unit k_I (no delay, no damping) of the parity sigma = (-1)^m at beta."""
+        x = 0.5 * self.delta_eps * beta**3
+        u = np.arctan2(-x, 1.0 - x) + 0.25 * math.pi
+        ke = self.k_eff
+        return self.gain * np.cos(u) * (2.0 * (1.0 - ke) * np.sin(u) + _SQRT2 * sigma * ke)
+
+    def _margin(self, ki, beta):
+        """Relative margin ``(6 + 4 k_I g)/beta`` for the neglected O(1/beta) terms (inf where beta < 3 k_I g)."""
+        Kg = float(ki) * self.gain
+        with np.errstate(divide="ignore"):
+            m = (6.0 + 4.0 * Kg) / beta
+        return np.where(beta >= 3.0 * Kg, m, np.inf)
+
+    def _profile(self, ki, beta):
+        """Lower bound of the closed-loop decay of the oscillatory modes at beta (both parities, any phase)."""
+        K = float(ki)
+        beta = np.asarray(beta, dtype=float)
+        m = self._margin(K, beta)
+        w = beta * beta
+        zeta = 0.5 * self.c_hat * w
+        out = np.full(beta.shape, np.inf)
+        for sig in (-1.0, 1.0):
+            d = K * self._asym_parts(beta, sig)
+            with np.errstate(invalid="ignore", over="ignore"):
+                if self.tau_hat > 0:  # w e^{w tau} = -d e^{zeta w tau} e^{-j phi}: worst phase, principal branch
+                    amp = np.abs(d) * (1.0 + m) * np.exp(zeta * w * self.tau_hat) / np.sqrt(1.0 - zeta**2)
+                    v = -_lambertw_real(amp * self.tau_hat) / self.tau_hat
+                else:
+                    v = d - m * np.abs(d)
+            v = np.where(np.isfinite(m), v, -np.inf) + zeta * w
+            out = np.minimum(out, v)
+        return out
+
+    def _limit(self, ki) -> float:
+        """Limit of the decay rates as n -> inf (undamped): 0 for dI != 0, else from k_I g c_n (with delay)."""
+        if self.delta_inertia != 0:
+            return 0.0
+        K, ke, g = float(ki), self.k_eff, self.gain
+        cs = [K * g * (1.0 - ke + ke * sg) for sg in (-1.0, 1.0)]
+        if self.tau_hat == 0:
+            return min(cs)
+        return -max(float(_lambertw_real(abs(c) * self.tau_hat)) for c in cs) / self.tau_hat
+
+    def _beyond_cut(self) -> float:
+        c = self.c_hat
+        return min(0.125 / c, 1.0 / self.tau_hat if self.tau_hat > 0 else math.inf)
+
+    def _grid(self, beta_from):
+        g = beta_from * np.geomspace(1.0, 1e7, 3000)
+        if math.isfinite(self.omega_cut):
+            g = g[g <= math.sqrt(self.omega_cut)]
+        return g if g.size else np.array([beta_from])
+
+    def tail(self, ki: float, n_from: int) -> TailBound:
+        """Lower bound of the decay rates of all modes with label ``>= n_from`` (asymptotics; docs/robustness.md).
+
+        Only sensor gain errors: the exact expansion of G_yu (:func:`flexarm.closedloop.yu_tail` with
+        ``k'`` and ``k_I g``). Otherwise the first-order decay of the module docstring on the continuous
+        range of beta beyond the tail's first mode, both parities, with the relative margin
+        ``(6 + 4 k_I g)/beta`` (none below ``beta = 3 k_I g``); with a delay the worst phase of
+        ``w e^{w tau} = -d e^{-j phi}`` (principal Lambert W), since ``w_n tau`` mod 2 pi comes close to
+        every phase for infinitely many modes; damped plants add ``zeta w`` and bound the modes above
+        ``omega_cut`` by the open-loop damping ``min(0.125/c_hat, 1/tau_hat)`` (an estimate).
+        """
+        K = check_ki(ki)
+        n_from = int(n_from)
+        if self._sensor_only:
+            return yu_tail(self.k_eff, K * self.gain, n_from - self.n_real)
+        m_from = max(n_from - self.n_real, 1)
+        damped = math.isfinite(self.omega_cut)
+        if damped and (n_from > self.max_modes or float(self._omega(m_from)[-1]) > self.omega_cut):
+            b = self._beyond_cut()
+            return TailBound(b, False, {"above omega_cut": b}, f"modes above omega_cut = {self.omega_cut:.4g}: "
+                             f"open-loop damping zeta w >= {b:.4g} (estimate)")
+        b0 = max(float(self.mode_beta(np.array([m_from]))[0]), (m_from - 0.75) * math.pi)
+        prof = self._profile(K, self._grid(b0))
+        L = float(np.min(prof))
+        if damped:
+            b = self._beyond_cut()
+            if b < L:
+                return TailBound(b, False, {"above omega_cut": b}, f"the modes above omega_cut = "
+                                 f"{self.omega_cut:.4g} (open-loop damping >= {b:.4g}, estimate) bound the tail")
+            return TailBound(L, True, {"asymptotic": L}, f"asymptotic lower bound beyond label {n_from}")
+        lim = self._limit(K)
+        if self.delta_inertia != 0:
+            if L >= lim:
+                return TailBound(lim, False, {"high-mode limit": lim}, "decay rates tend to 0 as n -> inf")
+            return TailBound(L, True, {"asymptotic": L}, f"asymptotic lower bound beyond label {n_from}")
+        # dI = 0 with a delay: the decay rates come arbitrarily close to lim (generic delay)
+        mrel = float(self._margin(K, np.array([b0]))[0])
+        if mrel <= 1e-3:
+            return TailBound(lim, False, {"delay limit": lim}, f"with the delay the high-mode decay rates come "
+                             f"arbitrarily close to {lim:.6g} (-W0(k_I g |c_n| tau)/tau; relative margin "
+                             f"{mrel:.1e} beyond label {n_from})")
+        return TailBound(min(L, lim), True, {"asymptotic": L}, f"asymptotic lower bound beyond label {n_from}")
+
+    def tail_modes_needed(self, ki: float, best: float) -> int:
+        """Label beyond which the tail bound exceeds ``best`` (or is close enough to its limit); capped."""
+        K = float(ki)
+        if self._sensor_only:
+            from .closedloop import YuPlant
+
+            return YuPlant(self.k_eff, self.arm).tail_modes_needed(K * self.gain, best)
+        grid = self._grid(math.pi)
+        prof = self._profile(K, grid)
+        bad = np.flatnonzero(prof < best)
+        if bad.size == 0:
+            return self.n_real + 2
+        # first reach twice the beta of the asymptotic minimum: the caller repeats with the improved best
+        b = min(float(grid[bad[-1]]) * 1.01, 2.0 * float(grid[int(np.argmin(prof))]))
+        if self.delta_inertia == 0 and self.tau_hat > 0 and self.c_hat == 0:
+            b = min(float(grid[bad[-1]]) * 1.01, 1.01e3 * (6.0 + 4.0 * K * self.gain))
+        m = int(math.ceil(b / math.pi)) + 2
+        return int(min(self.n_real + m, _TAIL_NMAX, self.max_modes))
+
+    def describe(self) -> str:
+        parts = [f"k = {self.k:g}"]
+        if self.delta_inertia:
+            parts.append(f"dI = {self.delta_inertia:.4g} kg m^2 (d_eps = {self.delta_eps:.4g})")
+        if self.g_lambda != 1 or self.g_shear != 1:
+            parts.append(f"g_lambda = {self.g_lambda:g}, g_shear = {self.g_shear:g} (k' = {self.k_eff:.6g}, "
+                         f"g = {self.gain:.6g})")
+        if self.delay:
+            parts.append(f"delay = {self.delay:.4g} s ({self.tau_hat:.4g} T)")
+        if self.damping:
+            parts.append(f"zeta_1 = {self.damping:.4g} (Kelvin-Voigt)")
+        return "perturbed G_yu: " + ", ".join(parts)
+
+    # -- verdicts ---------------------------------------------------------------
+    @property
+    def minimum_phase(self) -> bool:
+        """No zeros in Re s > 0: the zeros are those of ``N(beta, k')`` (``k' <= 2 - sqrt 2``, g > 0)."""
+        return bool(self.gain > 0 and self.k_eff <= K_MINIMUM_PHASE)
+
+    @property
+    def passive(self) -> bool:
+        """G/s_hat positive real: ``k' < 1/2``, g > 0, no inertia error (its residues change sign or a
+        real pole appears), no delay (not passive); damping keeps passivity (``s/(s^2 + 2 zeta w s + w^2)``
+        is positive real)."""
+        return bool(self.gain > 0 and self.k_eff < K_PASSIVE and self.delta_inertia == 0 and self.delay == 0)
+
+
+def _lambertw_real(x):
+    """Principal Lambert W of real ``x >= 0`` (vectorised)."""
+    from scipy.special import lambertw
+
+    x = np.asarray(x, dtype=float)
+    out = np.real(lambertw(np.where(np.isfinite(x), x, 0.0), 0))
+    return np.where(np.isfinite(x), out, np.inf)
+
+
+def _perturbed_frequencies(count: int, deps: float) -> np.ndarray:
+    """``w_m = beta_m^2``, beta_m the m-th positive root of ``D = 2S - d_eps beta^3 R`` (m = 1..count)."""
+    m = np.arange(1, count + 1, dtype=float)
+    if deps == 0:
+        return (m * np.pi) ** 2
+    c = _clamped_pinned(count)
+    if deps > 0:
+        lo = np.concatenate([[0.0], c[:-1]]) if count > 1 else np.array([0.0])
+        hi = m * np.pi
+        sign_lo = np.where(m == 1, 1.0, -((-1.0) ** m))
+    else:
+        lo, hi = m * np.pi, c
+        sign_lo = -((-1.0) ** m)
+    # start: tan(eta) = x/(x-1), x = d_eps beta^3 / 2, two fixed-point sweeps
+    b = m * np.pi
+    for _ in range(3):
+        x = 0.5 * deps * b**3
+        b = m * np.pi + np.arctan2(-x, 1.0 - x)
+    b = np.clip(b, lo + 1e-12 * hi, hi - 1e-12 * hi)
+
+    def fun(xv):
+        D, dD = force_pole_function(xv, deps, derivative=True)
+        return D, D / dD
+
+    beta = _newton_bracketed(fun, lo, hi, b, sign_lo)
+    return beta * beta
+
+
+def _real_root(deps: float) -> float:
+    """``sigma > 0`` with ``S/beta^2 + (d_eps/2) sigma^2 R/beta^3 = 0`` at ``s_hat = sigma`` (d_eps < 0)."""
+    from scipy.optimize import brentq
+
+    a = abs(deps)
+
+    def f(sig):
+        t = terms(beta_from_shat(np.array([sig + 0j])))
+        return float((t.Sr - 0.5 * a * sig * sig * t.Rr).real[0])
+
+    s0 = (_SQRT2 / a) ** (2.0 / 3.0)
+    lo, hi = 0.25 * s0, 4.0 * s0
+    while f(lo) <= 0:
+        lo *= 0.25
+    while f(hi) >= 0:
+        hi *= 4.0
+    return brentq(f, lo, hi, xtol=1e-15 * s0, rtol=1e-15, maxiter=200)
+
+
+def perturbed_plant(k: float, *, arm: Arm = PAPER_ARM, delta_inertia: float | None = None,
+                    inertia_error_ratio: float | None = None, g_lambda: float = 1.0, g_shear: float = 1.0,
+                    delay: float = 0.0, damping: float = 0.0) -> RobustPlant:
+    """A :class:`RobustPlant`; the inertia error as ``delta_inertia`` [kg m^2] or ``inertia_error_ratio = dI/I_h``."""
+    if delta_inertia is not None and inertia_error_ratio is not None:
+        raise InputError("give delta_inertia or inertia_error_ratio, not both")
+    dI = 0.0
+    if delta_inertia is not None:
+        dI = check_finite("delta_inertia", delta_inertia)
+    elif inertia_error_ratio is not None:
+        r = check_finite("inertia_error_ratio", inertia_error_ratio)
+        if r > 1:
+            raise InputError(f"inertia_error_ratio = (I_h - I_h_hat)/I_h must be <= 1, got {inertia_error_ratio!r}")
+        dI = r * arm.hub_inertia
+    return RobustPlant(k, arm, dI, g_lambda, g_shear, delay, damping)
+
+
+def robust_poles(plant: RobustPlant, ki: float, *, radius: float = 2000.0) -> ClosedLoopPoles:
+    """Exact closed-loop poles in ``|s_hat| <= radius`` (limited to ``0.9 omega_cut`` with damping)."""
+    ki = check_ki(ki)
+    radius = check_positive("radius", radius)
+    if math.isfinite(plant.omega_cut):
+        radius = min(radius, 0.9 * plant.omega_cut)
+    return closed_loop_poles(plant, ki, radius=radius, arm=plant.arm)
+
+
+def robust_stability_degree(plant: RobustPlant, ki: float) -> StabilityDegree:
+    """Stability degree over all modes (exact modes + the asymptotic tail of :meth:`RobustPlant.tail`)."""
+    return stability_degree(plant, check_ki(ki), arm=plant.arm)
+
+
+def asymptotic_decay(plant: RobustPlant, ki: float, m) -> np.ndarray:
+    """Asymptotic closed-loop decay rate (1/T) of oscillatory mode(s) m of ``plant`` (high modes).
+
+    First order in k_I with ``beta_m`` exact: ``D = k_I g cos u [2(1-k') sin u + sqrt2 (-1)^m k']``,
+    shift ``-D (1 + j zeta/sqrt(1 - zeta^2))`` from the damped open-loop pole ``p``; with a delay the
+    shift w solves ``w e^{w tau} = shift e^{-p tau}`` (principal Lambert W).
+    """
+    from scipy.special import lambertw
+
+    m = np.asarray(m, dtype=int)
+    b = plant.mode_beta(m)
+    D = float(ki) * plant._asym_parts(b, (-1.0) ** m)
+    w = b * b
+    zeta = 0.5 * plant.c_hat * w
+    shift = -D * (1.0 + 1j * zeta / np.sqrt(1.0 - zeta**2))
+    p = plant._damped(w)
+    if plant.tau_hat > 0:
+        t = plant.tau_hat
+        shift = lambertw(shift * np.exp(-p * t) * t, 0) / t
+    return -(p + shift).real
