@@ -22,6 +22,7 @@ COMMAND_MODULES = [
     "closedloop",
     "reproduce",
     "minphase",
+    "sweep",
 ]
 
 
