@@ -79,6 +79,10 @@ __all__ = [
     "robust_poles",
     "robust_stability_degree",
     "asymptotic_decay",
+    "damping_threshold",
+    "inertia_mismatch_study",
+    "InertiaStudy",
+    "mismatch_asymptotics",
 ]
 
 #: largest first-mode damping ratio accepted (structural damping of a metal link is 1e-4 .. 1e-2)
@@ -210,13 +214,13 @@ class RobustPlant:
     def omega_cut(self) -> float:
         """Highest undamped frequency treated as an oscillatory mode (inf without damping).
 
-        With damping ``zeta_n <= 1/4`` (``w <= 0.5/c_hat``) and, with a delay as
+        With damping ``zeta_n <= 0.7`` (``w <= 1.4/c_hat``) and, with a delay as
         well, ``zeta_n w_n tau_hat <= 1``.
         """
         c = self.c_hat
         if c == 0:
             return math.inf
-        w = 0.5 / c
+        w = 1.4 / c
         if self.tau_hat > 0:
             w = min(w, math.sqrt(2.0 / (c * self.tau_hat)))
         return w
@@ -421,9 +425,11 @@ class RobustPlant:
             return min(cs)
         return -max(float(_lambertw_real(abs(c) * self.tau_hat)) for c in cs) / self.tau_hat
 
-    def _beyond_cut(self) -> float:
+    def _beyond_cut(self, ki) -> float:
+        """Estimate of the decay above omega_cut: open-loop ``zeta w >= 0.98/c_hat`` (or ``1/tau_hat``) less
+        a first-order shift ``3 k_I g`` (``1.03 k_I g / sqrt(1 - 0.7^2)`` rounded up)."""
         c = self.c_hat
-        return min(0.125 / c, 1.0 / self.tau_hat if self.tau_hat > 0 else math.inf)
+        return min(0.98 / c, 1.0 / self.tau_hat if self.tau_hat > 0 else math.inf) - 3.0 * float(ki) * self.gain
 
     def _grid(self, beta_from):
         g = beta_from * np.geomspace(1.0, 1e7, 3000)
@@ -440,7 +446,7 @@ class RobustPlant:
         ``(6 + 4 k_I g)/beta`` (none below ``beta = 3 k_I g``); with a delay the worst phase of
         ``w e^{w tau} = -d e^{-j phi}`` (principal Lambert W), since ``w_n tau`` mod 2 pi comes close to
         every phase for infinitely many modes; damped plants add ``zeta w`` and bound the modes above
-        ``omega_cut`` by the open-loop damping ``min(0.125/c_hat, 1/tau_hat)`` (an estimate).
+        ``omega_cut`` by the open-loop damping less the shift (an estimate).
         """
         K = check_ki(ki)
         n_from = int(n_from)
@@ -449,14 +455,14 @@ class RobustPlant:
         m_from = max(n_from - self.n_real, 1)
         damped = math.isfinite(self.omega_cut)
         if damped and (n_from > self.max_modes or float(self._omega(m_from)[-1]) > self.omega_cut):
-            b = self._beyond_cut()
+            b = self._beyond_cut(K)
             return TailBound(b, False, {"above omega_cut": b}, f"modes above omega_cut = {self.omega_cut:.4g}: "
                              f"open-loop damping zeta w >= {b:.4g} (estimate)")
         b0 = max(float(self.mode_beta(np.array([m_from]))[0]), (m_from - 0.75) * math.pi)
         prof = self._profile(K, self._grid(b0))
         L = float(np.min(prof))
         if damped:
-            b = self._beyond_cut()
+            b = self._beyond_cut(K)
             if b < L:
                 return TailBound(b, False, {"above omega_cut": b}, f"the modes above omega_cut = "
                                  f"{self.omega_cut:.4g} (open-loop damping >= {b:.4g}, estimate) bound the tail")
@@ -594,11 +600,16 @@ def perturbed_plant(k: float, *, arm: Arm = PAPER_ARM, delta_inertia: float | No
 
 
 def robust_poles(plant: RobustPlant, ki: float, *, radius: float = 2000.0) -> ClosedLoopPoles:
-    """Exact closed-loop poles in ``|s_hat| <= radius`` (limited to ``0.9 omega_cut`` with damping)."""
+    """Exact closed-loop poles in ``|s_hat| <= radius``.
+
+    With damping the radius is limited to ``0.9/c_hat`` (and ``omega_cut``): G has an essential singularity
+    at ``s_hat = -1/c_hat`` (where ``beta^4 = -s^2/(1 + c_hat s)`` has its pole), at which the closed-loop
+    poles of the overdamped modes accumulate; the argument principle counts poles only in a disc without it.
+    """
     ki = check_ki(ki)
     radius = check_positive("radius", radius)
     if math.isfinite(plant.omega_cut):
-        radius = min(radius, 0.9 * plant.omega_cut)
+        radius = min(radius, 0.9 / plant.c_hat, plant.omega_cut)
     return closed_loop_poles(plant, ki, radius=radius, arm=plant.arm)
 
 
@@ -627,3 +638,194 @@ def asymptotic_decay(plant: RobustPlant, ki: float, m) -> np.ndarray:
         t = plant.tau_hat
         shift = lambertw(shift * np.exp(-p * t) * t, 0) / t
     return -(p + shift).real
+
+
+# ---------------------------------------------------------------------------
+# the hub-inertia mismatch: asymptotics and a study over dI
+# ---------------------------------------------------------------------------
+
+
+def mismatch_asymptotics(k: float) -> dict:
+    r"""Limits of the hub-inertia mismatch for the undamped loop (first order, high modes; per unit k_I).
+
+    With ``u = eta + pi/4`` the decay of mode n is ``k_I h_n(u)``,
+    ``h_n(u) = cos u [2(1-k) sin u + sqrt2 (-1)^n k]``; ``dI > 0`` sweeps
+    ``u`` from ``pi/4`` (``x = 0``) to ``-pi/2`` (``x -> inf``) as n grows,
+    ``x = d_eps beta^3/2``. Returns per parity the crossing ``x_c`` (decay 0:
+    the pole passes the zero of N), the most unstable ``x*`` and the growth
+    ``max(-h)`` there, so that as ``dI -> 0+`` the growth rate tends to
+    ``k_I max(-h)`` at ``beta* = (2 x*/d_eps)^(1/3)`` (``s_hat ~ j beta*^2 ~ dI^(-2/3)``).
+    """
+    from scipy.optimize import minimize_scalar
+
+    k = check_k(k)
+    out = {"k": k}
+    for name, sig in (("odd", -1.0), ("even", 1.0)):
+        def h(u, sig=sig):
+            return math.cos(u) * (2.0 * (1.0 - k) * math.sin(u) + _SQRT2 * sig * k)
+
+        arg = -sig * k / (_SQRT2 * (1.0 - k))
+        uc = math.asin(arg) if abs(arg) <= 1 else None
+        r = minimize_scalar(h, bounds=(-0.5 * math.pi, 0.25 * math.pi), method="bounded",
+                            options={"xatol": 1e-12})
+        us = float(r.x)
+
+        def x_of(u):
+            t = math.tan(u - 0.25 * math.pi)
+            return t / (t - 1.0)
+
+        out[name] = {"x_crossing": (x_of(uc) if uc is not None and -0.5 * math.pi < uc < 0.25 * math.pi else None),
+                     "x_most_unstable": x_of(us), "growth_per_ki": float(-r.fun) if r.fun < 0 else 0.0,
+                     "u_most_unstable": us}
+    out["growth_per_ki"] = max(out["odd"]["growth_per_ki"], out["even"]["growth_per_ki"])
+    return out
+
+
+@dataclass(frozen=True)
+class InertiaStudy:
+    """Closed loop under a residual hub inertia dI (either sign), exact, for several dI.
+
+    Attributes
+    ----------
+    k, ki : float
+    delta_inertia : ndarray
+        dI [kg m^2].
+    stability_degree : ndarray
+        Exact, over all modes (1/T); negative: unstable.
+    rightmost : ndarray of complex
+        The pole that limits the stability degree (s_hat).
+    limited_by : list of str
+    first_unstable : ndarray of complex
+        The lowest-frequency pole in Re s > 0 (s_hat) among the oscillatory
+        modes (NaN if none), for dI > 0.
+    first_unstable_mode : ndarray of int
+        Its mode number (0 if none).
+    open_loop_real_pole : ndarray
+        sigma of the plant's real pole pair (dI < 0), else NaN.
+    predicted_beta : ndarray
+        ``(2 x*/d_eps)^(1/3)`` (dI > 0): where the asymptotics put the most unstable mode.
+    asymptotics : dict
+        :func:`mismatch_asymptotics`.
+    T : float
+    """
+
+    k: float
+    ki: float
+    delta_inertia: np.ndarray
+    stability_degree: np.ndarray
+    rightmost: np.ndarray
+    limited_by: list
+    first_unstable: np.ndarray
+    first_unstable_mode: np.ndarray
+    open_loop_real_pole: np.ndarray
+    predicted_beta: np.ndarray
+    asymptotics: dict
+    T: float
+
+    def to_dict(self) -> dict:
+        return {"k": self.k, "ki": self.ki, "delta_inertia": self.delta_inertia,
+                "stability_degree": self.stability_degree, "stability_degree_per_s": self.stability_degree / self.T,
+                "rightmost": self.rightmost, "limited_by": list(self.limited_by),
+                "first_unstable": self.first_unstable, "first_unstable_mode": self.first_unstable_mode,
+                "open_loop_real_pole": self.open_loop_real_pole, "predicted_beta": self.predicted_beta,
+                "asymptotics": self.asymptotics, "T": self.T,
+                "units": "s_hat, stability degree in 1/T; *_per_s in 1/s"}
+
+    def __str__(self) -> str:
+        a = self.asymptotics
+        lines = [f"Residual hub inertia, k = {self.k:g}, k_I = {self.ki:g}: every dI != 0 is unstable (undamped). "
+                 f"Limit growth as dI -> 0+: {a['growth_per_ki'] * self.ki:.6g} (1/T) = "
+                 f"{a['growth_per_ki'] * self.ki / self.T:.5g} 1/s",
+                 f"{'dI kg m^2':>11} {'SD (1/T)':>11} {'growth 1/s':>11} {'rightmost s_hat':>26} {'limited by':>12} "
+                 f"{'1st unstable':>12}"]
+        for i, d in enumerate(self.delta_inertia):
+            p = self.rightmost[i]
+            fu = f"mode {self.first_unstable_mode[i]}" if self.first_unstable_mode[i] else "-"
+            lines.append(f"{d:11.3g} {self.stability_degree[i]:11.6g} {-self.stability_degree[i] / self.T:11.5g} "
+                         f"{p.real:12.6g}{p.imag:+13.6g}j {self.limited_by[i]:>12} {fu:>12}")
+        return "\n".join(lines)
+
+    def plot(self, ax=None):
+        """Growth rate and frequency of the rightmost pole against |dI| (log-log); returns the Axes."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(7, 4.5))
+        d = self.delta_inertia
+        for sgn, mk, lab in ((1, "o", "dI > 0"), (-1, "s", "dI < 0")):
+            m = np.sign(d) == sgn
+            if np.any(m):
+                ax.loglog(np.abs(d[m]), -self.stability_degree[m] / self.T, mk + "-", label=f"growth rate, {lab}")
+        m = d > 0
+        if np.any(m):
+            ax.loglog(d[m], np.abs(self.rightmost[m].imag) / self.T, "^:", label="frequency of it (rad/s), dI > 0")
+            ax.axhline(self.asymptotics["growth_per_ki"] * self.ki / self.T, color="0.5", lw=0.8, ls="--",
+                       label="growth limit dI -> 0+")
+        ax.set_xlabel("|dI| = |I_h - I_h_hat| (kg m^2)")
+        ax.set_ylabel("1/s")
+        ax.set_title(f"residual hub inertia, k = {self.k:g}, k_I = {self.ki:g} (undamped)")
+        ax.legend(fontsize="small")
+        return ax
+
+
+def inertia_mismatch_study(k: float = 0.4, ki: float = 7.533, delta_values=None, *, arm: Arm = PAPER_ARM,
+                           damping: float = 0.0) -> InertiaStudy:
+    """Exact stability degree and unstable modes for residual hub inertias ``delta_values`` [kg m^2]."""
+    from .closedloop import _solve_modes
+
+    if delta_values is None:
+        delta_values = [-1e-2, -1e-3, -1e-4, -1e-6, 1e-8, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2]
+    ki = check_ki(ki)
+    ds = np.array([check_finite("delta_inertia", v) for v in np.atleast_1d(delta_values)], dtype=float)
+    if np.any(ds == 0):
+        raise InputError("delta_values must be nonzero (dI = 0 is the nominal loop of flexarm.closedloop)")
+    sd, right, lim, fu, fum, sig, pb = [], [], [], [], [], [], []
+    asym = mismatch_asymptotics(k)
+    for dI in ds:
+        p = RobustPlant(k, arm, float(dI), damping=damping)
+        s = robust_stability_degree(p, ki)
+        sd.append(s.value)
+        lim.append(s.limited_by)
+        lab = int(s.limited_by.split()[-1]) if s.limited_by.startswith("mode") else None
+        if lab is not None:
+            right.append(_solve_modes(p, ki, np.array([lab]))[0][0] if lab > 0 else np.nan)
+        else:
+            right.append(np.nan + 0j)
+        top = max(lab or 1, 8) - p.n_real
+        m = np.arange(1, max(top, 1) + 1)
+        poles = _solve_modes(p, ki, m + p.n_real)[0]
+        un = np.flatnonzero(poles.real > 0)
+        fu.append(poles[un[0]] if un.size else np.nan + 0j)
+        fum.append(int(m[un[0]]) if un.size else 0)
+        sig.append(p.real_pole() if dI < 0 else np.nan)
+        pb.append((2.0 * asym["odd"]["x_most_unstable"] / p.delta_eps) ** (1.0 / 3.0) if dI > 0 else np.nan)
+    return InertiaStudy(check_k(k), ki, ds, np.array(sd), np.array(right, complex), lim, np.array(fu, complex),
+                        np.array(fum), np.array(sig), np.array(pb), asym, arm.T)
+
+
+def damping_threshold(k: float = 0.4, ki: float = 7.533, *, arm: Arm = PAPER_ARM, delta_inertia: float = 0.0,
+                      delay: float = 0.0, g_lambda: float = 1.0, g_shear: float = 1.0, rtol: float = 1e-3) -> dict:
+    """Smallest Kelvin-Voigt damping ``zeta_1`` that makes the loop exponentially stable (bisection in log zeta).
+
+    Returns ``{"zeta_1", "stability_degree_at", "bracket", "stable_undamped"}``;
+    ``zeta_1`` is None when even ``MAX_DAMPING`` does not stabilise (e.g. dI < 0: a real unstable pole).
+    """
+    def sd(z):
+        return robust_stability_degree(RobustPlant(k, arm, delta_inertia, g_lambda, g_shear, delay, z), ki).value
+
+    s0 = sd(0.0)
+    if s0 > 0:
+        return {"zeta_1": 0.0, "stability_degree_at": s0, "bracket": (0.0, 0.0), "stable_undamped": True}
+    hi = MAX_DAMPING
+    if sd(hi) <= 0:
+        return {"zeta_1": None, "stability_degree_at": sd(hi), "bracket": (hi, math.inf), "stable_undamped": False}
+    lo = 1e-10
+    if sd(lo) > 0:
+        return {"zeta_1": lo, "stability_degree_at": sd(lo), "bracket": (0.0, lo), "stable_undamped": False}
+    while hi / lo > 1.0 + rtol:
+        mid = math.sqrt(lo * hi)
+        if sd(mid) > 0:
+            hi = mid
+        else:
+            lo = mid
+    return {"zeta_1": hi, "stability_degree_at": sd(hi), "bracket": (lo, hi), "stable_undamped": False}
