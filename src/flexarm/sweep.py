@@ -53,10 +53,17 @@ __all__ = [
     "SweepResult",
     "canonical_name",
     "evaluate_point",
+    "curve_figure",
+    "heatmap_figure",
+    "histogram_figure",
+    "stable_region_figure",
+    "step_metrics",
     "load_result",
     "load_spec",
     "make_spec",
     "parse_range",
+    "robustness_study",
+    "RobustnessStudy",
     "register_metric",
     "run_study",
     "wilson_interval",
@@ -1289,31 +1296,58 @@ def _scale(ax_obj, axis, values):
         (ax_obj.set_xscale if axis == "x" else ax_obj.set_yscale)("symlog", linthresh=float(np.min(np.abs(v))))
 
 
+def _positions(res: SweepResult, name: str, values):
+    """Plot positions of an axis: the values, or indices for an irregular list (labelled with the values)."""
+    ax_ = [a for a in res.spec.axes if a.name == canonical_name(name)]
+    v = np.asarray(values, dtype=float)
+    if ax_ and ax_[0].spacing == "list" and v.size > 2:
+        d = np.diff(v)
+        if not (np.allclose(d, d[0], rtol=1e-6) or (np.all(v > 0) and np.allclose(np.diff(np.log(v)),
+                                                                                  np.log(v[1] / v[0]), rtol=1e-6))):
+            return np.arange(v.size, dtype=float), True
+    return v, False
+
+
 def heatmap_figure(res: SweepResult, x: str = "ki", y: str = "k", metric: str = "stability_degree", ax=None):
-    """Heat map of ``metric`` over two grid axes (others: worst case), with the contour metric = 0; a Figure."""
+    """Heat map of ``metric`` over two grid axes (others: worst case), with the contour metric = 0; a Figure.
+
+    The colour scale is centred on 0 (red: unstable, blue: stable) and clipped below at
+    ``-5 max(metric)`` so that a few very unstable points do not wash out the map (the colour bar says so).
+    """
     import matplotlib.pyplot as plt
     from matplotlib.colors import TwoSlopeNorm
 
     xs, ys, M = _grid_matrix(res, x, y, metric)
+    px, cx = _positions(res, x, xs)
+    py, cy = _positions(res, y, ys)
     if ax is None:
         fig, ax = plt.subplots(figsize=(7, 5))
     else:
         fig = ax.figure
     finite = M[np.isfinite(M)]
     lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (-1.0, 1.0)
-    norm = TwoSlopeNorm(vcenter=0.0, vmin=min(lo, -1e-9), vmax=max(hi, 1e-9)) if lo < 0 < hi else None
-    pc = ax.pcolormesh(xs, ys, M, shading="nearest", cmap="RdBu" if norm else "viridis", norm=norm)
-    fig.colorbar(pc, ax=ax, label=f"{metric} (1/T)" if metric.startswith("stability_degree") and
-                 not metric.endswith("per_s") else metric)
-    if xs.size > 1 and ys.size > 1 and np.nanmin(M) < 0 < np.nanmax(M):
-        ax.contour(xs, ys, M, levels=[0.0], colors="k", linewidths=1.2)
-    _scale(ax, "x", xs)
-    _scale(ax, "y", ys)
+    clip = lo < 0 < hi and lo < -5.0 * hi
+    vmin = -5.0 * hi if clip else lo
+    norm = TwoSlopeNorm(vcenter=0.0, vmin=min(vmin, -1e-12), vmax=max(hi, 1e-12)) if lo < 0 < hi else None
+    pc = ax.pcolormesh(px, py, np.clip(M, vmin, None) if clip else M, shading="nearest",
+                       cmap="RdBu" if norm else "viridis", norm=norm)
+    label = f"{metric} (1/T)" if metric == "stability_degree" else metric
+    fig.colorbar(pc, ax=ax, label=label + (f" (clipped below at {vmin:.3g}; min {lo:.3g})" if clip else ""),
+                 extend="min" if clip else "neither")
+    contour = px.size > 1 and py.size > 1 and lo < 0 < hi
+    if contour:
+        ax.contour(px, py, M, levels=[0.0], colors="k", linewidths=1.2)
+    for axis, pos, cat, vals in (("x", px, cx, xs), ("y", py, cy, ys)):
+        if cat:
+            (ax.set_xticks if axis == "x" else ax.set_yticks)(pos)
+            (ax.set_xticklabels if axis == "x" else ax.set_yticklabels)([f"{v:.3g}" for v in vals])
+        else:
+            _scale(ax, axis, vals)
     ax.set_xlabel(x)
     ax.set_ylabel(y)
     extra = [a.name for a in res.spec.axes if a.name not in (canonical_name(x), canonical_name(y))]
     ax.set_title(f"{metric} over ({y}, {x})" + (f", worst case over {', '.join(extra)}" if extra else "")
-                 + "; black: 0")
+                 + ("; black: 0" if contour else ""), fontsize="medium")
     return fig
 
 
@@ -1430,3 +1464,104 @@ def _spec_from_dict(d: dict) -> StudySpec:
         dists.append(Distribution(x["name"], kind, x[ka], x[kb], x.get("low", -math.inf), x.get("high", math.inf)))
     return StudySpec(d["kind"], axes, tuple(dists), dict(d["fixed"]), d["samples"], d["seed"], arm, d["chunk_size"],
                      tuple(d["metrics"]), dict(d["response"]))
+
+
+# ---------------------------------------------------------------------------
+# the small default study (for the reproduce report, "beyond the paper")
+# ---------------------------------------------------------------------------
+
+
+@dataclass
+class RobustnessStudy:
+    """The default robustness study: nominal (k, k_I) map, inertia mismatch, damping needed, Monte Carlo.
+
+    Attributes
+    ----------
+    nominal : SweepResult
+        Exact stability degree over a (k, k_I) grid (no implementation errors).
+    inertia : flexarm.robust.InertiaStudy
+        Exact closed loop for residual hub inertias of both signs (undamped).
+    inertia_damping : SweepResult
+        Grid over (inertia_error_ratio, damping) at the paper's design.
+    montecarlo : SweepResult
+        Sensor gains, inertia error and damping sampled at the paper's design.
+    thresholds : dict
+        Smallest damping zeta_1 making the loop stable, per dI and per delay.
+    """
+
+    nominal: SweepResult
+    inertia: object
+    inertia_damping: SweepResult
+    montecarlo: SweepResult
+    thresholds: dict
+    k: float
+    ki: float
+
+    def to_dict(self) -> dict:
+        return {"k": self.k, "ki": self.ki, "nominal": self.nominal.summary(points_limit=0),
+                "inertia": self.inertia.to_dict(), "inertia_damping": self.inertia_damping.summary(points_limit=0),
+                "montecarlo": self.montecarlo.summary(points_limit=0), "thresholds": self.thresholds}
+
+    def __str__(self) -> str:
+        f = self.montecarlo.failure_probability()
+        lines = ["Robustness of the integral force loop (beyond the paper)", str(self.inertia),
+                 "Damping (Kelvin-Voigt, zeta_1 of mode 1) that makes the loop exponentially stable:"]
+        for row in self.thresholds["inertia"]:
+            z = row["zeta_1"]
+            lines.append(f"  dI = {row['delta_inertia']:9.3g} kg m^2: " + (f"zeta_1 >= {z:.3g}" if z is not None
+                                                                          else "none <= 0.05 (real unstable pole)"
+                                                                          if row["delta_inertia"] < 0
+                                                                          else "none <= 0.05"))
+        for row in self.thresholds["delay"]:
+            lines.append(f"  delay = {row['delay']:.3g} s: zeta_1 >= {row['zeta_1']:.3g}")
+        lines.append(f"Monte Carlo ({self.montecarlo.spec.describe()}): P(unstable) = {f['probability']:.3g}, "
+                     f"95 % CI [{f['ci_low']:.3g}, {f['ci_high']:.3g}]")
+        return "\n".join(lines)
+
+    def figures(self) -> dict:
+        """``{name: matplotlib Figure}``: nominal heat map, inertia growth, stable region, MC histogram."""
+        import matplotlib.pyplot as plt
+
+        figs = {"nominal_heatmap": heatmap_figure(self.nominal, "ki", "k")}
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        self.inertia.plot(ax)
+        figs["inertia_growth"] = fig
+        figs["inertia_damping"] = heatmap_figure(self.inertia_damping, "damping", "inertia_error_ratio")
+        figs["montecarlo"] = histogram_figure(self.montecarlo)
+        return figs
+
+    def plot(self):
+        """All four panels in one Figure."""
+        import matplotlib.pyplot as plt
+
+        fig, axs = plt.subplots(2, 2, figsize=(13, 9.5))
+        heatmap_figure(self.nominal, "ki", "k", ax=axs[0, 0])
+        self.inertia.plot(axs[0, 1])
+        heatmap_figure(self.inertia_damping, "damping", "inertia_error_ratio", ax=axs[1, 0])
+        histogram_figure(self.montecarlo, ax=axs[1, 1])
+        fig.tight_layout()
+        return fig
+
+
+def robustness_study(k: float = 0.4, ki: float = 7.533, *, arm: Arm = PAPER_ARM, executor: str = "serial",
+                     samples: int = 200, seed: int = 1) -> RobustnessStudy:
+    """The small default robustness study (a few seconds serially), for the ``reproduce --robustness`` report."""
+    from .robust import damping_threshold, inertia_mismatch_study
+
+    nominal = run_study(make_spec(ranges={"k": "-0.5:0.45:8", "ki": "0.5:30:8:log"}, arm=arm), executor=executor)
+    inertia = inertia_mismatch_study(k, ki, arm=arm)
+    grid = make_spec(ranges={"inertia_error_ratio": "-0.01,-0.0001,0.0001,0.001,0.01,0.1",
+                             "damping": "1e-6:0.05:7:log"}, fixed={"k": k, "ki": ki}, arm=arm)
+    inertia_damping = run_study(grid, executor=executor)
+    mc = make_spec(kind="montecarlo", samples=samples, seed=seed, fixed={"k": k, "ki": ki, "damping": 2e-3},
+                   distributions={"inertia_error_ratio": "uniform:-0.02:0.02", "g_lambda": "lognormal:1:0.02",
+                                  "g_shear": "lognormal:1:0.02"}, arm=arm)
+    montecarlo = run_study(mc, executor=executor)
+    thr = {"inertia": [], "delay": []}
+    for dI in (-1e-4, 1e-6, 1e-4, 1e-3, 1e-2):
+        r = damping_threshold(k, ki, arm=arm, delta_inertia=dI)
+        thr["inertia"].append({"delta_inertia": dI, **r})
+    for tau in (1e-4, 1e-3):
+        r = damping_threshold(k, ki, arm=arm, delay=tau)
+        thr["delay"].append({"delay": tau, **r})
+    return RobustnessStudy(nominal, inertia, inertia_damping, montecarlo, thr, k, ki)
