@@ -101,8 +101,9 @@ def effective_weight(k: float, g_lambda: float = 1.0, g_shear: float = 1.0) -> t
 
     Examples
     --------
-    >>> effective_weight(0.4, 1.1, 1.0)
-    (0.423076923076923..., 1.04)
+    >>> k_eff, g = effective_weight(0.4, 1.1, 1.0)
+    >>> round(k_eff, 6), round(g, 6)
+    (0.423077, 1.04)
     """
     k = check_k(k)
     gl = check_positive("g_lambda", g_lambda)

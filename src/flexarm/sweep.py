@@ -33,6 +33,7 @@ import math
 import os
 import time
 import tomllib
+import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -316,10 +317,13 @@ def parse_distribution(name: str, spec) -> Distribution:
         ok_lo = lo > p.lo or (lo == p.lo and kind == "lognormal")  # lognormal never reaches 0
     else:
         ok_lo = lo >= p.lo
+    if p.lo != 0:  # only positivity (and non-negativity) is required of the support; other bounds
+        ok_lo = True  # (k < 1, dI <= I_h, ratio <= 1, damping <= 0.05) are checked on the drawn samples
     if hi == math.inf:
         ok_hi = p.hi == math.inf
     else:
         ok_hi = hi < p.hi if p.hi_open else hi <= p.hi
+    ok_hi = ok_hi or math.isinf(hi)
     if not (ok_lo and ok_hi):
         what = "non-positive values" if (p.lo == 0 and p.lo_open and not ok_lo) else \
             f"values outside the allowed {p.allowed()}"
@@ -517,6 +521,14 @@ def make_spec(*, kind: str = "grid", ranges: dict | None = None, fixed: dict | N
 def _check_points(spec: StudySpec) -> None:
     """Whole-table checks before any work: the inertia bound dI <= I_h, the sign of the sensor gain g."""
     cols = spec.points()
+    for name in spec.varied:
+        ok = PARAMETERS[name].contains(cols[name])
+        if not np.all(ok):
+            i = int(np.argmin(ok))
+            p = PARAMETERS[name]
+            raise InputError(f"{name} = {cols[name][i]:g} at {'sample' if spec.kind == 'montecarlo' else 'point'} "
+                             f"{i} ({int(np.sum(~ok))} of {ok.size}) is outside the allowed {p.allowed()}"
+                             + (" (truncate the distribution)" if spec.kind == "montecarlo" else ""))
     dI, Ih = cols["delta_inertia"], cols["hub_inertia"]
     bad = np.flatnonzero(~(dI <= Ih))
     if bad.size:
@@ -988,7 +1000,8 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
 
                 info.update(scheduler=scheduler or "local", processes=None if scheduler else processes,
                             workers=len(client.scheduler_info().get("workers", {})))
-                futs = {client.submit(run_chunk, *args(c), key=f"flexarm-sweep-{h}-{c}", pure=False): c
+                run = uuid.uuid4().hex[:8]  # fresh keys: a resumed chunk must not pick up an old erred task
+                futs = {client.submit(run_chunk, *args(c), key=f"flexarm-sweep-{h}-{c}-{run}", pure=False): c
                         for c in todo}
                 try:
                     for fut in as_completed(list(futs), loop=client.loop):
@@ -1107,7 +1120,9 @@ def wilson_interval(failures: int, n: int, confidence: float = 0.95) -> tuple[fl
     d = 1.0 + z * z / n
     c = (p + z * z / (2 * n)) / d
     w = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
-    return p, max(0.0, c - w), min(1.0, c + w)
+    lo = 0.0 if failures == 0 else max(0.0, c - w)  # exact ends (no rounding residue)
+    hi = 1.0 if failures == n else min(1.0, c + w)
+    return p, lo, hi
 
 
 @dataclass
