@@ -221,3 +221,15 @@ def test_bad_input():
     assert perturbed_plant(K, inertia_error_ratio=0.1).delta_inertia == pytest.approx(1e-3)
     with pytest.raises(InputError, match="effective sensor gain"):
         effective_weight(-1.0, 2.0, 1.0)
+
+
+def test_large_delay_every_root_in_the_box_accounted_for():
+    from flexarm.closedloop import _count, _rect_path
+    from flexarm.robust import _delay_box
+
+    p = RobustPlant(K, PAPER_ARM, delay=1e-2)  # k_I tau/T = 0.44: a retarded root meets a mode
+    sd = robust_stability_degree(p, KI)
+    assert sd.value < 0 and "region search" in sd.limited_by
+    X, Xr, Y, _ = _delay_box(p, KI)
+    assert _count(p, KI, _rect_path(-sd.value + 1e-6, Xr, -Y, Y)).count == 0  # nothing right of -SD
+    assert _count(p, KI, _rect_path(-sd.value - 1e-3, Xr, -Y, Y)).count == 2  # the limiting pair

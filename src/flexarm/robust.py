@@ -348,7 +348,7 @@ class RobustPlant:
             dden = 2.0 * l * (d["Sr"] + 0.5 * de * (2.0 * se * t.Rr + z2 * d["Rr"])) * dse
         if tau > 0:
             extra = np.exp(np.minimum(0.0, s.real) * tau)
-            E = np.exp(-s * tau) * extra
+            E = np.exp(-s * tau + np.minimum(0.0, s.real) * tau)  # |E| <= 1
             if derivative:
                 dnum = (dnum - tau * num) * E
                 dden = dden * extra
@@ -615,8 +615,85 @@ def robust_poles(plant: RobustPlant, ki: float, *, radius: float = 2000.0) -> Cl
 
 
 def robust_stability_degree(plant: RobustPlant, ki: float) -> StabilityDegree:
-    """Stability degree over all modes (exact modes + the asymptotic tail of :meth:`RobustPlant.tail`)."""
-    return stability_degree(plant, check_ki(ki), arm=plant.arm)
+    """Stability degree over all closed-loop poles (exact modes + the asymptotic tail of :meth:`RobustPlant.tail`).
+
+    With a delay, chi also has roots that come in from infinity (the retarded chain, ``Re s_hat ~
+    -ln|s_hat| / (2 tau_hat)``), which no continuation starts from: their count in the box
+    ``[-X, X_r] x [-Y, Y]`` (``X = 3 k_I g + 10``, Y between two modes and above the height where the
+    chain has left the box) is checked with the argument principle, missing roots are found by the
+    rectangle search of :mod:`flexarm.closedloop`, and when the continuation itself fails (a retarded root
+    meets a tracked one) every root in the box is found by the search.
+    """
+    ki = check_ki(ki)
+    sd = stability_degree(plant, ki, arm=plant.arm) if plant.tau_hat == 0 else _delay_stability_degree(plant, ki)
+    if sd.tail is not None and "above omega_cut" in sd.tail.limits and sd.value == sd.tail.infimum:
+        sd = StabilityDegree(sd.value, sd.per_second, False, "estimate above omega_cut (a lower bound; the modes "
+                             "computed exactly are all above it)", sd.modes_computed, sd.tail)
+    return sd
+
+
+def _delay_box(plant, ki):
+    """(X, X_r, Y, N): the box of :func:`robust_stability_degree` and the last mode label inside it."""
+    from .closedloop import characteristic
+
+    K = float(ki) * plant.gain
+    X = 3.0 * K + 10.0
+    Xr = max(60.0, 3.0 * K + 10.0)
+    if plant.delta_inertia < 0:
+        Xr = max(Xr, 4.0 * plant.real_pole())
+    N = min(max(plant.mode_count(max(200.0, 4.0 * ki * ki)), plant.n_real + 2), plant.max_modes)
+    for _ in range(12):
+        m = N - plant.n_real
+        w = plant._omega(m + 1)
+        Y = 0.5 * (w[m - 1] + w[m])
+        # where the retarded chain is at height Y: |exp(-s tau)| = |s den| / (k_I l |num|) at s = -X + jY
+        s = np.array([-X + 1j * Y])
+        num, den = plant.num_den(s)
+        num0 = np.abs(num) * np.exp(-X * plant.tau_hat)  # undo the delay factor (|e^{-s tau}| = e^{X tau} here)
+        chi0 = np.abs(characteristic(plant, s, 0.0))  # s den
+        with np.errstate(divide="ignore"):
+            re_chain = -math.log(float(chi0[0] / (float(ki) * plant.length * num0[0]))) / plant.tau_hat
+        if re_chain < -X or not math.isfinite(re_chain) or N >= plant.max_modes:
+            break
+        N = min(2 * N, plant.max_modes)
+    return X, Xr, Y, N
+
+
+def _delay_stability_degree(plant, ki):
+    from .closedloop import PoleCountError, _count, _mode_poles, _rect_path, _search_missing
+
+    X, Xr, Y, N = _delay_box(plant, ki)
+    continued = True
+    try:
+        P, L, _ = _mode_poles(plant, ki, N)
+    except PoleCountError:  # a retarded root met a tracked one: find every root in the box by the search
+        P, L = np.zeros(0, complex), np.zeros(0, int)
+        continued = False
+    full = np.concatenate([P, np.conj(P[P.imag > 0])])
+    inbox = full[(full.real > -X) & (full.real < Xr) & (np.abs(full.imag) < Y)]
+    w = _count(plant, ki, _rect_path(-X, Xr, -Y, Y), n0=1024)
+    extra = np.zeros(0, complex)
+    if w.count != inbox.size:
+        extra = np.array(_search_missing(plant, ki, inbox, max(X, Y), box=(-X, Xr, -Y, Y)), dtype=complex)
+        extra = extra[extra.imag >= -1e-12 * np.abs(extra)]
+        if w.count != inbox.size + 2 * np.sum(extra.imag > 1e-12 * np.abs(extra)) + np.sum(
+                np.abs(extra.imag) <= 1e-12 * np.abs(extra)):
+            raise PoleCountError(f"delay {plant.delay:g} s (k_I tau/T = {ki * plant.tau_hat:.3g}): the argument "
+                                 f"principle counts {w.count} closed-loop poles in the box [-{X:.3g}, {Xr:.3g}] x "
+                                 f"[-{Y:.4g}, {Y:.4g}] but {inbox.size + extra.size} were found")
+    # modes inside the box are covered (continued or searched); the tail loop of closedloop goes on from N + 1
+    cand = np.concatenate([P[P.imag >= 0], extra]) if P.size or extra.size else np.zeros(0, complex)
+    if cand.size == 0:
+        raise PoleCountError("no closed-loop pole found in the box")
+    j = int(np.argmax(cand.real))
+    lab = L[j] if j < P[P.imag >= 0].size and P.size else -1
+    sd = stability_degree(plant, ki, arm=plant.arm, _poles=(np.array([cand[j]]), np.array([N])))
+    who = sd.limited_by
+    if who == f"mode {N}" and lab != N:
+        where = f"{cand[j].real:.6g}{cand[j].imag:+.6g}j"
+        who = ("integrator" if lab == 0 else f"mode {lab}") if lab >= 0 else \
+            (f"retarded root {where}" if continued else f"root {where} (region search)")
+    return StabilityDegree(sd.value, sd.per_second, sd.attained, who, sd.modes_computed, sd.tail)
 
 
 def asymptotic_decay(plant: RobustPlant, ki: float, m) -> np.ndarray:
