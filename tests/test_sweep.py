@@ -180,6 +180,7 @@ def test_resume_after_interruption(tmp_path, monkeypatch, client):
     _same_tables(res.table, clean.table)
     final = load_result(out)
     _same_tables(final.table, clean.table)
+    assert final.spec.hash() == spec.hash() and final.complete
     assert (out / "results.parquet").exists() and (out / "figures" / "overview.png").exists()
     # resuming a different study is refused
     other = make_spec(ranges={"k": "0.1:0.4:4", "ki": "3,9"}, chunk_size=2)

@@ -895,8 +895,12 @@ def damping_threshold(k: float = 0.4, ki: float = 7.533, *, arm: Arm = PAPER_ARM
     if s0 > 0:
         return {"zeta_1": 0.0, "stability_degree_at": s0, "bracket": (0.0, 0.0), "stable_undamped": True}
     hi = MAX_DAMPING
-    if sd(hi) <= 0:
-        return {"zeta_1": None, "stability_degree_at": sd(hi), "bracket": (hi, math.inf), "stable_undamped": False}
+    full = robust_stability_degree(RobustPlant(k, arm, delta_inertia, g_lambda, g_shear, delay, hi), ki)
+    if full.value <= 0:
+        why = ("undetermined: at zeta_1 = 0.05 only the estimate above omega_cut is negative"
+               if full.limited_by.startswith("estimate") else f"unstable even at zeta_1 = {hi:g} ({full.limited_by})")
+        return {"zeta_1": None, "stability_degree_at": full.value, "bracket": (hi, math.inf),
+                "stable_undamped": False, "reason": why}
     lo = 1e-10
     if sd(lo) > 0:
         return {"zeta_1": lo, "stability_degree_at": sd(lo), "bracket": (0.0, lo), "stable_undamped": False}
