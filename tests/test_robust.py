@@ -233,3 +233,19 @@ def test_large_delay_every_root_in_the_box_accounted_for():
     X, Xr, Y, _ = _delay_box(p, KI)
     assert _count(p, KI, _rect_path(-sd.value + 1e-6, Xr, -Y, Y)).count == 0  # nothing right of -SD
     assert _count(p, KI, _rect_path(-sd.value - 1e-3, Xr, -Y, Y)).count == 2  # the limiting pair
+
+
+@pytest.mark.parametrize("dI", [1e-6, 1e-4, -1e-4])
+def test_mechanism_negative_residue_iff_pole_below_its_zero(dI):
+    from flexarm.roots import output_zero_roots
+
+    p = RobustPlant(K, PAPER_ARM, dI)
+    m = np.arange(1, 200)
+    A = p.modal_residues(m)
+    z = output_zero_roots(200, K).beta[:199]  # the zeros of G (N) do not depend on dI
+    below = p.mode_beta(m) < z
+    assert np.array_equal(A < 0, below)  # broken interlacing <=> negative residue
+    assert (dI < 0) == (not np.any(below))
+    exact = -_solve_modes(p, KI, m + p.n_real)[0].real
+    hi = m > 40
+    assert np.array_equal(np.sign(exact[hi]), np.sign(A[hi]))  # and the closed-loop decay has its sign

@@ -325,3 +325,12 @@ def test_arm_parameters_change_physical_units_only_for_the_nominal_loop():
     assert np.allclose(sd, sd[0], rtol=0, atol=1e-12)  # G_yu(s_hat) does not depend on rho, EI (Eq. 20)
     T = np.sqrt(r.table["rho"] * PAPER_ARM.length**4 / r.table["EI"])
     assert np.allclose(r.table["stability_degree_per_s"], sd / T)
+
+
+def test_existing_scheduler_used_unchanged(client):
+    spec = make_spec(ranges={"k": "0.2,0.4", "ki": "4,8"}, chunk_size=1)
+    before = set(client.scheduler_info()["workers"])
+    r = run_study(spec, executor="dask", scheduler=client.scheduler.address)
+    assert r.complete and r.info["scheduler"] == client.scheduler.address and r.info["workers"] == len(before)
+    assert set(client.scheduler_info()["workers"]) == before  # the cluster is left as it was
+    _same_tables(r.table, run_study(spec, executor="serial").table)

@@ -318,6 +318,17 @@ class RobustPlant:
             out[ok] = num / dden
         return out
 
+    def modal_residues(self, m) -> np.ndarray:
+        """``A_m`` of ``G = A_0 + sum A_m s^2/(s^2 + w_m^2)`` (oscillatory modes; undamped, no delay).
+
+        ``A_m = 2 r_m / p_m`` at ``p_m = j w_m``; to first order the closed-loop decay of mode m is
+        ``k_I l A_m / 2``, so its sign is the sign of ``A_m`` (the pole-zero interlacing).
+        """
+        if self.damping or self.delay:
+            raise InputError("modal_residues is defined for the undamped plant without delay")
+        lab = np.asarray(m, dtype=int) + self.n_real
+        return (2.0 * self.residues(lab) / self.poles(lab)).real
+
     # -- the transfer function ----------------------------------------------
     def num_den(self, shat, derivative: bool = False):
         r"""Scaled entire ``(num, den)`` of G (and d/d s_hat with ``derivative=True``).

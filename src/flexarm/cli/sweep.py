@@ -94,6 +94,8 @@ def sweep_cmd(spec_path, samples, seed, dists, chunk_size, metrics, out, resume,
         raise InputError("--resume needs --out DIR (the study to continue)")
     if workers is not None and workers < 1:
         raise InputError(f"--workers must be an integer >= 1, got {workers}")
+    if scheduler and (threads or workers):
+        raise InputError("--scheduler uses an existing cluster unchanged: drop --workers/--threads")
     if serial and (scheduler or threads or workers):
         raise InputError("--serial runs without Dask: drop --scheduler/--workers/--threads")
     try:
