@@ -249,3 +249,15 @@ def test_mechanism_negative_residue_iff_pole_below_its_zero(dI):
     exact = -_solve_modes(p, KI, m + p.n_real)[0].real
     hi = m > 40
     assert np.array_equal(np.sign(exact[hi]), np.sign(A[hi]))  # and the closed-loop decay has its sign
+
+
+def test_time_domain_growth_matches_the_exact_stability_degree():
+    # independent check with the finite-element engine: the step response grows at -SD/T
+    from flexarm.simulate.fem import simulate_fem
+
+    t = np.linspace(0.0, 2.0, 401)
+    r = simulate_fem(PAPER_ARM, K, KI, t, np.ones_like(t), elements=16, residual_inertia=1e-3, estimate_error=False)
+    env = np.array([np.max(np.abs(r["lambda"][i:i + 40])) for i in range(0, 360, 40)])
+    rate = np.polyfit(t[0:360:40][3:], np.log(env[3:]), 1)[0]
+    sd = robust_stability_degree(RobustPlant(K, PAPER_ARM, 1e-3), KI)
+    assert rate == pytest.approx(-sd.per_second, rel=0.02)  # 26.96 1/s
