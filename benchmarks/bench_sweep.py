@@ -36,19 +36,38 @@ def main():
     spec = study()
     n = spec.n_points
     run_study(make_spec(ranges={"k": "0.1,0.2"}), executor="serial")  # imports, caches
-    t0 = time.perf_counter()
-    serial = run_study(spec, executor="serial")
-    t_serial = time.perf_counter() - t0
-    rows = []
+    from distributed import Client, LocalCluster
+
     cores = os.cpu_count() or 1
+    clusters = {}
     for label, processes in (("local cluster, 2 processes x 1 thread (default)", True),
                              ("local cluster, 1 in-process worker x 2 threads", False)):
-        r = run_study(spec, executor="dask", workers=2, processes=processes)
-        same = bool(np.array_equal(r.table["stability_degree"], serial.table["stability_degree"]))
-        pps = r.info["points_per_s"]
-        rows.append({"case": f"{n} points: {label} vs serial", "serial_points_per_s": n / t_serial,
-                     "peer_points_per_s": pps, "ratio_peer_over_serial": pps / (n / t_serial),
-                     "startup_s": r.info.get("startup_s", float("nan")), "same_numbers": same})
+        t0 = time.perf_counter()
+        cl = (LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) if processes
+              else LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None))
+        c = Client(cl, set_as_default=False)
+        run_study(make_spec(ranges={"k": "0.1,0.2,0.3,0.4"}, chunk_size=1), client=c)  # warm the workers
+        clusters[label] = (cl, c, time.perf_counter() - t0)
+    # interleaved repeats, best of 3 (the machine is shared: noise is large)
+    best = {"serial": 0.0, **{k: 0.0 for k in clusters}}
+    same = {}
+    serial = None
+    for _ in range(3):
+        t0 = time.perf_counter()
+        serial = run_study(spec, executor="serial")
+        best["serial"] = max(best["serial"], n / (time.perf_counter() - t0))
+        for label, (_, c, _) in clusters.items():
+            r = run_study(spec, executor="dask", client=c)
+            best[label] = max(best[label], r.info["points_per_s"])
+            same[label] = bool(np.array_equal(r.table["stability_degree"], serial.table["stability_degree"]))
+    t_serial = n / best["serial"]
+    rows = []
+    for label, (cl, c, startup) in clusters.items():
+        rows.append({"case": f"{n} points: {label} vs serial", "serial_points_per_s": best["serial"],
+                     "peer_points_per_s": best[label], "ratio_peer_over_serial": best[label] / best["serial"],
+                     "startup_s": startup, "same_numbers": same[label]})
+        c.close()
+        cl.close()
 
     # per-point cost of the metrics
     k, ki = 0.4, 7.533
@@ -74,7 +93,8 @@ def main():
                      "serial_points_per_s": 1 / t_sd, "peer_points_per_s": 1 / t,
                      "ratio_peer_over_serial": t_sd / t, "startup_s": float("nan"), "same_numbers": "-"})
     report("sweep", rows, notes=(
-        f"{cores} cores; serial {n} points in {t_serial:.2f} s. ratio_peer_over_serial > 1: the peer is faster "
+        f"{cores} cores, load average {os.getloadavg()[0]:.2f}; serial {n} points in {t_serial:.2f} s (best of 3, "
+        "interleaved with the cluster runs). ratio_peer_over_serial > 1: the peer is faster "
         "(cluster rows: throughput without start-up; per-point rows: points per second of the peer over the exact "
         "nominal stability degree). same_numbers: cluster tables equal to the serial one bit for bit; for the "
         "truncation its stability-degree error."))
