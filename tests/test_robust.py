@@ -224,15 +224,14 @@ def test_bad_input():
 
 
 def test_large_delay_every_root_in_the_box_accounted_for():
-    from flexarm.closedloop import _count, _rect_path
-    from flexarm.robust import _delay_box
+    from flexarm.robust import _box_count, _search_box
 
     p = RobustPlant(K, PAPER_ARM, delay=1e-2)  # k_I tau/T = 0.44: a retarded root meets a mode
     sd = robust_stability_degree(p, KI)
     assert sd.value < 0 and "region search" in sd.limited_by
-    X, Xr, Y, _ = _delay_box(p, KI)
-    assert _count(p, KI, _rect_path(-sd.value + 1e-6, Xr, -Y, Y)).count == 0  # nothing right of -SD
-    assert _count(p, KI, _rect_path(-sd.value - 1e-3, Xr, -Y, Y)).count == 2  # the limiting pair
+    X, Xr, Y, _ = _search_box(p, KI)
+    assert _box_count(p, KI, (-sd.value + 1e-3, Xr, -Y, Y)).count == 0  # nothing right of -SD
+    assert _box_count(p, KI, (-sd.value - 1e-3, Xr, -Y, Y)).count == 2  # the limiting pair
 
 
 @pytest.mark.parametrize("dI", [1e-6, 1e-4, -1e-4])

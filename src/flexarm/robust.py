@@ -635,23 +635,33 @@ def robust_stability_degree(plant: RobustPlant, ki: float) -> StabilityDegree:
     rectangle search of :mod:`flexarm.closedloop`, and when the continuation itself fails (a retarded root
     meets a tracked one) every root in the box is found by the search.
     """
+    from .closedloop import PoleCountError
+
     ki = check_ki(ki)
-    sd = stability_degree(plant, ki, arm=plant.arm) if plant.tau_hat == 0 else _delay_stability_degree(plant, ki)
+    if plant.tau_hat == 0:
+        try:
+            sd = stability_degree(plant, ki, arm=plant.arm)
+        except PoleCountError:  # e.g. damped, large k_I: the integrator root meets one born at -1/c_hat
+            sd = _boxed_stability_degree(plant, ki)
+    else:
+        sd = _boxed_stability_degree(plant, ki)
     if sd.tail is not None and "above omega_cut" in sd.tail.limits and sd.value == sd.tail.infimum:
         sd = StabilityDegree(sd.value, sd.per_second, False, "estimate above omega_cut (a lower bound; the modes "
                              "computed exactly are all above it)", sd.modes_computed, sd.tail)
     return sd
 
 
-def _delay_box(plant, ki):
+def _search_box(plant, ki):
     """(X, X_r, Y, N): the box of :func:`robust_stability_degree` and the last mode label inside it."""
     from .closedloop import characteristic
 
     K = float(ki) * plant.gain
-    X = 3.0 * K + 10.0
+    X = 3.0 * K * (1.0 + abs(plant.k_eff)) + 10.0
+    if plant.c_hat > 0:  # keep the essential singularity at -1/c_hat out of the box
+        X = min(X, 0.5 / plant.c_hat)
     Xr = max(60.0, 3.0 * K + 10.0)
     if plant.delta_inertia < 0:
-        Xr = max(Xr, 4.0 * plant.real_pole())
+        Xr = max(Xr, 4.0 * float(plant.poles(np.array([1]))[0].real))
     N = min(max(plant.mode_count(max(200.0, 4.0 * ki * ki)), plant.n_real + 2), plant.max_modes)
     for _ in range(12):
         m = N - plant.n_real
@@ -660,20 +670,32 @@ def _delay_box(plant, ki):
         # where the retarded chain is at height Y: |exp(-s tau)| = |s den| / (k_I l |num|) at s = -X + jY
         s = np.array([-X + 1j * Y])
         num, den = plant.num_den(s)
+        if plant.tau_hat == 0:
+            break
         num0 = np.abs(num) * np.exp(-X * plant.tau_hat)  # undo the delay factor (|e^{-s tau}| = e^{X tau} here)
         chi0 = np.abs(characteristic(plant, s, 0.0))  # s den
         with np.errstate(divide="ignore"):
             re_chain = -math.log(float(chi0[0] / (float(ki) * plant.length * num0[0]))) / plant.tau_hat
-        if re_chain < -X or not math.isfinite(re_chain) or N >= plant.max_modes:
+        if plant.tau_hat == 0 or re_chain < -X or not math.isfinite(re_chain) or N >= plant.max_modes:
             break
         N = min(2 * N, plant.max_modes)
     return X, Xr, Y, N
 
 
-def _delay_stability_degree(plant, ki):
-    from .closedloop import PoleCountError, _count, _mode_poles, _rect_path, _search_missing
+def _box_count(plant, ki, box):
+    """Argument-principle count of chi in the rectangle ``box = (x0, x1, y0, y1)``, with the
+    distance-to-zero refinement (a root near an edge cannot hide inside one segment)."""
+    from .closedloop import _rect_path, characteristic
+    from .contour import winding_number
 
-    X, Xr, Y, N = _delay_box(plant, ki)
+    return winding_number(lambda z: characteristic(plant, z, ki, derivative=True)[:2], _rect_path(*box),
+                          n0=1024, with_derivative=True)
+
+
+def _boxed_stability_degree(plant, ki):
+    from .closedloop import PoleCountError, _mode_poles, _search_missing
+
+    X, Xr, Y, N = _search_box(plant, ki)
     continued = True
     try:
         P, L, _ = _mode_poles(plant, ki, N)
@@ -682,16 +704,25 @@ def _delay_stability_degree(plant, ki):
         continued = False
     full = np.concatenate([P, np.conj(P[P.imag > 0])])
     inbox = full[(full.real > -X) & (full.real < Xr) & (np.abs(full.imag) < Y)]
-    w = _count(plant, ki, _rect_path(-X, Xr, -Y, Y), n0=1024)
+    from .contour import ContourError
+
+    for attempt in range(4):  # a box edge through a root: move it a little
+        try:
+            w = _box_count(plant, ki, (-X, Xr, -Y, Y))
+            break
+        except ContourError:
+            X, Xr = X * (1.0 + 1.3e-3 * (attempt + 1)), Xr * (1.0 + 0.7e-3 * (attempt + 1))
+    else:
+        raise PoleCountError(f"the box [-{X:.4g}, {Xr:.4g}] x [-{Y:.4g}, {Y:.4g}] passes through closed-loop poles")
     extra = np.zeros(0, complex)
     if w.count != inbox.size:
         extra = np.array(_search_missing(plant, ki, inbox, max(X, Y), box=(-X, Xr, -Y, Y)), dtype=complex)
         extra = extra[extra.imag >= -1e-12 * np.abs(extra)]
         if w.count != inbox.size + 2 * np.sum(extra.imag > 1e-12 * np.abs(extra)) + np.sum(
                 np.abs(extra.imag) <= 1e-12 * np.abs(extra)):
-            raise PoleCountError(f"delay {plant.delay:g} s (k_I tau/T = {ki * plant.tau_hat:.3g}): the argument "
-                                 f"principle counts {w.count} closed-loop poles in the box [-{X:.3g}, {Xr:.3g}] x "
-                                 f"[-{Y:.4g}, {Y:.4g}] but {inbox.size + extra.size} were found")
+            raise PoleCountError(f"{plant.describe()}, k_I = {ki:g} (k_I tau/T = {ki * plant.tau_hat:.3g}): the "
+                                 f"argument principle counts {w.count} closed-loop poles in the box [-{X:.3g}, "
+                                 f"{Xr:.3g}] x [-{Y:.4g}, {Y:.4g}] but {inbox.size + extra.size} were found")
     # modes inside the box are covered (continued or searched); the tail loop of closedloop goes on from N + 1
     cand = np.concatenate([P[P.imag >= 0], extra]) if P.size or extra.size else np.zeros(0, complex)
     if cand.size == 0:

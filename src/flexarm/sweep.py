@@ -1386,14 +1386,18 @@ def stable_region_figure(res: SweepResult, x: str = "ki", y: str = "k", by: str 
                           _reindex({k: c[sel] for k, c in res.table.items()}, sub_axes), [], None, {}, "")
         xs, ys, M = _grid_matrix(sub, x, y, "stability_degree")
         col = f"C{j % 10}"
+        if np.nanmax(M) > 0 and xs.size > 1 and ys.size > 1:
+            ax.contourf(xs, ys, M, levels=[0.0, np.inf], colors=[col], alpha=0.12)
         if np.nanmax(M) > 0 > np.nanmin(M):
             ax.contour(xs, ys, M, levels=[0.0], colors=[col], linewidths=1.5)
-        ax.plot([], [], color=col, label=f"{by} = {v:.3g}" + ("" if np.nanmax(M) > 0 else " (nowhere stable)"))
+        note = "" if np.nanmax(M) > 0 > np.nanmin(M) else (" (stable everywhere)" if np.nanmin(M) > 0
+                                                            else " (nowhere stable)")
+        ax.plot([], [], color=col, label=f"{by} = {v:.3g}{note}")
     _scale(ax, "x", np.asarray(sub_axes[[a.name for a in sub_axes].index(canonical_name(x))].values))
     _scale(ax, "y", np.asarray(sub_axes[[a.name for a in sub_axes].index(canonical_name(y))].values))
     ax.set_xlabel(x)
     ax.set_ylabel(y)
-    ax.set_title(f"stable region (stability degree = 0 contours) by {by}")
+    ax.set_title(f"stable region (shaded; stability degree = 0 contours) by {by}")
     ax.legend(fontsize="small")
     return fig
 
