@@ -334,3 +334,8 @@ def test_existing_scheduler_used_unchanged(client):
     assert r.complete and r.info["scheduler"] == client.scheduler.address and r.info["workers"] == len(before)
     assert set(client.scheduler_info()["workers"]) == before  # the cluster is left as it was
     _same_tables(r.table, run_study(spec, executor="serial").table)
+
+
+def test_too_large_delay_rejected_before_work():
+    with pytest.raises(InputError, match="beyond the delays the exact solver verifies"):
+        make_spec(ranges={"delay": "0,0.02"})

@@ -73,6 +73,7 @@ from .validation import InputError, check_finite, check_k, check_positive
 
 __all__ = [
     "MAX_DAMPING",
+    "MAX_KI_DELAY",
     "RobustPlant",
     "effective_weight",
     "perturbed_plant",
@@ -85,6 +86,8 @@ __all__ = [
     "mismatch_asymptotics",
 ]
 
+#: largest k_I g tau_d / T for which the stability degree with a delay is computed (0.44 verified; 0.88 fails)
+MAX_KI_DELAY = 0.5
 #: largest first-mode damping ratio accepted (structural damping of a metal link is 1e-4 .. 1e-2)
 MAX_DAMPING = 0.05
 _SQRT2 = math.sqrt(2.0)
@@ -638,6 +641,10 @@ def robust_stability_degree(plant: RobustPlant, ki: float) -> StabilityDegree:
     from .closedloop import PoleCountError
 
     ki = check_ki(ki)
+    if ki * plant.gain * plant.tau_hat > MAX_KI_DELAY:
+        raise InputError(f"k_I g tau_d/T = {ki * plant.gain * plant.tau_hat:.3g} exceeds {MAX_KI_DELAY:g}: with so "
+                         "large a delay the retarded roots mix with the modes beyond what the exact solver verifies "
+                         f"(delay {plant.delay:g} s, k_I = {ki:g})")
     if plant.tau_hat == 0:
         try:
             sd = stability_degree(plant, ki, arm=plant.arm)

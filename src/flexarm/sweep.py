@@ -537,6 +537,15 @@ def _check_points(spec: StudySpec) -> None:
                          "point(s)): the estimate I_h_hat = I_h - delta_inertia must be >= 0")
     k, gl, gs = cols["k"], cols["g_lambda"], cols["g_shear"]
     g = (1.0 - k) * gs + k * gl
+    from .robust import MAX_KI_DELAY
+
+    T = np.sqrt(cols["rho"] * cols["length"] ** 4 / cols["EI"])
+    kt = cols["ki"] * np.abs(g) * cols["delay"] / T
+    bad = np.flatnonzero(kt > MAX_KI_DELAY)
+    if bad.size:
+        i = int(bad[0])
+        raise InputError(f"k_I g delay/T = {kt[i]:.3g} > {MAX_KI_DELAY:g} at point {i} (delay = "
+                         f"{cols['delay'][i]:g} s, k_I = {cols['ki'][i]:g}): beyond the delays the exact solver verifies")
     bad = np.flatnonzero(~(g > 0))
     if bad.size:
         i = int(bad[0])
