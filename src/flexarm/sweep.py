@@ -545,7 +545,8 @@ def _check_points(spec: StudySpec) -> None:
     if bad.size:
         i = int(bad[0])
         raise InputError(f"k_I g delay/T = {kt[i]:.3g} > {MAX_KI_DELAY:g} at point {i} (delay = "
-                         f"{cols['delay'][i]:g} s, k_I = {cols['ki'][i]:g}): beyond the delays the exact solver verifies")
+                         f"{cols['delay'][i]:g} s, k_I = {cols['ki'][i]:g}): beyond the delays the exact solver "
+                         "verifies")
     bad = np.flatnonzero(~(g > 0))
     if bad.size:
         i = int(bad[0])
