@@ -238,10 +238,12 @@ def test_step_metrics():
 
 def test_response_metric_with_the_fe_engine():
     spec = make_spec(ranges={"ki": "3,7.533"}, metrics=("response",),
-                     response={"engine": "fe", "elements": 4, "samples": 201, "t_end": 2.0})
+                     response={"engine": "fe", "elements": 8, "samples": 1001, "t_end": 1.5})
     r = run_study(spec, executor="serial")
-    assert np.all(np.isfinite(r.table["overshoot"])) and np.all(r.table["peak_torque"] > 0.8)
-    assert np.all(r.table["settling_time"] < 2.0)
+    # Eq. (31) reference: ~1 % overshoot, settled in ~0.6 s, peak torque ~ the static 0.85 N m (lambda l)
+    assert np.all((r.table["overshoot"] > 0.005) & (r.table["overshoot"] < 0.02))
+    assert np.all((r.table["settling_time"] > 0.4) & (r.table["settling_time"] < 0.8))
+    assert np.allclose(r.table["peak_torque"], 0.8525, atol=2e-3)
     with pytest.raises(InputError, match="fe response engine"):
         make_spec(ranges={"ki": "3,7.533"}, fixed={"delay": 1e-3}, metrics=("response",),
                   response={"engine": "fe"})
@@ -339,3 +341,24 @@ def test_existing_scheduler_used_unchanged(client):
 def test_too_large_delay_rejected_before_work():
     with pytest.raises(InputError, match="beyond the delays the exact solver verifies"):
         make_spec(ranges={"delay": "0,0.02"})
+
+
+def test_response_metric_with_the_modal_engine():
+    import flexarm.simulate as sim
+
+    if not callable(getattr(sim, "simulate", None)):
+        pytest.skip("the modal engine (flexarm.simulate.simulate, issue 5) is not on this branch")
+    spec = make_spec(ranges={"ki": "3,7.533", "g_lambda": "1,1.1"}, metrics=("response",),
+                     response={"engine": "modal", "modes": 64, "samples": 3001, "t_end": 3.0})
+    r = run_study(spec, executor="serial")
+    ok = r.table["g_lambda"] == 1
+    assert np.all(r.table["settling_time"] < 3.0)
+    # against the FE engine on the nominal points (measured agreement ~5e-6 in overshoot, 1e-5 N m in torque)
+    fe = run_study(make_spec(ranges={"ki": "3,7.533"}, metrics=("response",),
+                             response={"engine": "fe", "elements": 32, "samples": 3001, "t_end": 3.0}),
+                   executor="serial")
+    assert np.allclose(r.table["overshoot"][ok], fe.table["overshoot"], atol=1e-4)
+    assert np.allclose(r.table["peak_torque"][ok], fe.table["peak_torque"], rtol=1e-3)
+    assert np.array_equal(r.table["settling_time"][ok], fe.table["settling_time"])
+    with pytest.raises(InputError, match="modal response engine"):
+        make_spec(fixed={"delay": 1e-3}, metrics=("response",), response={"engine": "modal"})

@@ -737,20 +737,48 @@ def step_metrics(t, lam, tau, *, target: float = 1.0, band: float = 0.02) -> dic
     return {"overshoot": os_, "settling_time": ts, "peak_torque": pk}
 
 
+def _reference(opts):
+    """Output times and the reference samples: Eq. (31) ``step (1 - exp(-10 t))`` (default) or a step.
+
+    The step from rest excites every mode through the kink of u at t = 0: its peak torque (tau contains
+    I_h theta_ddot) depends on the resolution (64 vs 512 modes: 1.97 vs 5.83 N m); with Eq. (31) the
+    metrics converge (modal 64/512 modes and FE 32/64 elements agree to 1e-5).
+    """
+    t = np.linspace(0.0, float(opts.get("t_end", 2.0)), int(opts.get("samples", 2001)))
+    step = float(opts.get("step", 1.0))
+    if opts.get("reference", "eq31") == "step":
+        return t, np.full(t.size, step), step
+    return t, step * -np.expm1(-10.0 * t), step
+
+
 def _engine_fe(point, opts):
     from .simulate.fem import simulate_fem
 
-    arm = _arm_of(point)
-    t = np.linspace(0.0, float(opts.get("t_end", 2.0)), int(opts.get("samples", 401)))
-    step = float(opts.get("step", 1.0))
-    r = simulate_fem(arm, float(point["k"]), float(point["ki"]), t, np.full(t.size, step),
+    t, yd, step = _reference(opts)
+    r = simulate_fem(_arm_of(point), float(point["k"]), float(point["ki"]), t, yd,
                      elements=int(opts.get("elements", 16)), residual_inertia=float(point["delta_inertia"]),
                      estimate_error=False)
     return r["t"], r["lambda"], r["tau"], step
 
 
+def _engine_modal(point, opts):
+    """The modal engine (``flexarm.simulate.simulate(method="modal")``, issue 5).
+
+    Sensor gain errors are exact through ``G = g G_yu(k')``: the loop ``u = (k_I l/s)(y_d - g y(k'))``
+    is the loop of ``(k', k_I g)`` with the reference ``y_d/g`` (so lambda settles at ``step/g``).
+    """
+    from . import simulate as sim
+    from .robust import effective_weight
+
+    ke, g = effective_weight(point["k"], point["g_lambda"], point["g_shear"])
+    t, yd, step = _reference(opts)
+    r = sim.simulate(ke, float(point["ki"]) * g, float(t[-1]), arm=_arm_of(point), reference=(t, yd / g),
+                     method="modal", modes=int(opts.get("modes", 128)), t=t, estimate_error=False)
+    return r.t, r.lam, r.tau, step / g
+
+
 def _response_engines() -> dict:
-    """Available engines: ``fe`` (flexarm.simulate.fem) and ``modal`` once flexarm.simulate has it."""
+    """Available engines: ``fe`` (flexarm.simulate.fem) and ``modal`` (flexarm.simulate.simulate, issue 5)."""
     out = {}
     try:
         import flexarm.simulate.fem  # noqa: F401
@@ -758,12 +786,12 @@ def _response_engines() -> dict:
         out["fe"] = _engine_fe
     except ImportError:  # pragma: no cover
         pass
-    try:  # the modal engine (issue 5), merged separately: wired by the integrator
-        from .simulate import modal as _modal  # noqa: F401
-    except ImportError:
-        _modal = None
-    if _modal is not None and hasattr(_modal, "sweep_engine"):
-        out["modal"] = _modal.sweep_engine
+    try:
+        from . import simulate as _sim
+    except ImportError:  # pragma: no cover
+        _sim = None
+    if _sim is not None and callable(getattr(_sim, "simulate", None)):
+        out["modal"] = _engine_modal
     return out
 
 
@@ -779,17 +807,26 @@ def _response_check(spec: StudySpec):
     if not engines:
         raise InputError("the response metric needs flexarm.simulate (not importable)")
     opts = dict(spec.response)
-    extra = set(opts) - {"engine", "t_end", "samples", "elements", "step"}
+    extra = set(opts) - {"engine", "t_end", "samples", "elements", "modes", "step", "reference"}
     if extra:
         raise InputError(f"[sweep.response]: unknown option(s) {', '.join(sorted(extra))} "
-                         "(allowed: engine, t_end, samples, elements, step)")
+                         "(allowed: engine, t_end, samples, elements, modes, step, reference)")
+    if opts.get("reference", "eq31") not in ("eq31", "step"):
+        raise InputError(f"[sweep.response] reference must be 'eq31' or 'step', got {opts['reference']!r}")
     name = opts.get("engine") or ("modal" if "modal" in engines else "fe")
     if name not in engines:
         raise InputError(f"response engine {name!r} is not available (available: {', '.join(engines)})")
     if "t_end" in opts and not check_finite("t_end", opts["t_end"]) > 0:
         raise InputError(f"[sweep.response] t_end must be > 0 s, got {opts['t_end']!r}")
-    check_count("samples", opts.get("samples", 401), maximum=100_000)
+    check_count("samples", opts.get("samples", 2001), maximum=100_000)
     check_count("elements", opts.get("elements", 16), maximum=512)
+    check_count("modes", opts.get("modes", 128), maximum=10_000)
+    if name == "modal":
+        cols = spec.points()
+        for p in ("delta_inertia", "delay", "damping"):
+            if np.any(cols[p] != 0):
+                raise InputError(f"the modal response engine simulates the loop without {p} (sensor gains are "
+                                 "exact); use engine = 'fe' for delta_inertia")
     if name == "fe":
         cols = spec.points()
         for p in ("g_lambda", "g_shear"):
@@ -801,7 +838,8 @@ def _response_check(spec: StudySpec):
 
 
 register_metric(Metric("response", ("overshoot", "settling_time", "peak_torque"), _response_compute, _response_check,
-                       "step response (lambda_d = 1 N from rest): overshoot, 2% settling time [s], peak |tau| [N m]"))
+                       "response to y_d = 1 - exp(-10 t) N (Eq. 31) from rest: overshoot (fraction), 2% settling "
+                       "time [s], peak |tau| [N m]"))
 
 
 def metric_columns(metrics) -> tuple:
