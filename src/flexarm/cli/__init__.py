@@ -23,6 +23,7 @@ COMMAND_MODULES = [
     "reproduce",
     "minphase",
     "simulate",
+    "sweep",
 ]
 
 
