@@ -698,7 +698,8 @@ def _circle(r):
 
 
 def _count(plant, ki, path, n0=256):
-    w = winding_number(lambda z: characteristic(plant, z, ki), path, n0=n0)
+    w = winding_number(lambda z: characteristic(plant, z, ki, derivative=True)[:2], path, n0=n0,
+                       with_derivative=True)
     return w
 
 
@@ -1084,8 +1085,9 @@ def closed_loop_poles(plant_or_k, ki: float, *, radius: float = 2000.0, arm: Arm
         w = None
         for attempt in range(4):
             try:
-                w = winding_number(lambda z: characteristic(plant, z, ki), _circle(r_used),
-                                   n0=max(512, 8 * (2 * nmax + 1)))
+                # the distance-to-zero refinement keeps the count safe for poles close to the circle
+                w = winding_number(lambda z: characteristic(plant, z, ki, derivative=True)[:2], _circle(r_used),
+                                   n0=max(512, 8 * (2 * nmax + 1)), with_derivative=True)
                 break
             except ContourError:
                 r_used = radius * (1.0 + 1e-4 * (attempt + 1))
