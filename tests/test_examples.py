@@ -93,6 +93,45 @@ def _a1_mpmath():
         return float(((1 + d) ** 2 - 1) / (1 + d) ** 2 * G)
 
 
+def _high_mode_mpmath():
+    # decay rate of mode 999 at k = 0.4, k_I = 7.533: Newton (mpmath secant) on the unscaled characteristic
+    # function 2 s S/beta^2 + k_I N/beta (divided by cosh beta), 40 digits, from the first-order guess
+    import mpmath as mp
+
+    n = 999
+    with mp.workdps(40):
+        k, K = mp.mpf("0.4"), mp.mpf("7.533")
+
+        def chi(s):
+            b = mp.sqrt(-1j * s)
+            N = (1 - k) * (mp.cosh(b) * mp.sin(b) + mp.sinh(b) * mp.cos(b)) + k * (mp.sin(b) + mp.sinh(b))
+            return (2 * s * mp.sin(b) * mp.sinh(b) / b**2 + K * N / b) / mp.cosh(b)
+
+        s = mp.findroot(chi, mp.mpc(-K * (1 - 2 * k), (n * mp.pi) ** 2))
+        return float(-s.real)
+
+
+def _baseline_growth_mpmath():
+    # Re p_1 / k_I of the direct force loop at k_I = 1e-4: the pole of s D + k_I beta Q = 0 next to the first
+    # root of D = 2 sinh sin - eps beta^3 (cosh sin - sinh cos) (paper's epsilon), 40 digits
+    import mpmath as mp
+
+    from flexarm import PAPER_ARM
+
+    with mp.workdps(40):
+        eps, K = mp.mpf(PAPER_ARM.epsilon), mp.mpf("1e-4")
+
+        def D(b):
+            return 2 * mp.sinh(b) * mp.sin(b) - eps * b**3 * (mp.cosh(b) * mp.sin(b) - mp.sinh(b) * mp.cos(b))
+
+        def chi(s):
+            b = mp.sqrt(-1j * s)
+            return (s * D(b) + K * b * (mp.sinh(b) + mp.sin(b))) / mp.cosh(b)
+
+        w1 = mp.findroot(D, 2.5) ** 2
+        return float(mp.findroot(chi, mp.mpc(0, w1)).real / K)
+
+
 #: script stem -> (independent computation, rtol)
 INDEPENDENT = {
     "table1_roots": (_beta_half_naive, 1e-13),
@@ -100,6 +139,8 @@ INDEPENDENT = {
     "final_values": (_theta_quadrature, 1e-12),
     "minimum_phase_zero_counts": (_rhp_0592_mpmath, 0.0),
     "passivity_residues": (_a1_mpmath, 1e-12),
+    "closed_loop_high_modes": (_high_mode_mpmath, 1e-12),
+    "baseline_force_feedback": (_baseline_growth_mpmath, 1e-10),
 }
 
 

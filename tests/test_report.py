@@ -155,6 +155,39 @@ def test_results_json_claims(quick_report):
         ev = by[f"table1.k=0.592.n={n}"]["evidence"]
         assert ev["truncated_beta"] is not None and "6-pair truncation" in ev["summary"]
     assert by["table1.k=0.592.n=3"]["evidence"]["truncated_beta"] == pytest.approx(9.71174, abs=1e-5)
+    # the closed loop (issue 4): exact poles at k = 0.4, k_I = 7.533, exponentially stable iff k < 1/2
+    st = by["closedloop.stable"]
+    assert st["verdict"] == HOLDS and st["paper_value"] == paper.CLOSED_LOOP_STABLE
+    cc = st["evidence"]["count_check"]
+    assert cc["agree"] and cc["winding_number"] == cc["poles_counted"] == 29  # |s_hat| <= 2000
+    sd = st["evidence"]["stability_degree"]
+    assert sd["value"] == pytest.approx(0.9343625, abs=1e-6) and sd["attained"] and sd["limited_by"] == "mode 1"
+    reg = {float(k): v["stability_degree"] for k, v in st["evidence"]["regimes"].items()}
+    assert all(v > 0 for k, v in reg.items() if k < 0.5)
+    assert abs(reg[0.5]) < 1e-12 and all(v < 0 for k, v in reg.items() if k > 0.5)
+    assert "not at k = 1/2" in st["computed_value"] and "unstable for k > 1/2" in st["computed_value"]
+    f4 = by["fig4.stable_for_all_ki"]
+    assert f4["verdict"] == HOLDS and f4["paper_value"] == paper.STABLE_FOR_ALL_KI
+    assert f4["evidence"]["figure"] == "fig4/root_locus"
+    assert all(f4["evidence"]["truncated_stable"].values())
+    cond = f4["evidence"]["conditions"]
+    assert cond["0.4"]["min"] > 0 and cond["0.55"]["max"] < 0 and abs(cond["0.5"]["max"]) < 1e-12
+    assert "Fails outside the passive set" in f4["computed_value"]
+    # k_I = 7.533 is the 2-pair stability-degree optimum (7.532764); the exact optimum is 7.559176
+    d = by["design.ki"]
+    assert d["verdict"] == AGREES and d["paper_value"] == paper.K_I
+    assert d["computed_value"] == pytest.approx(7.532764, abs=2e-6)
+    assert d["evidence"]["exact_optimum"] == pytest.approx(7.559176, abs=2e-6) and d["evidence"]["matches"] == [2]
+    assert 0 < d["evidence"]["relative_loss_at_paper_ki"] < 1e-4
+    # the baseline (Eq. 16): infinitely many RHP zeros, and unstable for every k_I > 0
+    z = by["baseline.rhp_zeros"]
+    assert z["verdict"] == HOLDS and z["paper_value"] == paper.G_LAMBDA_TAU_RHP_ZEROS
+    assert [c["rhp"] for c in z["evidence"]["counts"]] == [c["m"] for c in z["evidence"]["counts"]]
+    u = by["baseline.unstable"]
+    assert u["verdict"] == HOLDS and u["paper_value"] == paper.BASELINE_INSTABILITY
+    assert u["evidence"]["critical_gain"] == 0.0 and u["evidence"]["residues_A_n"][0] < 0
+    assert u["evidence"]["large_gain"]["real_rhp_poles"][0] == pytest.approx(11.19, abs=0.1)  # -> 2 a_1^2
+    assert all(v == "-+-+-+-+" for v in u["evidence"]["residue_signs_by_epsilon"].values())
     # no certified claims without --certified
     assert not any(i.startswith("certified.") for i in by)
     # the final values of Sec. 3 hold for the paper's arm
@@ -185,12 +218,25 @@ def test_results_json_numbers_tables_timings(quick_report):
     for step in res["steps"].values():
         for tab in step.get("tables", {}).values():  # a skipped step has none
             rows = list(csv.reader(io.StringIO((out / tab["csv"]).read_text())))
-            assert rows[0] == tab["columns"] and len(rows) - 1 == tab["shape"][0] == len(tab["rows"])
+            assert rows[0] == tab["columns"] and len(rows) - 1 == tab["shape"][0] > 0
+            assert len(tab["rows"]) == tab["shape"][0] if "rows" in tab else tab["shape"][0] > 0  # CSV-only
     assert res["steps"]["breakaway"]["numbers"]["k_1"] == pytest.approx(0.5927228, abs=1e-7)
     assert res["steps"]["table1"]["numbers"] == {"entries": 72, "agree": 66, "disagree": 6, "truncation_pairs": 6,
                                                  "truncation_agree": 15}
     assert list(res["steps"]) == ["arm", "table1", "fig2", "breakaway", "minphase", "passivity", "certified",
-                                  "final_values"]
+                                  "closedloop", "fig4", "design", "baseline", "final_values"]
+    # the closed loop: poles in |s_hat| <= 2000 to the issue's 1e-10, modes 1..500 with --quick
+    cl = res["steps"]["closedloop"]
+    poles = cl["tables"]["poles"]
+    assert poles["shape"] == [15, 8] and poles["rows"][0][0] == "integrator"
+    assert max(r[-1] for r in poles["rows"]) <= 1e-10 and all(r[1] < 0 for r in poles["rows"])
+    hm = cl["numbers"]["high_modes"]
+    assert hm["count"] == 500 and hm["approach"] == {"odd": "below", "even": "below"}
+    assert hm["limit_odd"] == pytest.approx(paper.K_I * (1 - 2 * paper.K_SIM), rel=1e-15)
+    assert "rows" not in cl["tables"]["high_modes"] and cl["tables"]["high_modes"]["shape"][0] == 500
+    gains = res["steps"]["fig4"]["tables"]["gains"]["rows"]
+    assert len(gains) == 13 and all(r[1] > 0 and r[-1] for r in gains)  # --quick: 13 gains 0.01 .. 1000
+    assert res["steps"]["baseline"]["numbers"]["unstable_poles"] == [8] * 9
     # the argument-principle counts agree with the axis analysis on the whole regime grid
     zc = res["steps"]["minphase"]["tables"]["zero_counts"]
     cols = zc["columns"]
@@ -225,7 +271,8 @@ def test_html_figures_claims_errata(quick_report):
     errata = [i for i in page.ids if i.startswith("erratum-")]
     assert len(errata) == res["summary"]["errata"] == 19
     for step, fig in (("fig2", "locus"), ("breakaway", "first_double_root"), ("minphase", "zero_counts"),
-                      ("passivity", "residues"), ("passivity", "eq27_convergence")):
+                      ("passivity", "residues"), ("passivity", "eq27_convergence"), ("closedloop", "high_modes"),
+                      ("fig4", "root_locus"), ("design", "stability_degree"), ("baseline", "poles")):
         assert fig in res["steps"][step]["figures"], (step, fig)
     for section in ("summary", "claims", "results", "errata", "environment", "timings"):
         assert section in page.ids
@@ -410,6 +457,15 @@ def test_params_other_arm(tmp_path, capsys):
     assert by["minphase.k_max"]["verdict"] == DISAGREES and by["passivity.k_sup"]["verdict"] == HOLDS
     assert by["passivity.A0"]["verdict"] == HOLDS and by["minphase.arm_independent"]["verdict"] == HOLDS
     assert by["passivity.eq27"]["verdict"] == DOES_NOT_HOLD
+    # the closed loop does not depend on the arm (l cancels in chi), only its physical units do (through T);
+    # the baseline is computed for this arm's epsilon
+    for cid in ("closedloop.stable", "fig4.stable_for_all_ki", "baseline.rhp_zeros", "baseline.unstable"):
+        assert by[cid]["verdict"] == HOLDS, by[cid]
+    assert by["design.ki"]["verdict"] == AGREES
+    cl = res["steps"]["closedloop"]["numbers"]
+    assert cl["stability_degree"] == pytest.approx(0.9343625071, rel=1e-9)
+    assert cl["stability_degree_per_s"] == pytest.approx(cl["stability_degree"] / arm.T, rel=1e-12)
+    assert res["steps"]["baseline"]["numbers"]["epsilon"] == pytest.approx(0.03 / (0.5 * 1.2**3), rel=1e-14)
     by_k = {r["k"]: r for r in res["steps"]["passivity"]["numbers"]["by_k"]}
     assert by_k[0.4]["residues"][:3] == pytest.approx([1 / 1.2, 2 / 1.2 * (1 - 2 * 0.4), 2 / 1.2], rel=1e-12)
     assert "not applicable" in (out / "index.html").read_text()
@@ -420,6 +476,22 @@ def test_params_other_arm(tmp_path, capsys):
     (rec,) = run_report(extreme, steps=[STEPS.get("final_values")], progress=False).records
     assert rec.status == "ok", rec.error
     assert rec.result.numbers["theta_final"] == pytest.approx(extreme.length**2 / 3.0, rel=1e-14)
+
+
+def test_numpy_numbers_are_rendered_and_checked():
+    import numpy as np
+
+    from flexarm.htmlreport import render_html
+
+    steps = StepList()
+    steps.add("a", "numpy numbers")(lambda ctx: StepResult(numbers={"v": np.array([1.0, 2.5]), "i": np.int64(3),
+                                                                    "d": {"w": np.linspace(0, 1, 3)}}))
+    steps.add("b", "NaN inside an array")(lambda ctx: StepResult(numbers={"z": np.array([1.0, np.nan])}))
+    rep = run_report(steps=steps, progress=False)
+    a, b = rep.records
+    assert a.status == "ok" and b.status == "failed" and "z[1] is NaN" in b.error
+    html = render_html(rep)  # numpy values in numbers used to crash the page with a TypeError
+    assert "[1.0, 2.5]" in html and "[0.0, 0.5, 1.0]" in html
 
 
 def test_certified_step():

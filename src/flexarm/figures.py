@@ -17,7 +17,10 @@ from . import paper
 from .special import terms_real
 
 __all__ = [
+    "baseline_figure",
     "breakaway_figure",
+    "closed_loop_figure",
+    "design_figure",
     "eq27_convergence_figure",
     "output_zero_locus",
     "residues_figure",
@@ -312,4 +315,151 @@ def eq27_convergence_figure(convergences):
     ax.set_ylabel("max_i<=6 |A_i^N - A_i| / max |A_i|")
     ax.set_title("Eq. (27) with exact zeros vs the exact residues", fontsize=10)
     ax.legend(fontsize=7)
+    return fig
+
+
+# ---------------------------------------------------------------------------
+# the closed loop (issue 4): exact poles, high modes, conditions, gain design, baseline
+# ---------------------------------------------------------------------------
+
+
+def closed_loop_figure(studies):
+    """The high modes of the exact closed loop of Eq. (29): decay rates against the mode number.
+
+    Parameters
+    ----------
+    studies : list of HighModeStudy
+        From :func:`flexarm.closedloop.high_mode_study`; the first is the
+        case of interest (e.g. the paper's k, k_I), the others (e.g. k = 1/2
+        and k > 1/2) show what changes outside the passive set.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        (a) the exact decay rates ``-Re s_hat_n`` against n with their limits
+        ``k_I c_n``, ``c_n = 1 - k + k(-1)^n``: bounded away from 0 for k < 1/2,
+        zero at k = 1/2 (odd n), negative above; (b) for the first study,
+        ``limit - decay`` (positive: the limits are approached from below, so
+        the infimum over all modes is attained) against the asymptotic
+        formula ``K^3 c_n q_n/(24 B^2) - K^3 (1-k) c_n^2/(2 B^3)`` (lines), and
+        the formula's error, falling like n^-4 (docs/closedloop.md Sec. 4).
+    """
+    fig, (bx, cx) = _new_figure(2, figsize=(12.0, 4.4))
+    for j, st in enumerate(studies):
+        for parity, m, mk in (("odd", st.n % 2 == 1, "."), ("even", st.n % 2 == 0, "+")):
+            color = f"C{2 * j + (parity == 'even')}"
+            bx.plot(st.n[m], st.decay[m], mk, ms=3, color=color, label=f"k = {st.k:g}, {parity} n")
+            bx.plot(st.n[m], st.limit[m], "-", lw=0.8, color=color)
+    bx.axhline(0, color="k", lw=0.6)
+    bx.set_xscale("log")
+    bx.set_xlabel("mode n")
+    bx.set_ylabel("decay rate -Re s_hat_n (1/T)")
+    st = studies[0]
+    bx.set_title(f"(a) decay rates at k_I = {st.ki:g}; lines: limits k_I(1 - 2k) (odd), k_I (even)", fontsize=10)
+    bx.legend(fontsize=7, ncol=2, loc="center right")
+    for parity, m, mk, color in (("odd", st.n % 2 == 1, ".", "C0"), ("even", st.n % 2 == 0, "+", "C1")):
+        gap = (st.limit - st.decay)[m]
+        pos = gap > 0
+        cx.loglog(st.n[m][pos], gap[pos], mk, ms=3, color=color, label=f"limit - decay, {parity} n (exact)")
+        cx.loglog(st.n[m], (st.limit - st.asymptotic)[m], "-", lw=0.8, color=color,
+                  label=f"asymptotic formula, {parity} n")
+    err = np.abs(st.decay - st.asymptotic)
+    show = err > 0
+    cx.loglog(st.n[show], err[show], ".", ms=2, color="0.5", label="|formula - exact|")
+    n0 = st.n.astype(float)
+    i = min(len(n0) - 1, 20)
+    if err[i] > 0:
+        cx.loglog(n0[i:], err[i] * (n0[i:] / n0[i]) ** -4.0, ":", color="0.2", label="n^-4")
+    cx.minorticks_off()
+    cx.set_xlabel("mode n")
+    cx.set_ylabel("(1/T)")
+    cx.set_title(f"(b) k = {st.k:g}: the limits are approached from below", fontsize=10)
+    cx.legend(fontsize=7, loc="lower left")
+    return fig
+
+
+def design_figure(design, zoom_ki, zoom):
+    """The gain design at one k: the stability degree near its optimum, exact and truncated.
+
+    Parameters
+    ----------
+    design : GainDesign
+        From :func:`flexarm.design.design_ki` (its optima are marked).
+    zoom_ki : array_like
+        Gains around the optimum.
+    zoom : dict
+        ``label -> stability degrees at zoom_ki`` (e.g. ``"exact"``, ``"2-pair"``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The curves with the exact optimum, the truncations' optima inside the
+        range and the paper's k_I (the whole range of k_I is panel (b) of the
+        Fig. 4 figure, :meth:`flexarm.closedloop.GainRootLocus.figure`).
+    """
+    fig, bx = _new_figure(1, figsize=(7.5, 4.4))
+    x = np.asarray(zoom_ki, dtype=float)
+    for j, (label, ys) in enumerate(zoom.items()):
+        bx.plot(x, ys, "-" if label == "exact" else "--", color="k" if label == "exact" else f"C{j}",
+                label=f"{label} loop" if label == "exact" else f"{label} model")
+    ex = design.exact
+    bx.plot([ex["ki"]], [ex["stability_degree"]], "o", color="k", label=f"exact optimum k_I = {ex['ki']:.4f}")
+    for j, t in enumerate(design.truncated):
+        if x[0] <= t["ki"] <= x[-1]:
+            bx.plot([t["ki"]], [t["stability_degree"]], "D", color=f"C{j + 1}", ms=5,
+                    label=f"{t['pairs']}-{'pair' if t['kind'] == 'pairs' else 'mode'} optimum k_I = {t['ki']:.4f}")
+    bx.axvline(paper.K_I, color="C3", ls=":", label=f"paper k_I = {paper.K_I}")
+    bx.set_xlabel("k_I")
+    bx.set_ylabel("stability degree -max Re p (1/T)")
+    bx.set_title(f"Stability degree near its optimum, k = {design.k:g}", fontsize=10)
+    bx.legend(fontsize=7, loc="lower center")
+    return fig
+
+
+def baseline_figure(study, zeros):
+    """Integral control of the contact force through the joint torque (Eq. 16): unstable for every gain.
+
+    Parameters
+    ----------
+    study : BaselineStudy
+        From :func:`flexarm.baseline.baseline_study`.
+    zeros : array_like
+        The right-half-plane zeros ``s_hat = 2 a_n^2`` of G_lambda_tau
+        (:func:`flexarm.roots.force_zero_roots`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The low part of the root locus in k_I: closed-loop poles for each gain
+        (upper half-plane, colour = k_I; grey lines join the poles of one
+        mode), with the first right-half-plane zero 2 a_1^2, on which a pole
+        ends as k_I grows.
+    """
+    from matplotlib import colormaps
+
+    fig, ax = _new_figure(1, figsize=(8.0, 4.6))
+    cmap = colormaps["viridis"]
+    n = len(study.results)
+    modes = sorted({int(m) for r in study.results for m in r.mode if m >= 0})
+    for m in modes:
+        pts = np.array([r.s_hat[r.mode == m][0] for r in study.results if np.any(r.mode == m)])
+        ax.plot(pts.real, pts.imag, "-", color="0.75", lw=0.8, zorder=1)
+    for i, r in enumerate(study.results):
+        ax.plot(r.s_hat.real, r.s_hat.imag, ".", ms=6, color=cmap(i / max(n - 1, 1)), zorder=2,
+                label=f"k_I = {study.ki[i]:g}: max Re p = {study.max_re[i]:.3g}" if i in (0, n // 2, n - 1) else None)
+    z = np.sort(np.asarray(zeros, dtype=float))
+    lo, hi = int(np.min(study.unstable)), int(np.max(study.unstable))
+    ax.plot(z[:1], [0.0], "o", mfc="none", color="C3", ms=8,
+            label=f"zero s_hat = 2 a_1^2 = {z[0]:.4g} (next: " + ", ".join(f"{v:.4g}" for v in z[1:3]) + ", ...)")
+    ax.axvline(0, color="k", lw=0.6)
+    re = np.concatenate([r.s_hat.real for r in study.results])
+    span = 1.25 * max(float(np.max(np.abs(re))), z[0])
+    ax.set_xlim(-span, span)
+    ax.set_ylim(-0.04 * z[1] * 2, 2.0 * z[1])
+    ax.set_xlabel("Re s_hat")
+    ax.set_ylabel("Im s_hat")
+    count = f"{lo}" if lo == hi else f"{lo}-{hi}"
+    ax.set_title(f"Direct force feedback, eps = {study.epsilon:.4g}: {count} poles in Re s > 0 "
+                 f"(|s_hat| <= {study.radius:g}) for every k_I", fontsize=10)
+    ax.legend(fontsize=7, loc="upper left")
     return fig

@@ -17,6 +17,7 @@ import math
 import re
 
 from .claims import AGREES, DISAGREES, DOES_NOT_HOLD, HOLDS, NOT_APPLICABLE
+from .fileio import json_ready
 
 __all__ = ["render_html", "slug"]
 
@@ -92,8 +93,8 @@ def _fmt(v, digits: int = 8) -> str:
         if v != 0 and (abs(v) < 1e-3 or abs(v) >= 1e7):
             return _e(f"{v:.{digits - 1}e}")
         return _e(f"{v:.{digits}g}")
-    if isinstance(v, (list, dict)):
-        return f"<code>{_e(json.dumps(v))}</code>"
+    if isinstance(v, (list, tuple, dict)) or hasattr(v, "tolist"):  # numpy arrays/scalars as in results.json
+        return f"<code>{_e(json.dumps(json_ready(v)))}</code>"
     return _e(v)
 
 

@@ -16,17 +16,22 @@ import math
 __all__ = [
     "A0",
     "ARM",
+    "BASELINE_INSTABILITY",
     "BREAKAWAYS_6PAIR",
+    "CLOSED_LOOP_STABLE",
     "EQ21",
     "EQ27",
     "FIG2_PAIRS",
     "FINAL_VALUES",
     "FIRST_DOUBLE_ROOT",
+    "G_LAMBDA_TAU_RHP_ZEROS",
     "K_I",
+    "KI_STABLE_RANGE",
     "K_SIM",
     "MINIMUM_PHASE_K_MAX",
     "PASSIVE_K_SUP",
     "ROOT_INTERVALS",
+    "STABLE_FOR_ALL_KI",
     "TABLE1",
     "TABLE1_DECIMALS",
 ]
@@ -91,6 +96,25 @@ EQ27 = ("A_i = -(A_0/omega_ai^2) prod_n (n^2 pi^2/omega_an)^2 prod_n (omega_an^2
 
 #: Sec. 2.3: "G_yu/s_hat is a passive transfer function for -inf < k < 0.5"
 PASSIVE_K_SUP = 0.5
+
+#: Sec. 2.1, after Eq. (17): "it is found that G_lambda_tau(s_hat) has infinitely many zeros in Re(s_hat) > 0.
+#: Thus, G_lambda_tau(s_hat) is a non-minimum phase"
+G_LAMBDA_TAU_RHP_ZEROS = "G_lambda_tau has infinitely many zeros in Re(s_hat) > 0 (non-minimum phase)"
+
+#: Abstract: "The sequential challenge is the problem such a non-minimum phase that is the cause of system
+#: instability"; Sec. 2.1, after Eq. (17): "the existence of non-minimum phase zeros imposes fundamental
+#: limitations in the achievable performance of the closed-loop system" (the reason for the output redefinition)
+BASELINE_INSTABILITY = "the non-minimum phase of G_lambda_tau is the cause of closed-loop instability"
+
+#: Sec. 2.4, after Eq. (30): "It can be easily verified (see Fig. 4) using a simple root locus plot that the
+#: I-control suffices to stabilize the closed-loop system for all 0 < k_I < inf" (Fig. 4 caption: "Effects of
+#: passive integral control: 0 <= k_I < inf")
+STABLE_FOR_ALL_KI = "the I-control stabilizes the closed loop for all 0 < k_I < inf"
+KI_STABLE_RANGE = (0.0, math.inf)
+
+#: Sec. 1 (Introduction): "the globally stable infinite-dimensional closed loop system can be achieved";
+#: Sec. 4 (Conclusions): "the passive integral controller can stabilize the infinite-dimensional closed loop system"
+CLOSED_LOOP_STABLE = "the passive integral controller makes the infinite-dimensional closed loop (globally) stable"
 
 #: Sec. 3: output weight and integral gain of the simulations
 K_SIM = 0.4

@@ -350,6 +350,8 @@ def _check_number(path: str, v):
             _check_number(f"{path}[{i}]", x)
     elif isinstance(v, float) and math.isnan(v):
         raise ValueError(f"number {path} is NaN")
+    elif hasattr(v, "tolist") and not isinstance(v, (str, bytes)):  # numpy arrays and scalars
+        _check_number(path, v.tolist())
 
 
 def _validate(step: Step, res, seen_claims: dict, records: dict) -> None:

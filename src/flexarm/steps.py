@@ -15,6 +15,10 @@ Steps present (the analyses of the other modules join as they land):
 ``minphase``      the exact minimum-phase set against k <= 0.592, argument-principle counts, root brackets
 ``passivity``     passivity of G_yu/s_hat, residues, Eq. (27) (:mod:`.steps_passivity`)
 ``certified``     arb enclosures, with --certified (:mod:`.steps_certified`)
+``closedloop``    exact closed-loop poles at the paper's k, k_I; high modes; "stable" (:mod:`.steps_closedloop`)
+``fig4``          Fig. 4, the root locus in k_I, exact and truncated; "stable for all 0 < k_I < inf"
+``design``        k_I = 7.533: the 2-pair stability-degree optimum (exact optimum in the evidence)
+``baseline``      direct force feedback through G_lambda_tau (Eq. 16): RHP zeros, unstable for every k_I
 ``final_values``  the final values of the Fig. 5 run (Sec. 3) from the static solution
 """
 
@@ -24,7 +28,7 @@ import math
 
 import numpy as np
 
-from . import figures, paper, steps_certified, steps_minphase, steps_passivity
+from . import figures, paper, steps_certified, steps_closedloop, steps_minphase, steps_passivity
 from .claims import numeric_claim
 from .report import Plot, StepList, StepResult, Table
 from .static import static_solution
@@ -171,6 +175,15 @@ STEPS.add("passivity", "Passivity of G_yu/s_hat and the residues of Eqs. (26)-(2
     steps_passivity.passivity_step)
 STEPS.add("certified", "Certified enclosures (interval arithmetic, --certified)", needs=("breakaway",),
           certified=True)(steps_certified.certified_step)
+
+# Sec. 2.4 and 3 (issue 4): the closed loop; step functions in steps_closedloop.
+STEPS.add("closedloop", f"The exact closed loop at k = {paper.K_SIM}, k_I = {paper.K_I}: poles, stability degree, "
+          "high modes (Eqs. 28-30)")(steps_closedloop.closedloop_step)
+STEPS.add("fig4", "Fig. 4: the root locus in k_I, exact and N-pair truncations (Sec. 2.4)")(steps_closedloop.fig4_step)
+STEPS.add("design", f"The gain k_I = {paper.K_I} (Sec. 3): stability-degree optimum, exact and truncated")(
+    steps_closedloop.design_step)
+STEPS.add("baseline", "Baseline: integral control of the contact force through the joint torque (Eqs. 16-17)")(
+    steps_closedloop.baseline_step)
 
 
 # ---------------------------------------------------------------------------
