@@ -235,7 +235,7 @@ def test_results_json_numbers_tables_timings(quick_report):
     assert hm["limit_odd"] == pytest.approx(paper.K_I * (1 - 2 * paper.K_SIM), rel=1e-15)
     assert "rows" not in cl["tables"]["high_modes"] and cl["tables"]["high_modes"]["shape"][0] == 500
     gains = res["steps"]["fig4"]["tables"]["gains"]["rows"]
-    assert len(gains) == 13 and all(r[1] > 0 and r[-1] for r in gains)  # --quick: 13 gains 0.01 .. 1000
+    assert len(gains) == 11 and all(r[1] > 0 and r[-1] for r in gains)  # --quick: 11 gains 0.01 .. 1000
     assert res["steps"]["baseline"]["numbers"]["unstable_poles"] == [8] * 9
     # the argument-principle counts agree with the axis analysis on the whole regime grid
     zc = res["steps"]["minphase"]["tables"]["zero_counts"]

@@ -208,7 +208,7 @@ def fig4_step(ctx):
 
     arm = ctx.arm
     k = paper.K_SIM
-    ki = np.geomspace(0.01, 1000.0, 13 if ctx.quick else 41)
+    ki = np.geomspace(0.01, 1000.0, 11 if ctx.quick else 41)  # --quick: one gain per half decade
     loc = gain_root_locus(k, ki, pairs=_LOCUS_PAIRS, radius=400.0, arm=arm)
     sd = loc.stability_degree
     tsd = loc.truncated_stability_degree
