@@ -22,6 +22,8 @@ COMMAND_MODULES = [
     "closedloop",
     "reproduce",
     "minphase",
+    "simulate",
+    "sweep",
 ]
 
 
