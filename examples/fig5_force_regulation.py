@@ -29,7 +29,7 @@ Run ``python examples/fig5_force_regulation.py`` to see the figure.
 
 import numpy as np
 
-from flexarm import paper, static_solution
+from flexarm import figures, paper, static_solution
 from flexarm.simulate import simulate
 from flexarm.simulate.scenarios import fig5
 
@@ -52,17 +52,11 @@ HEADLINE = {"name": "theta(8 s) [rad]", "value": final_values["theta"], "expecte
 
 
 def visualize():
-    """The three panels of Fig. 5 (exact modal response) with the paper's N = 1 and N = 4 products."""
+    """The three panels of Fig. 5 (exact modal response) with the paper's N = 1 and N = 4 products.
 
-    fig = result.plot(label="exact (modal, N = 128)")
-    for n, style in ((1, ":"), (4, "-.")):
-        p = products[n]
-        for ax, sig in zip(fig.axes, (p.lam, p.tau, p.theta), strict=True):
-            ax.plot(p.t, sig, style, lw=1, label=f"product, N = {n}")
-            ax.legend(fontsize=8)
-    fig.axes[0].axhline(0.0, color="k", lw=0.5)
-    fig.suptitle("Fig. 5: contact-force regulation, k = 0.4, k_I = 7.533, y_d = 1 - exp(-10 t)", fontsize=10)
-    return fig
+    The same figure function as the report's step ``fig5`` (:func:`flexarm.figures.fig5_figure`).
+    """
+    return figures.fig5_figure(result, {1: products[1], 4: products[4]}, label="exact (modal, N = 128)")
 
 
 if __name__ == "__main__":

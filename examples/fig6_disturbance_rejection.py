@@ -32,7 +32,7 @@ to. The table printed below shows the N-dependence of all three.
 """
 
 
-from flexarm import static_solution
+from flexarm import figures, paper, static_solution
 from flexarm.simulate import simulate
 from flexarm.simulate.scenarios import FIG6_READING, fig6
 
@@ -53,27 +53,23 @@ HEADLINE = {"name": "theta(2 s) [rad]", "value": theta_final, "expected": static
 
 
 def visualize():
-    """Fig. 6 panels (a) lambda, (b) tau and EI v_xx(0,t), (c) theta for the shown (smooth) reading."""
-    fig = shown.plot(label=f"{FIG6_READING} reading, modal N = 128")
-    fig.suptitle("Fig. 6: theta(0) - theta_ss = -0.2 rad (smooth reading); k = 0.4, k_I = 7.533", fontsize=10)
-    return fig
+    """Fig. 6 panels (a) lambda, (b) tau and EI v_xx(0,t), (c) theta for the shown (smooth) reading.
+
+    Panel (c) also shows theta(t) of the two other readings (the same theta(0), different responses).
+
+    The same figure function as the report's step ``fig6`` (:func:`flexarm.figures.fig6_figure`).
+    """
+    others = {r: res for r, res in results.items() if r != FIG6_READING}  # their theta(t) in panel (c)
+    return figures.fig6_figure(shown, FIG6_READING, paper.FIG6_DELTA_THETA, others=others,
+                               label=f"{FIG6_READING} reading, modal N = 128")
 
 
 def visualize_issue_reading():
-    """lambda(t) of the issue's reading for three N: it has no limit as N grows."""
-    from matplotlib.figure import Figure
+    """lambda(t) of the issue's reading for N = 16, 64, 256: it has no limit as N grows.
 
-    fig = Figure(figsize=(7, 3))
-    ax = fig.subplots()
-    for n in (16, 64, 256):
-        r = simulate(**{**fig6("issue"), "t_end": 0.2}, modes=n, estimate_error=False, dt=2e-4)
-        ax.plot(r.t, r.lam, lw=0.8, label=f"N = {n}")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("lambda [N]")
-    ax.set_title("issue reading: lambda(t) depends on N (no limit)", fontsize=10)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    return fig
+    :func:`flexarm.figures.fig6_issue_reading_figure`, as in the report's step ``fig6``.
+    """
+    return figures.fig6_issue_reading_figure(modes=(16, 64, 256))
 
 
 if __name__ == "__main__":

@@ -11,7 +11,7 @@ from html.parser import HTMLParser
 
 import pytest
 
-from flexarm import paper, static_solution
+from flexarm import PAPER_ARM, paper, static_solution
 from flexarm.claims import (
     AGREES,
     DISAGREES,
@@ -166,6 +166,95 @@ def test_results_json_claims(quick_report):
     assert s["errata"] == sum(c["verdict"] in (DISAGREES, DOES_NOT_HOLD) for c in claims)
 
 
+def test_simulation_claims(quick_report):
+    """Figs. 5 and 6 (steps fig5, fig6): the claims of Sec. 3 from the simulations, with their verdicts."""
+    _, _, res = quick_report
+    by = {c["id"]: c for c in res["claims"]}
+    stat = static_solution(1.0)
+    # the final values of Sec. 3 from the simulated response, next to the static ones (no duplicated ids)
+    for n in ("lambda", "vxx0", "theta", "tau"):
+        c = by[f"fig5.final.{n}"]
+        assert c["verdict"] == AGREES and c["paper_value"] == paper.FINAL_VALUES[n], c
+        assert c["evidence"]["static_claim"] == f"final.{n}" and f"final.{n}" in by
+        expected = stat.lam if n == "lambda" else getattr(stat, n)
+        assert c["computed_value"] == pytest.approx(expected, rel=1e-9)  # the limit, from the simulation
+        assert c["evidence"]["t"] > 2.0 and c["step"] == "fig5"
+    # "hardly discernible since N >= 4": holds for lambda, u, theta, not for the joint torque
+    for sig, verdict in (("lambda", HOLDS), ("u", HOLDS), ("theta", HOLDS), ("tau", DOES_NOT_HOLD)):
+        c = by[f"fig5.discernible.{sig}"]
+        assert c["verdict"] == verdict, c
+        ev = c["evidence"]
+        worst = max(v for n, v in ev["product_vs_exact"].items() if int(n) >= paper.FIG5_DISCERNIBLE_N)
+        assert (worst <= ev["threshold_relative"] * ev["full_scale"]) == (verdict == HOLDS)
+        assert c["evidence"]["figure"] == "fig5/convergence"
+    tau = by["fig5.discernible.tau"]["evidence"]
+    assert tau["product_vs_exact"]["4"] == pytest.approx(1.85e-2, rel=0.05)  # 2 % of 0.85 N m at N = 4
+    assert by["fig5.discernible.lambda"]["evidence"]["product_vs_exact"]["4"] == pytest.approx(2.0e-3, rel=0.05)
+    # quick response, high accuracy, internal stability: holds, with the metrics; but lambda undershoots below 0
+    perf = by["fig5.performance"]
+    assert perf["verdict"] == HOLDS
+    ev = perf["evidence"]
+    assert ev["stability_degree"] == pytest.approx(5.4364, abs=2e-3)
+    assert ev["metrics"]["rise_time"] == pytest.approx(0.1535, abs=2e-3)
+    assert ev["metrics"]["settling_time"] == pytest.approx(0.532, abs=5e-3)
+    assert ev["metrics"]["overshoot_percent"] == pytest.approx(1.07, abs=0.02)
+    assert ev["metrics"]["peak_torque"] == pytest.approx(0.8516, abs=1e-3)
+    assert abs(ev["steady_state_error"]) < 1e-9 and ev["contact"]["lost"]
+    contact = by["fig5.contact"]
+    assert contact["verdict"] == DOES_NOT_HOLD
+    assert contact["evidence"]["exact"]["min_lambda"] == pytest.approx(-0.0582, abs=1e-3)
+    assert contact["evidence"]["exact"]["min_time"] == pytest.approx(0.0285, abs=1.5e-3)
+    assert contact["evidence"]["product"]["lost"] and contact["evidence"]["fem"]["lost"]  # every engine
+    fig5 = res["steps"]["fig5"]["numbers"]
+    assert max(fig5["fem_minus_modal"]["lambda"], fig5["error_estimate"]["lambda"]["max_abs_change"]) < 1e-3
+    # Fig. 6: rejection holds in every reading; contact is lost at t = 0; the offset is no I_h-weighted input
+    rej = by["fig6.rejection"]
+    assert rej["verdict"] == HOLDS and rej["paper_value"] == "disturbance rejected successfully"
+    conv = rej["evidence"]["converging"]
+    assert conv["issue"]["lambda"] is False and conv["bumpless"]["lambda"] and conv["smooth"]["tau"]
+    assert all(conv[r]["theta"] and conv[r]["u"] for r in ("issue", "bumpless", "smooth"))
+    mins = rej["evidence"]["issue_min_lambda"]
+    assert float(mins["256"]) < float(mins["64"]) < float(mins["16"]) < -10  # no limit as N grows
+    for r, b in rej["evidence"]["return_to_steady_state"].items():
+        assert b["theta"]["end"] < 1e-4 * abs(paper.FIG6_DELTA_THETA), r
+    lam0 = 3 * PAPER_ARM.EI * (stat.theta + paper.FIG6_DELTA_THETA) / PAPER_ARM.length**2  # static shape's force
+    fc = by["fig6.contact"]
+    assert fc["verdict"] == DOES_NOT_HOLD
+    assert fc["evidence"]["lambda_0_static"] == pytest.approx(lam0, rel=1e-12) and lam0 < 0
+    assert fc["evidence"]["fem_lambda_0"] == pytest.approx(lam0, abs=1e-6)  # the FE engine, independently
+    assert all(c["lost"] and c["first_time"] <= 1e-3 for c in fc["evidence"]["contact"].values())
+    di = by["fig6.disturbance_input"]
+    assert di["verdict"] == DOES_NOT_HOLD and di["paper_value"] == paper.FIG6_DISTURBANCE_RELATION
+    assert di["evidence"]["max_difference_modal"] <= 1e-12 and di["evidence"]["max_difference_fem"] <= 1e-12
+    assert di["evidence"]["tau_difference"] > 1.0  # tau = I_h theta_ddot + u does depend on I_h
+    assert di["evidence"]["readings_difference"]["theta"] > 0.1  # the same Delta theta, different responses
+    assert di["evidence"]["issue_input_step"] == pytest.approx(-3 * PAPER_ARM.EI * paper.FIG6_DELTA_THETA
+                                                               / PAPER_ARM.length)
+    new = [c for c in res["claims"] if c["step"] in ("fig5", "fig6")]
+    assert len(new) == 13 and sum(c["verdict"] in (DISAGREES, DOES_NOT_HOLD) for c in new) == 4
+
+
+def test_simulation_tables_and_figures(quick_report):
+    _, out, res = quick_report
+    f5, f6 = res["steps"]["fig5"], res["steps"]["fig6"]
+    assert set(f5["figures"]) == {"panels", "convergence"} and set(f6["figures"]) == {"panels", "issue_reading"}
+    series = f5["tables"]["series"]
+    assert "rows" not in series and series["shape"] == [f5["numbers"]["samples"], 11]  # CSV only
+    rows = list(csv.reader(io.StringIO((out / series["csv"]).read_text())))
+    assert rows[0][:4] == ["t [s]", "lambda [N]", "y [N]", "y_d [N]"]
+    t = [float(r[0]) for r in rows[1:]]
+    lam = [float(r[1]) for r in rows[1:]]
+    assert t[0] == 0.0 and t[-1] == pytest.approx(2.0) and min(lam) == pytest.approx(-0.058, abs=2e-3)
+    assert lam[-1] == pytest.approx(1.0, abs=1e-4)
+    six = f6["tables"]["series"]
+    cols = six["columns"]
+    assert {f"lambda {r} [N]" for r in ("issue", "bumpless", "smooth")} <= set(cols)
+    assert [r[0] for r in f6["tables"]["readings"]["rows"]] == ["issue", "bumpless", "smooth"]
+    assert [r[0] for r in f6["tables"]["issue_n"]["rows"]] == [16, 64, 256]
+    prod = f5["tables"]["products"]
+    assert [r[0] for r in prod["rows"]] == list(range(1, 9))
+
+
 def test_results_json_numbers_tables_timings(quick_report):
     _, out, res = quick_report
     for x in _numbers({k: v for k, v in res.items() if k != "claims"}):
@@ -185,12 +274,13 @@ def test_results_json_numbers_tables_timings(quick_report):
     for step in res["steps"].values():
         for tab in step.get("tables", {}).values():  # a skipped step has none
             rows = list(csv.reader(io.StringIO((out / tab["csv"]).read_text())))
-            assert rows[0] == tab["columns"] and len(rows) - 1 == tab["shape"][0] == len(tab["rows"])
+            assert rows[0] == tab["columns"] and len(rows) - 1 == tab["shape"][0]
+            assert len(tab["rows"]) == tab["shape"][0] if "rows" in tab else tab["shape"][0] > 1000  # time series
     assert res["steps"]["breakaway"]["numbers"]["k_1"] == pytest.approx(0.5927228, abs=1e-7)
     assert res["steps"]["table1"]["numbers"] == {"entries": 72, "agree": 66, "disagree": 6, "truncation_pairs": 6,
                                                  "truncation_agree": 15}
     assert list(res["steps"]) == ["arm", "table1", "fig2", "breakaway", "minphase", "passivity", "certified",
-                                  "final_values"]
+                                  "fig5", "fig6", "final_values"]
     # the argument-principle counts agree with the axis analysis on the whole regime grid
     zc = res["steps"]["minphase"]["tables"]["zero_counts"]
     cols = zc["columns"]
@@ -223,9 +313,10 @@ def test_html_figures_claims_errata(quick_report):
     missing = [link for link in page.links if link not in page.ids]
     assert not missing, f"internal links without a target: {missing[:5]}"
     errata = [i for i in page.ids if i.startswith("erratum-")]
-    assert len(errata) == res["summary"]["errata"] == 19
+    assert len(errata) == res["summary"]["errata"] == 23
     for step, fig in (("fig2", "locus"), ("breakaway", "first_double_root"), ("minphase", "zero_counts"),
-                      ("passivity", "residues"), ("passivity", "eq27_convergence")):
+                      ("passivity", "residues"), ("passivity", "eq27_convergence"), ("fig5", "panels"),
+                      ("fig5", "convergence"), ("fig6", "panels"), ("fig6", "issue_reading")):
         assert fig in res["steps"][step]["figures"], (step, fig)
     for section in ("summary", "claims", "results", "errata", "environment", "timings"):
         assert section in page.ids
@@ -389,7 +480,9 @@ def test_params_other_arm(tmp_path, capsys):
     out = tmp_path / "report"
     assert _run("--out", out, "--params", p, "--quick", "--json") == 0
     summary = json.loads(capsys.readouterr().out)
-    assert summary["summary"]["verdicts"][NOT_APPLICABLE] == 3
+    # final.vxx0/theta/tau, their simulated twins fig5.final.*, fig5.discernible.* (4), fig5.performance,
+    # fig6.rejection: printed for the paper's arm
+    assert summary["summary"]["verdicts"][NOT_APPLICABLE] == 12
     res = json.loads((out / "results.json").read_text())
     assert res["arm"]["name"] == "test arm" and not res["arm"]["is_paper_arm"]
     assert res["options"]["params"] == str(p)
@@ -403,6 +496,19 @@ def test_params_other_arm(tmp_path, capsys):
         assert c["computed_value"] == pytest.approx(expected, rel=1e-14)
         assert c["computed_value"] == pytest.approx(getattr(static_solution(1.0, arm), n), rel=1e-14)
     assert by["final.lambda"]["verdict"] == AGREES  # lambda -> y_d for any arm
+    # the simulations run on this arm: the computed limits are this arm's static solution
+    for n, expected in (("vxx0", 1.2 / 9.0), ("theta", 1.2**2 / (3 * 9.0)), ("tau", 1.2)):
+        c = by[f"fig5.final.{n}"]
+        assert c["verdict"] == NOT_APPLICABLE and c["computed_value"] == pytest.approx(expected, rel=1e-9)
+    assert by["fig5.final.lambda"]["verdict"] == AGREES
+    assert by["fig5.discernible.tau"]["verdict"] == NOT_APPLICABLE
+    assert "does not hold for tau" in by["fig5.discernible.tau"]["evidence"]["summary"]  # computed all the same
+    # structural claims still apply: the hub inertia cancels, the offset pulls the tip off (theta_ss = 0.0533 rad)
+    assert by["fig6.disturbance_input"]["verdict"] == DOES_NOT_HOLD
+    assert by["fig6.contact"]["verdict"] == DOES_NOT_HOLD
+    lam0 = 3 * 9.0 * (1.2**2 / 27.0 - 0.2) / 1.2**2
+    assert by["fig6.contact"]["evidence"]["lambda_0_static"] == pytest.approx(lam0, rel=1e-12)
+    assert by["fig5.contact"]["verdict"] in (HOLDS, DOES_NOT_HOLD)
     # Table 1 and the breakaways are dimensionless: still compared
     assert sum(c["verdict"] == AGREES for i, c in by.items() if i.startswith("table1.")) == 66
     assert by["breakaway.beta"]["verdict"] == DISAGREES

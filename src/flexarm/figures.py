@@ -19,6 +19,11 @@ from .special import terms_real
 __all__ = [
     "breakaway_figure",
     "eq27_convergence_figure",
+    "fig5_convergence_figure",
+    "fig5_figure",
+    "fig6_figure",
+    "fig6_issue_reading_figure",
+    "fig6_issue_runs",
     "output_zero_locus",
     "residues_figure",
     "static_shape_figure",
@@ -313,3 +318,163 @@ def eq27_convergence_figure(convergences):
     ax.set_title("Eq. (27) with exact zeros vs the exact residues", fontsize=10)
     ax.legend(fontsize=7)
     return fig
+
+
+# ---------------------------------------------------------------------------
+# Sec. 3: the simulations (Figs. 5 and 6); the results come from flexarm.simulate
+
+
+def _panels_figure():
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=(7.0, 8.0))
+
+
+def fig5_figure(exact, products=None, *, label: str | None = None):
+    """Fig. 5: (a) lambda and y_d, (b) tau and EI v_xx(0,t), (c) theta, with the paper's products overlaid.
+
+    Parameters
+    ----------
+    exact : SimulationResult
+        The exact (modal) response (:func:`flexarm.simulate.simulate`, scenario
+        :func:`flexarm.simulate.scenarios.fig5`).
+    products : dict, optional
+        ``{N: SimulationResult}`` of the N-pair product engine (Eq. 25), drawn
+        over panels (a)-(c).
+    label : str, optional
+        Legend label of the exact response.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels sharing the time axis (no pyplot).
+    """
+    fig = _panels_figure()
+    exact.plot(fig, label=label or f"exact (modal, N = {exact.resolution.get('modes', '?')})")
+    styles = (":", "-.", (0, (5, 2)), (0, (1, 3)))
+    for (n, p), style in zip(sorted((products or {}).items()), styles * 4, strict=False):
+        for ax, sig in zip(fig.axes[:3], (p.lam, p.tau, p.theta), strict=True):
+            ax.plot(p.t, sig, linestyle=style, lw=1, label=f"product, N = {n}")
+    for ax in fig.axes[:3]:
+        ax.legend(fontsize=8, loc="lower right")  # a fixed place: "best" is slow on long series
+    fig.axes[0].axhline(0.0, color="k", lw=0.5)
+    fig.suptitle(f"Fig. 5: contact-force regulation, k = {exact.k:g}, k_I = {exact.ki:g}, y_d = {exact.reference}",
+                 fontsize=10)
+    return fig
+
+
+def fig5_convergence_figure(product_rel, product_step_rel, *, threshold: float, claimed_n: int):
+    """How far the paper's N-pair products are from the exact Fig. 5 response ("hardly discernible since N >= 4").
+
+    Parameters
+    ----------
+    product_rel, product_step_rel : dict
+        ``{signal: {N: value}}``: max over t of |product_N - exact| and of
+        |product_N - product_N+1|, relative to the signal's full scale.
+    threshold : float
+        The "hardly discernible" level (relative to full scale).
+    claimed_n : int
+        The N from which the paper calls the results hardly discernible.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One semi-log panel: solid lines against the exact response, dashed
+        against N + 1 pairs, the threshold dotted.
+    """
+    from matplotlib.figure import Figure
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullLocator
+
+    fig = Figure(figsize=(7.5, 4.2))
+    ax = fig.subplots()
+    for sig, rows in product_rel.items():
+        n = sorted(rows)
+        (line,) = ax.semilogy(n, [rows[i] for i in n], "o-", ms=4, label=f"{sig}: |product_N - exact|")
+        st = product_step_rel.get(sig, {})
+        m = sorted(st)
+        ax.semilogy(m, [st[i] for i in m], "s--", ms=3, mfc="none", color=line.get_color(),
+                    label=f"{sig}: |product_N - product_N+1|")
+    ax.axhline(threshold, color="k", ls=":", label=f"{threshold:.0%} of full scale")
+    ax.axvspan(claimed_n - 0.5, max(max(r) for r in product_rel.values()) + 0.5, color="0.93", zorder=0,
+               label=f"N >= {claimed_n} (the paper: hardly discernible)")
+    ax.yaxis.set_major_locator(LogLocator(numticks=8))
+    ax.yaxis.set_minor_locator(NullLocator())
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.0e}"))  # plain text: mathtext is slow
+    ax.set_xlabel("pole-zero pairs N (Eq. 25)")
+    ax.set_ylabel("max over t, relative to full scale")
+    ax.set_title("The paper's N-pair products against the exact Fig. 5 response", fontsize=10)
+    ax.legend(fontsize=6, ncol=2, loc="lower left")
+    fig.tight_layout()
+    return fig
+
+
+def fig6_figure(result, reading: str, delta_theta: float, *, others=None, label: str | None = None):
+    """Fig. 6: (a) lambda, (b) tau and EI v_xx(0,t), (c) theta after the joint-angle offset.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The response of :func:`flexarm.simulate.scenarios.fig6` for ``reading``.
+    reading : str
+        The reading of the offset (``"issue"``, ``"bumpless"``, ``"smooth"``), for the titles.
+    delta_theta : float
+        The offset theta(0) - theta_ss [rad], for the title.
+    others : dict, optional
+        ``{reading: SimulationResult}`` of other readings: their theta(t) is drawn in
+        panel (c) (the same theta(0), different responses).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = _panels_figure()
+    result.plot(fig, label=label or f"{reading} reading, modal N = {result.resolution.get('modes', '?')}")
+    fig.axes[0].axhline(0.0, color="k", lw=0.5)
+    for name, r in (others or {}).items():
+        fig.axes[2].plot(r.t, r.theta, lw=0.8, ls=":", label=f"theta, {name} reading")
+    for ax in fig.axes[:3]:
+        ax.legend(fontsize=8, loc="lower right")
+    fig.suptitle(f"Fig. 6: theta(0) - theta_ss = {delta_theta:g} rad ({reading} reading); k = {result.k:g}, "
+                 f"k_I = {result.ki:g}", fontsize=10)
+    return fig
+
+
+def fig6_issue_reading_figure(runs=None, *, arm=None, modes=(16, 64, 256), t_end: float = 0.2, dt: float = 2e-4):
+    """lambda(t) of the issue's reading of Fig. 6 for several N: it has no limit as N grows.
+
+    Parameters
+    ----------
+    runs : dict, optional
+        ``{N: SimulationResult}`` already computed; by default the issue reading
+        (:func:`flexarm.simulate.scenarios.fig6`) is simulated for each of
+        ``modes`` on ``arm`` (default the paper's) over ``0..t_end`` at step ``dt``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One line per N (and nothing else on the axes).
+    """
+    from matplotlib.figure import Figure
+
+    if runs is None:
+        runs = fig6_issue_runs(arm=arm, modes=modes, t_end=t_end, dt=dt)
+    fig = Figure(figsize=(7.0, 3.2))
+    ax = fig.subplots()
+    for n, r in sorted(runs.items(), reverse=True):  # the largest N first, so that the smaller ones stay visible
+        ax.plot(r.t, r.lam, lw=0.8, label=f"N = {n} (min {r.lam.min():.0f} N)")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("lambda [N]")
+    ax.set_title("issue reading: lambda(t) depends on N (no limit)", fontsize=10)
+    ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    return fig
+
+
+def fig6_issue_runs(*, arm=None, modes=(16, 64, 256), t_end: float = 0.2, dt: float = 2e-4) -> dict:
+    """The issue reading of Fig. 6 simulated with each of ``modes`` (no error estimate): ``{N: SimulationResult}``."""
+    from .arm import PAPER_ARM
+    from .simulate import simulate
+    from .simulate.scenarios import fig6
+
+    case = {**fig6("issue"), "t_end": t_end}
+    return {n: simulate(**case, arm=arm or PAPER_ARM, modes=n, estimate_error=False, dt=dt) for n in modes}

@@ -20,6 +20,9 @@ __all__ = [
     "EQ21",
     "EQ27",
     "FIG2_PAIRS",
+    "FIG5_DISCERNIBLE_N",
+    "FIG6_DELTA_THETA",
+    "FIG6_DISTURBANCE_RELATION",
     "FINAL_VALUES",
     "FIRST_DOUBLE_ROOT",
     "K_I",
@@ -99,5 +102,14 @@ K_I = 7.533
 #: Sec. 3, after Eq. (31): limits for y_d = 1 - exp(-10 t)
 FINAL_VALUES = {"lambda": 1.0, "vxx0": 0.157, "theta": 4.439e-2, "tau": 0.85}
 
+#: Sec. 3: "The simulation results, shown in Fig. 5, is found hardly discernible since N >= 4" (N pole-zero pairs
+#: of the truncated products, Eq. 25)
+FIG5_DISCERNIBLE_N = 4
+
 #: Sec. 3: Fig. 6 disturbance, theta(0) - 4.439e-2 = -0.2 rad
 FIG6_DELTA_THETA = -0.2
+
+#: Sec. 3: "the Laplace transform of Eqs. (5) and (19) yield I_h [s^2 Delta theta(s) - s Delta theta(0) -
+#: Delta theta_dot(0)] = u(s)", why "the initial joint angular displacement ... can be regarded as a disturbance
+#: entering the plant as shown in Fig. 3"
+FIG6_DISTURBANCE_RELATION = "I_h [s^2 Delta theta(s) - s Delta theta(0) - Delta theta_dot(0)] = u(s)"

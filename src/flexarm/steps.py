@@ -15,6 +15,7 @@ Steps present (the analyses of the other modules join as they land):
 ``minphase``      the exact minimum-phase set against k <= 0.592, argument-principle counts, root brackets
 ``passivity``     passivity of G_yu/s_hat, residues, Eq. (27) (:mod:`.steps_passivity`)
 ``certified``     arb enclosures, with --certified (:mod:`.steps_certified`)
+``fig5``, ``fig6`` the simulations of Sec. 3: Figs. 5 and 6 and their claims (:mod:`.steps_simulate`)
 ``final_values``  the final values of the Fig. 5 run (Sec. 3) from the static solution
 """
 
@@ -24,7 +25,7 @@ import math
 
 import numpy as np
 
-from . import figures, paper, steps_certified, steps_minphase, steps_passivity
+from . import figures, paper, steps_certified, steps_minphase, steps_passivity, steps_simulate
 from .claims import numeric_claim
 from .report import Plot, StepList, StepResult, Table
 from .static import static_solution
@@ -171,6 +172,7 @@ STEPS.add("passivity", "Passivity of G_yu/s_hat and the residues of Eqs. (26)-(2
     steps_passivity.passivity_step)
 STEPS.add("certified", "Certified enclosures (interval arithmetic, --certified)", needs=("breakaway",),
           certified=True)(steps_certified.certified_step)
+steps_simulate.register(STEPS)  # Sec. 3: fig5, fig6 (:mod:`.steps_simulate`)
 
 
 # ---------------------------------------------------------------------------
