@@ -59,6 +59,16 @@ def visualize():
     return figures.fig5_figure(result, {1: products[1], 4: products[4]}, label="exact (modal, N = 128)")
 
 
+def visualize_products():
+    """How far the paper's N-pair products are from the exact response, N = 1..8 (relative to full scale)."""
+    keys = ("lambda", "tau", "theta")
+    scale = {k: float(np.max(np.abs(result[k]))) for k in keys}
+    rel = {k: {n: d[k] / scale[k] for n, d in product_vs_modal.items()} for k in keys}
+    step = {k: {n: float(np.max(np.abs(products[n][k] - products[n + 1][k]))) / scale[k] for n in range(1, 8)}
+            for k in keys}
+    return figures.fig5_convergence_figure(rel, step, threshold=0.01, claimed_n=paper.FIG5_DISCERNIBLE_N)
+
+
 if __name__ == "__main__":
     print(result)
     print("\nfinal values (t = 8 s) vs printed:")
@@ -71,3 +81,4 @@ if __name__ == "__main__":
     from flexarm.fileio import save_figure
 
     save_figure(visualize(), "fig5_force_regulation.png")
+    save_figure(visualize_products(), "fig5_products.png")

@@ -186,7 +186,7 @@ def test_simulation_claims(quick_report):
         ev = c["evidence"]
         worst = max(v for n, v in ev["product_vs_exact"].items() if int(n) >= paper.FIG5_DISCERNIBLE_N)
         assert (worst <= ev["threshold_relative"] * ev["full_scale"]) == (verdict == HOLDS)
-        assert c["evidence"]["figure"] == "fig5/convergence"
+        assert c["evidence"]["figure"] == "fig5/panels" and c["evidence"]["table"] == "products"
     tau = by["fig5.discernible.tau"]["evidence"]
     assert tau["product_vs_exact"]["4"] == pytest.approx(1.85e-2, rel=0.05)  # 2 % of 0.85 N m at N = 4
     assert by["fig5.discernible.lambda"]["evidence"]["product_vs_exact"]["4"] == pytest.approx(2.0e-3, rel=0.05)
@@ -237,7 +237,7 @@ def test_simulation_claims(quick_report):
 def test_simulation_tables_and_figures(quick_report):
     _, out, res = quick_report
     f5, f6 = res["steps"]["fig5"], res["steps"]["fig6"]
-    assert set(f5["figures"]) == {"panels", "convergence"} and set(f6["figures"]) == {"panels", "issue_reading"}
+    assert set(f5["figures"]) == {"panels"} and set(f6["figures"]) == {"panels", "issue_reading"}
     series = f5["tables"]["series"]
     assert "rows" not in series and series["shape"] == [f5["numbers"]["samples"], 11]  # CSV only
     rows = list(csv.reader(io.StringIO((out / series["csv"]).read_text())))
@@ -316,7 +316,7 @@ def test_html_figures_claims_errata(quick_report):
     assert len(errata) == res["summary"]["errata"] == 23
     for step, fig in (("fig2", "locus"), ("breakaway", "first_double_root"), ("minphase", "zero_counts"),
                       ("passivity", "residues"), ("passivity", "eq27_convergence"), ("fig5", "panels"),
-                      ("fig5", "convergence"), ("fig6", "panels"), ("fig6", "issue_reading")):
+                      ("fig6", "panels"), ("fig6", "issue_reading")):
         assert fig in res["steps"][step]["figures"], (step, fig)
     for section in ("summary", "claims", "results", "errata", "environment", "timings"):
         assert section in page.ids
@@ -430,6 +430,22 @@ def test_interrupted_write_keeps_previous_report(tmp_path, monkeypatch):
         write_report(rep, out)
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]
+
+
+def test_long_series_preview_and_wide_tables():
+    """A CSV-only time series shows a short preview; wide tables scroll in their own box; structured numbers wrap."""
+    from flexarm.htmlreport import MAX_SERIES_ROWS, render_html
+
+    steps = StepList()
+    cols = {f"c{i}": [float(j * i) for j in range(100)] for i in range(12)}
+    steps.add("s", "series")(lambda ctx: StepResult(
+        numbers={"nested": {"a": [1, 2, 3]}, "x": 1.5},
+        tables={"long": Table.from_columns(cols, "a long series", in_json=False),
+                "short": Table(["a"], [[i] for i in range(30)], "thirty rows")}))
+    html = render_html(run_report(steps=steps, progress=False))
+    assert f"First {MAX_SERIES_ROWS} of 100 rows" in html and "First 40 of 30" not in html
+    assert html.count("<div class='wide'><table>") == 2
+    assert "<td class='struct'>" in html and "<td class='num'>1.5" in html
 
 
 def test_runner_isolates_and_validates():

@@ -21,6 +21,7 @@ def test_fig5_example():
     assert g["product_vs_modal"][4]["lambda"] < 5e-3  # N = 4 products vs exact, lambda
     fig = g["visualize"]()
     assert len(fig.axes) == 3
+    assert len(g["visualize_products"]().axes[0].lines) == 7  # 3 signals x (vs exact, vs N + 1) + the threshold
 
 
 def test_fig6_example():

@@ -22,6 +22,8 @@ __all__ = ["render_html", "slug"]
 
 #: rows of a table shown in the page (the CSV has all)
 MAX_TABLE_ROWS = 40
+#: rows shown of a CSV-only table (a long time series, ``Table(..., in_json=False)``): a preview
+MAX_SERIES_ROWS = 8
 
 _VERDICT_CLASS = {AGREES: "ok", HOLDS: "ok", DISAGREES: "bad", DOES_NOT_HOLD: "bad", NOT_APPLICABLE: "na"}
 
@@ -40,6 +42,8 @@ code, pre { font: 13px/1.4 ui-monospace, SFMono-Regular, Menlo, Consolas, monosp
 pre { background: var(--soft); border: 1px solid var(--line); padding: .5rem .7rem; overflow-x: auto;
       white-space: pre-wrap; }
 table { border-collapse: collapse; margin: .6rem 0 1rem; font-size: 13.5px; }
+.wide { overflow-x: auto; max-width: 100%; }
+td.struct { overflow-wrap: anywhere; font-size: 12.5px; }
 th, td { border: 1px solid var(--line); padding: .25rem .5rem; text-align: left; vertical-align: top; }
 th { background: var(--soft); }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
@@ -130,22 +134,29 @@ def _img(im: dict, alt: str) -> str:
     return f'<img src="data:image/png;base64,{data}" alt="{_e(alt)}">'
 
 
+def _num_class(v) -> str:
+    """A number is right-aligned on one line; a structure (dict, list, text) wraps."""
+    return "num" if isinstance(v, (int, float)) and not isinstance(v, bool) else "struct"
+
+
 def _table_html(t, csv_path: str) -> str:
     head = "".join(f"<th>{_e(c)}</th>" for c in t.columns)
     body = []
-    for r in t.rows[:MAX_TABLE_ROWS]:
+    shown = MAX_TABLE_ROWS if t.in_json else MAX_SERIES_ROWS
+    for r in t.rows[:shown]:
         cells = []
         for v in r:
             num = isinstance(v, (int, float)) and not isinstance(v, bool)
             cells.append(f"<td class='num'>{_fmt(v)}</td>" if num else f"<td>{_fmt(v)}</td>")
         body.append("<tr>" + "".join(cells) + "</tr>")
     more = ""
-    if len(t.rows) > MAX_TABLE_ROWS:
-        more = f"<p class='muted'>First {MAX_TABLE_ROWS} of {len(t.rows)} rows; all in <a href='{_e(csv_path)}'>" \
+    if len(t.rows) > shown:
+        more = f"<p class='muted'>First {shown} of {len(t.rows)} rows; all in <a href='{_e(csv_path)}'>" \
                f"{_e(csv_path)}</a>.</p>"
     cap = f"<p><strong>{_e(t.caption)}</strong> <a href='{_e(csv_path)}'>CSV</a></p>" if t.caption else \
         f"<p><a href='{_e(csv_path)}'>CSV</a></p>"
-    return f"{cap}<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>{more}"
+    return (f"{cap}<div class='wide'><table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
+            f"</div>{more}")
 
 
 class _Page:
@@ -280,8 +291,8 @@ arm&rdquo;, Trans. CSME 37(3), 2013 &mdash; computed from the exact (infinite-di
             for n in rec.images:
                 out.append(self.figure(f"{rec.name}/{n}"))
             if res.numbers:
-                cells = "".join(f"<tr><td><code>{_e(k)}</code></td><td class='num'>{_fmt(v, 12)}</td></tr>"
-                                for k, v in res.numbers.items())
+                cells = "".join(f"<tr><td><code>{_e(k)}</code></td><td class='{_num_class(v)}'>{_fmt(v, 12)}</td>"
+                                "</tr>" for k, v in res.numbers.items())
                 out.append(f"<details><summary>Numbers ({len(res.numbers)})</summary><table><tbody>{cells}"
                            "</tbody></table></details>")
             for n, t in res.tables.items():

@@ -165,7 +165,8 @@ def fig5_step(ctx):
             f"{label[k]}", "Sec. 3; Fig. 5", f"hardly discernible for N >= {n0}", text, ok,
             applies=ctx.is_paper_arm,
             not_applicable_reason=f"the claim is about the paper's Fig. 5; for this arm: {text}",
-            evidence={"figure": "convergence", "command": f"flexarm simulate --method product --modes {n0} --json",
+            evidence={"figure": "panels", "table": "products",
+                      "command": f"flexarm simulate --method product --modes {n0} --json",
                       "summary": f"{text}. The exact curve is converged far below that: modal N = {N} -> {2 * N} "
                                  f"changes {label[k]} by {est[k]['max_abs_change']:.1e} {unit[k]}, the FE engine "
                                  f"(E = {E}, independent of the transfer functions) differs by {fe_diff[k]:.1e}",
@@ -288,16 +289,9 @@ def fig5_step(ctx):
                            f"Fig. 5 recomputed: (a) lambda and y_d, (b) tau and EI v_xx(0,t), (c) theta; exact "
                            f"response (modal, N = {N}, converged to {est['lambda']['max_abs_change']:.0e} N, "
                            f"{est['tau']['max_abs_change']:.0e} N m, {est['theta']['max_abs_change']:.0e} rad) with "
-                           "the "
-                           f"paper's products N = 1 and N = {n0}. lambda dips to {c['min_lambda']:.3f} N at "
-                           f"{c['min_time'] * 1e3:.0f} ms."),
-            "convergence": Plot(figures.fig5_convergence_figure(
-                {label[k]: {n: v / scale[k] for n, v in p_exact[k].items()} for k in keys},
-                {label[k]: {n: v / scale[k] for n, v in p_step[k].items()} for k in keys},
-                threshold=DISCERNIBLE, claimed_n=n0),
-                "Largest difference of the N-pair products to the exact response (solid) and to N + 1 pairs "
-                f"(dashed), relative to full scale, against the {DISCERNIBLE:.0%} threshold. The exact curves "
-                "themselves are far more accurate (table 'engines').")},
+                           f"the paper's products N = 1 and N = {n0}. lambda dips to {c['min_lambda']:.3f} N at "
+                           f"{c['min_time'] * 1e3:.0f} ms. The differences of the products for every N are in the "
+                           "table 'products'.")},
         claims=claims,
     )
 
