@@ -87,6 +87,7 @@ def _series_columns(res) -> dict:
 # ---------------------------------------------------------------------------
 def fig5_step(ctx):
     """Fig. 5 from the exact modal engine, the paper's N-pair products and the FE engine, with the claims of Sec. 3."""
+    from .roots import force_zero_roots
     from .simulate import simulate
     from .simulate.metrics import step_metrics
     from .simulate.scenarios import fig5
@@ -207,6 +208,7 @@ def fig5_step(ctx):
                   "stability_degree": sigma, "reference_settling_time": yd_settle, "steady_state_error": sse,
                   "tracking_error_after_settling": track, "contact": c}))
     pc, fc = products[n0].contact, fem.contact
+    a1 = float(force_zero_roots(1).beta[0])  # G_lambda_u has the real zeros s_hat = +-2 a_n^2 (transfer.zero_z)
     contact_text = (f"{'holds' if not c['lost'] else 'does not hold'}: {lost_text} in the exact response (converged: "
                     f"N -> 2N changes lambda by {est['lambda']['max_abs_change']:.1e} N); the paper's own N = {n0} "
                     f"product: min {pc['min_lambda']:.4f} N, FE (E = {E}): min {fc['min_lambda']:.4f} N")
@@ -215,9 +217,11 @@ def fig5_step(ctx):
         "constrained model assumes", "Sec. 2, Eqs. (3)-(4) (tip pinned); Fig. 5(a)",
         "lambda(t) >= 0 (permanent contact assumed)", contact_text, not c["lost"],
         evidence={"figure": "panels", "command": "flexarm simulate --json   # \"contact\", and the CLI warning",
-                  "summary": "the contact force is a non-minimum-phase output of the root moment (the starting point "
-                             "of Sec. 2.1): with y_d rising from 0 it first moves the wrong way. A real arm would "
-                             "lift off; the linear model (tip pinned) cannot say what happens then",
+                  "summary": "the contact force is a non-minimum-phase output of the root moment: G_lambda_u has "
+                             f"the real zeros s_hat = +-2 a_n^2, the first in the right half-plane at s = 2 a_1^2/T = "
+                             f"{2 * a1**2 / arm.T:.1f} 1/s, so with y_d rising from 0 lambda first moves the wrong "
+                             "way. A real arm would lift off; the linear model (tip pinned) cannot say what happens "
+                             "then",
                   "exact": c, "product": pc, "fem": fc}))
 
     # --- tables, figures, numbers
@@ -227,7 +231,8 @@ def fig5_step(ctx):
               + [f"|product_N - product_N+1| {label[k]} [{unit[k]}]" for k in keys] + ["min lambda [N]"])
     e_rows = [[f"modal, N = {N}: change N -> 2N (error estimate)"] + [est[k]["max_abs_change"] for k in keys],
               [f"modal, N = {N // 2} -> {N}"] + [_estimate_prev(exact, k) for k in keys],
-              [f"FE, E = {E}: max |FE - modal|"] + [fe_diff[k] for k in keys],
+              [f"FE, E = {E}: max |FE - modal| (the FE gets y_d sampled at dt, linear in between: the u and theta "
+               "parts scale like dt^2)"] + [fe_diff[k] for k in keys],
               [f"FE, E = {E // 2} -> {E} (FE error estimate)"] + [fest[k]["max_abs_change"] for k in keys],
               [f"output grid dt = {dt:g} s: linear interpolation vs dt/10 (0..{t_fine:g} s)"] + [grid[k] for k in keys],
               [f"product N = {n0}: max |product - modal|"] + [p_exact[k][n0] for k in keys],
@@ -246,22 +251,23 @@ def fig5_step(ctx):
         for k in keys:
             models[f"{k} {name} [{unit[k]}]"] = r[k]
     vals = {n: settled.final[n] if settled is not None else None for n in _FINAL}
+    engines = (f"in every engine (the paper's N = {n0} product and the FE too)"
+               if c["lost"] and pc["lost"] and fc["lost"] else
+               f"(product N = {n0}: {'lost' if pc['lost'] else 'kept'}, FE: {'lost' if fc['lost'] else 'kept'})")
     summary = (f"The exact closed loop (modal engine, N = {N} modes, {exact.t.size} samples at dt = {dt:g} s, "
-               f"k = {exact.k:g}, k_I = {exact.ki:g}) on {arm.name}: lambda rises in "
-               f"{_f(m.get('rise_time'), '.3f')} s, "
-               f"settles (2 %) in {_f(settle, '.3f')} s with {_f(m.get('overshoot_percent'), '.2f')} % overshoot, "
-               f"peak |tau| {m['peak_torque']:.4f} N m; stability degree {sigma:.4g} 1/s. Its own error estimate (N -> "
-               f"2N) is {est['lambda']['max_abs_change']:.1e} N (lambda), {est['tau']['max_abs_change']:.1e} N m "
-               "(tau), "
-               f"{est['theta']['max_abs_change']:.1e} rad (theta); the FE engine (E = {E}) agrees to "
-               f"{fe_diff['lambda']:.1e} N, {fe_diff['tau']:.1e} N m, {fe_diff['theta']:.1e} rad. Simulated limits "
-               f"(t = {_f(t_long, 'g')} s): lambda {_f(vals['lambda'], '.6g')} N, v_xx(0) "
-               f"{_f(vals['vxx0'], '.6g')} 1/m, "
-               f"theta {_f(vals['theta'], '.6g')} rad, tau {_f(vals['tau'], '.6g')} N m. The paper's products for "
-               f"N >= {n0} are within {DISCERNIBLE:.0%} of full scale for "
+               f"k = {exact.k:g}, k_I = {exact.ki:g}) on {arm.name}: lambda rises in {_f(m.get('rise_time'), '.3f')} "
+               f"s, settles (2 %) in {_f(settle, '.3f')} s with {_f(m.get('overshoot_percent'), '.2f')} % "
+               f"overshoot, peak |tau| {m['peak_torque']:.4f} N m; stability degree {sigma:.4g} 1/s. Its own error "
+               f"estimate (N -> 2N) is {est['lambda']['max_abs_change']:.1e} N (lambda), "
+               f"{est['tau']['max_abs_change']:.1e} N m (tau), {est['theta']['max_abs_change']:.1e} rad (theta); the "
+               f"FE engine (E = {E}) agrees to {fe_diff['lambda']:.1e} N, {fe_diff['tau']:.1e} N m, "
+               f"{fe_diff['theta']:.1e} rad. Simulated limits (t = {_f(t_long, 'g')} s): lambda "
+               f"{_f(vals['lambda'], '.6g')} N, v_xx(0) {_f(vals['vxx0'], '.6g')} 1/m, theta "
+               f"{_f(vals['theta'], '.6g')} rad, tau {_f(vals['tau'], '.6g')} N m. The paper's products for N >= {n0} "
+               f"are within {DISCERNIBLE:.0%} of full scale for "
                f"{', '.join(label[k] for k in keys if verdicts[k]) or 'no signal'}, not for "
-               f"{', '.join(label[k] for k in keys if not verdicts[k]) or 'none'}. Finding: {lost_text}, in every "
-               "engine -- the tip would leave the surface, which the model (tip pinned) excludes.")
+               f"{', '.join(label[k] for k in keys if not verdicts[k]) or 'none'}. Finding: {lost_text} {engines}"
+               + (" -- the tip would leave the surface, which the model (tip pinned) excludes." if c["lost"] else "."))
     return StepResult(
         summary=summary,
         numbers={"modes": N, "elements": E, "dt": dt, "t_end": t_end, "samples": int(exact.t.size),
@@ -277,7 +283,7 @@ def fig5_step(ctx):
         tables={"metrics": Table(["quantity", "value", "unit"], metric_rows,
                                  "Performance of the exact Fig. 5 response (lambda against y_d)"),
                 "products": Table(p_cols, p_rows, "The paper's N-pair products (Eq. 25) against the exact response: "
-                                                  "largest differences over 0..2 s"),
+                                                  f"largest differences over 0..{t_end:g} s"),
                 "engines": Table(e_cols, e_rows, "Accuracy of the exact curves: the engines' error estimates, the "
                                                  "independent FE engine, the output grid (largest over the run)"),
                 "series": _csv_table(_series_columns(exact), f"Exact Fig. 5 response (modal, N = {N})"),
@@ -436,16 +442,19 @@ def fig6_step(ctx):
         for k, u, _ in _PANEL_SIGNALS:
             series[f"{k} {r} [{u}]"] = x[k]
     shown = runs[FIG6_READING]
+    whole = [r for r in runs if all(conv[r].values())]  # readings whose four panel signals converge with N
+    partial = {r: [k for k, ok in conv[r].items() if not ok] for r in runs if r not in whole}
+    conv_text = (f"the readings whose panels all converge with N: {', '.join(whole) or 'none'}"
+                 + "".join(f"; {r}: not {', '.join(ks)}" for r, ks in partial.items()))
     summary = (f"The 1 N steady state on {arm.name} with theta(0) - theta_ss = {dth:g} rad (theta_ss = {ss.theta:.6g} "
                f"rad), k = {shown.k:g}, k_I = {shown.ki:g}, modal engine N = {N}, three readings of the offset "
-               f"(docs/simulation.md section 6): {back_text} (stability degree {sigma:.4g} 1/s). "
-               f"The figure shows the '{FIG6_READING}' reading, the only one whose three panels converge "
-               f"(change N -> 2N: lambda {shown.error_estimate['lambda']['max_abs_change']:.1e} N, tau "
+               f"(docs/simulation.md section 6): {back_text} (stability degree {sigma:.4g} 1/s). The figure shows "
+               f"the '{FIG6_READING}' reading (change N -> 2N: lambda "
+               f"{shown.error_estimate['lambda']['max_abs_change']:.1e} N, tau "
                f"{shown.error_estimate['tau']['max_abs_change']:.1e} N m, theta "
-               f"{shown.error_estimate['theta']['max_abs_change']:.1e} rad). Under the issue's reading the initial "
-               f"state violates u = -EI w_xx(0) by {-U:.3f} N m and lambda(t) has no limit as N grows "
-               f"(min {issue_text}); "
-               f"the bumpless reading converges except for tau. Finding: {lam0_text} -- contact is lost at t = 0 in "
+               f"{shown.error_estimate['theta']['max_abs_change']:.1e} rad); {conv_text}. Under the issue's reading "
+               f"the initial state violates u = -EI w_xx(0) by {-U:.3f} N m and lambda(t) has no limit as N grows "
+               f"(min {issue_text}). Finding: {lam0_text} -- contact is lost at t = 0 in "
                f"{'every reading' if lost_all else str(n_lost) + ' readings'}.")
     return StepResult(
         summary=summary,
