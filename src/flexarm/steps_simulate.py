@@ -416,8 +416,12 @@ def fig6_step(ctx):
         "fig6.disturbance_input", "the initial joint angular displacement perturbed from the steady state solution can "
         f"be regarded as a disturbance entering the plant (Fig. 3), since {paper.FIG6_DISTURBANCE_RELATION}",
         "Sec. 3; Fig. 3; Eqs. (5), (19)", paper.FIG6_DISTURBANCE_RELATION, dist, dist_ok,
-        evidence={"figure": "panels", "command": f"flexarm simulate --disturbance-theta {dth:g} --perturbation "
-                                                   "bumpless --params arm_with_other_hub_inertia.toml",
+        evidence={"figure": "panels",
+                  "command": "python -c \"from flexarm import Arm; from flexarm.simulate import simulate; from "
+                             "flexarm.simulate.scenarios import fig6; a, b = (simulate(**fig6('smooth'), "
+                             "arm=Arm(0.307, 0.85, 5.425, h), estimate_error=False) for h in (0.001, 0.1)); "
+                             "print(abs(a.theta - "
+                             "b.theta).max(), abs(a.lam - b.lam).max(), abs(a.tau - b.tau).max())\"",
                   "summary": "Eq. (5) I_h theta_ddot = tau + EI w_xx(0,t) with tau = I_h theta_ddot + u (Eq. 19, "
                              "theta_ddot measured) gives u = -EI w_xx(0,t), whatever theta(0): the hub inertia is "
                              "compensated, so an I_h-weighted term cannot appear. With the tip pinned the link cannot "
