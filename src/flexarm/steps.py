@@ -19,6 +19,7 @@ Steps present (the analyses of the other modules join as they land):
 ``fig4``          Fig. 4, the root locus in k_I, exact and truncated; "stable for all 0 < k_I < inf"
 ``design``        k_I = 7.533: the 2-pair stability-degree optimum (exact optimum in the evidence)
 ``baseline``      direct force feedback through G_lambda_tau (Eq. 16): RHP zeros, unstable for every k_I
+``fig5``, ``fig6`` the simulations of Sec. 3: Figs. 5 and 6 and their claims (:mod:`.steps_simulate`)
 ``final_values``  the final values of the Fig. 5 run (Sec. 3) from the static solution
 """
 
@@ -28,7 +29,7 @@ import math
 
 import numpy as np
 
-from . import figures, paper, steps_certified, steps_closedloop, steps_minphase, steps_passivity
+from . import figures, paper, steps_certified, steps_closedloop, steps_minphase, steps_passivity, steps_simulate
 from .claims import numeric_claim
 from .report import Plot, StepList, StepResult, Table
 from .static import static_solution
@@ -184,6 +185,7 @@ STEPS.add("design", f"The gain k_I = {paper.K_I} (Sec. 3): stability-degree opti
     steps_closedloop.design_step)
 STEPS.add("baseline", "Baseline: integral control of the contact force through the joint torque (Eqs. 16-17)")(
     steps_closedloop.baseline_step)
+steps_simulate.register(STEPS)  # Sec. 3: fig5, fig6 (:mod:`.steps_simulate`)
 
 
 # ---------------------------------------------------------------------------
