@@ -690,3 +690,27 @@ def test_context_figure_needs_no_pyplot():
     fig, ax = Context.figure()
     ax.plot([0, 1])
     assert type(fig).__name__ == "Figure" and fig.canvas is not None
+
+
+def test_renderer_parallel_matches_serial_and_failures_fail_the_step():
+    from matplotlib.figure import Figure
+
+    from flexarm.report import StepRecord, _collect_images, _render, _Renderer
+
+    fig = Figure(figsize=(3, 2))
+    fig.subplots().plot([0, 1, 4], [1, 0, 2])
+    serial = _render(fig)
+    r = _Renderer(parallel=True)
+    try:
+        par = r.submit(fig).result()
+        assert par["png"] == serial["png"] and par["svg"] == serial["svg"]
+        # a figure that cannot be drawn: the step that owns it is marked failed with the reason
+        bad = Figure()
+        bad.subplots().plot([0, 1], [0, 1])
+        bad.savefig = None  # noqa: B010 -- not callable: drawing fails in whichever process draws it
+        rec = StepRecord("x", "x")
+        rec.status, rec.images = "ok", {"f": {"future": _Renderer(parallel=False).submit(bad), "caption": ""}}
+        _collect_images(rec)
+        assert rec.status == "failed" and "rendering figure 'f' failed" in rec.error and rec.images == {}
+    finally:
+        r.close()

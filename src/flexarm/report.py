@@ -27,7 +27,9 @@ import datetime as _dt
 import io
 import json
 import math
+import multiprocessing
 import os
+import pickle
 import platform
 import re
 import shutil
@@ -36,6 +38,7 @@ import time
 import traceback
 import uuid
 import warnings
+from concurrent.futures import Future, ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -332,13 +335,84 @@ class StepRecord:
 
 
 def _render(fig) -> dict:
+    """PNG and SVG of ``fig``.
+
+    A figure with a layout engine (constrained/tight) is laid out once, on the
+    PNG draw, and the SVG reuses that layout; only figures without one get
+    ``bbox_inches="tight"`` (an extra draw pass). Rendering is most of the
+    report's run time.
+    """
+    import matplotlib
+
     out = {}
-    for fmt in ("png", "svg"):
-        buf = io.BytesIO()
-        meta = {"Date": None} if fmt == "svg" else {"Software": None}
-        fig.savefig(buf, format=fmt, dpi=DPI, bbox_inches="tight", metadata=meta)
-        out[fmt] = buf.getvalue()
+    laid_out = fig.get_layout_engine() is not None
+    with matplotlib.rc_context({"svg.hashsalt": "flexarm"}):  # reproducible SVG ids
+        for fmt in ("png", "svg"):
+            buf = io.BytesIO()
+            meta = {"Date": None} if fmt == "svg" else {"Software": None}
+            fig.savefig(buf, format=fmt, dpi=DPI, bbox_inches=None if laid_out else "tight", metadata=meta)
+            out[fmt] = buf.getvalue()
+            if laid_out:
+                fig.set_layout_engine("none")  # keep the positions computed for the PNG
     return out
+
+
+def _render_pickled(data: bytes) -> dict:
+    return _render(pickle.loads(data))
+
+
+class _Renderer:
+    """Renders step figures to PNG and SVG, in a second process when there is a second core.
+
+    Drawing the figures is about half of the report's run time, so it runs
+    beside the computation of the next steps: each figure is pickled to one
+    worker process (forked before any display thread starts). With one core,
+    no ``fork``, or a figure that cannot be pickled, it renders in-process.
+    """
+
+    def __init__(self, parallel: bool | None = None):
+        self.pool = None
+        if parallel is None:
+            parallel = (os.cpu_count() or 1) > 1 and "fork" in multiprocessing.get_all_start_methods()
+        if parallel:
+            try:
+                self.pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("fork"))
+                self.pool.submit(int).result()  # start the worker now
+            except (OSError, ValueError, RuntimeError):  # pragma: no cover - no processes here
+                self.pool = None
+
+    def submit(self, fig) -> Future:
+        if self.pool is not None:
+            try:
+                return self.pool.submit(_render_pickled, pickle.dumps(fig))
+            except (pickle.PicklingError, TypeError, AttributeError, RuntimeError):
+                pass  # not picklable (or the pool is gone): draw it here
+        fut: Future = Future()
+        try:
+            fut.set_result(_render(fig))
+        except Exception as e:  # noqa: BLE001 -- reported as the step's failure when collected
+            fut.set_exception(e)
+        return fut
+
+    def close(self) -> None:
+        if self.pool is not None:
+            self.pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _collect_images(rec: StepRecord) -> None:
+    """Wait for a step's figures; a figure that fails to render fails its step."""
+    for n, im in rec.images.items():
+        fut = im.pop("future", None)
+        if fut is None:
+            continue
+        try:
+            im.update(fut.result())
+        except Exception as e:  # noqa: BLE001
+            rec.status, rec.result = "failed", None
+            rec.error = f"rendering figure {n!r} failed: {type(e).__name__}: {e}"
+            rec.traceback = "".join(traceback.format_exception(e, limit=-8))
+    if rec.status == "failed":
+        rec.images = {}
 
 
 def _check_number(path: str, v):
@@ -396,24 +470,28 @@ def run_steps(ctx: Context, steps, *, progress: bool = True) -> list:
     steps = list(steps)
     seen_claims: dict = {}
     records = []
+    renderer = _Renderer()
     display = _Progress(len(steps)) if progress else None
     try:
         for st in steps:
             rec = StepRecord(st.name, st.title)
             if display:
                 display.start(st)
-            _run_one(st, rec, ctx, seen_claims)
+            _run_one(st, rec, ctx, seen_claims, renderer)
             ctx.records[st.name] = rec
             records.append(rec)
             if display:
                 display.done(rec)
+        for rec in records:
+            _collect_images(rec)
     finally:
         if display:
             display.stop()
+        renderer.close()
     return records
 
 
-def _run_one(st: Step, rec: StepRecord, ctx: Context, seen_claims: dict) -> None:
+def _run_one(st: Step, rec: StepRecord, ctx: Context, seen_claims: dict, renderer: _Renderer) -> None:
     if st.certified and not ctx.certified:
         rec.status, rec.note = "skipped", "runs only with --certified"
         return
@@ -433,7 +511,7 @@ def _run_one(st: Step, rec: StepRecord, ctx: Context, seen_claims: dict) -> None
                 ctx.result(n)
             res = st.func(ctx)
             _validate(st, res, seen_claims, ctx.records)
-            images = {n: {**_render(p.figure), "caption": p.caption} for n, p in res.figures.items()}
+            images = {n: {"future": renderer.submit(p.figure), "caption": p.caption} for n, p in res.figures.items()}
         except Exception as e:  # noqa: BLE001 -- isolation is the point: record it, go on
             rec.status = "failed"
             rec.error = f"{type(e).__name__}: {e}"
