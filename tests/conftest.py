@@ -18,3 +18,18 @@ def run_cli(capsys):
         return code, out, err
 
     return run
+
+
+@pytest.fixture(scope="session")
+def quick_robustness_report(tmp_path_factory):
+    """`flexarm reproduce --quick --robustness` once per session: (exit code, report dir, results.json).
+
+    Shared by tests/test_report.py (the "Beyond the paper" section) and tests/test_browser.py (the page).
+    """
+    import json
+
+    from flexarm.cli import main
+
+    out = tmp_path_factory.mktemp("robustness") / "report"
+    code = main(["reproduce", "--out", str(out), "--quick", "--robustness"])
+    return code, out, json.loads((out / "results.json").read_text())

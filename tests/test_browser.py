@@ -27,11 +27,11 @@ def _missing() -> str | None:
 
 
 @pytest.fixture(scope="module")
-def report_dir(tmp_path_factory):
-    from flexarm.cli import main
-
-    out = tmp_path_factory.mktemp("browser") / "report"
-    assert main(["reproduce", "--out", str(out), "--quick"]) == 0
+def report_dir(quick_robustness_report):
+    """The page of `flexarm reproduce --quick --robustness` (tests/conftest.py): every section, the one beyond
+    the paper included."""
+    code, out, _ = quick_robustness_report
+    assert code == 0
     return out
 
 
@@ -76,6 +76,15 @@ def test_report_in_chromium(browser, report_dir, tmp_path):
     rows = browser.execute_script(
         "return Array.from(document.querySelectorAll('table.claims tbody tr.claim')).map(r => r.dataset.claimId)")
     assert rows == [c["id"] for c in res["claims"]]
+    # beyond the paper: its own section and findings table (--robustness)
+    found = browser.execute_script(
+        "return Array.from(document.querySelectorAll('#beyond table.findings tbody tr.finding'))"
+        ".map(r => r.dataset.findingId)")
+    assert found == [f["id"] for f in res["findings"]] and len(found) >= 5
+    beyond_imgs = browser.execute_script(
+        "return Array.from(document.querySelectorAll('#beyond img')).map(i => i.naturalWidth)")
+    n_beyond = sum(len(s.get("figures", {})) for s in res["steps"].values() if s["section"] == "beyond the paper")
+    assert len(beyond_imgs) == n_beyond >= 5 and all(w > 0 for w in beyond_imgs)
     # nothing but the page itself and embedded data was loaded
     resources = browser.execute_script("return performance.getEntriesByType('resource').map(e => e.name)")
     assert all(r.startswith(("data:", "file:")) for r in resources), resources

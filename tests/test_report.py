@@ -16,10 +16,12 @@ from flexarm.claims import (
     AGREES,
     DISAGREES,
     DOES_NOT_HOLD,
+    FINDING,
     HOLDS,
     NOT_APPLICABLE,
     VERDICTS,
     Claim,
+    finding,
     numeric_claim,
     printed_decimals,
     qualitative_claim,
@@ -40,6 +42,7 @@ class _Page(HTMLParser):
     def __init__(self):
         super().__init__()
         self.ids, self.links, self.imgs, self.claim_rows, self.scripts, self.external = set(), [], [], [], 0, []
+        self.finding_rows = []
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
@@ -51,6 +54,8 @@ class _Page(HTMLParser):
             self.imgs.append(a.get("src", ""))
         if tag == "tr" and "claim" in a.get("class", "").split():
             self.claim_rows.append(a.get("data-claim-id"))
+        if tag == "tr" and "finding" in a.get("class", "").split():
+            self.finding_rows.append(a.get("data-finding-id"))
         if tag == "script":
             self.scripts += 1
         for key in ("src", "href"):
@@ -296,6 +301,8 @@ def test_results_json_numbers_tables_timings(quick_report):
     for t in res["timings"]:
         if t["step"] == "certified":  # runs only with --certified
             assert t["status"] == "skipped" and res["steps"]["certified"]["note"] == "runs only with --certified"
+        elif t["step"] in ROBUSTNESS_STEPS:  # runs only with --robustness
+            assert t["status"] == "skipped" and res["steps"][t["step"]]["note"] == "runs only with --robustness"
         else:
             assert t["status"] == "ok" and 0 < t["seconds"] < 60, t
     assert res["total_seconds"] >= sum(t["seconds"] for t in res["timings"]) * 0.99
@@ -313,7 +320,8 @@ def test_results_json_numbers_tables_timings(quick_report):
     assert res["steps"]["table1"]["numbers"] == {"entries": 72, "agree": 66, "disagree": 6, "truncation_pairs": 6,
                                                  "truncation_agree": 15}
     assert list(res["steps"]) == ["arm", "table1", "fig2", "breakaway", "minphase", "passivity", "certified",
-                                  "closedloop", "fig4", "design", "baseline", "fig5", "fig6", "final_values"]
+                                  "closedloop", "fig4", "design", "baseline", "fig5", "fig6", "final_values",
+                                  *ROBUSTNESS_STEPS]
     # the closed loop: poles in |s_hat| <= 2000 to the issue's 1e-10, modes 1..500 with --quick
     cl = res["steps"]["closedloop"]
     poles = cl["tables"]["poles"]
@@ -364,9 +372,132 @@ def test_html_figures_claims_errata(quick_report):
                       ("fig4", "root_locus"), ("design", "stability_degree"), ("baseline", "poles"),
                       ("fig5", "panels"), ("fig6", "panels"), ("fig6", "issue_reading")):
         assert fig in res["steps"][step]["figures"], (step, fig)
-    for section in ("summary", "claims", "results", "errata", "environment", "timings"):
+    for section in ("summary", "claims", "results", "beyond", "errata", "environment", "timings"):
         assert section in page.ids
     assert "flexarm roots output-zeros --k 0.592 --count 6" in html  # the command to rerun an erratum
+
+
+# ---------------------------------------------------------------------------
+# beyond the paper: --robustness
+# ---------------------------------------------------------------------------
+
+ROBUSTNESS_STEPS = ["robustness", "robust_inertia", "robust_damping", "robust_sensor", "robust_montecarlo"]
+ROBUSTNESS_FIGURES = {"robustness": ["nominal_heatmap"], "robust_inertia": ["growth"],
+                      "robust_damping": ["stable_region", "thresholds"], "robust_sensor": ["stability_degree"],
+                      "robust_montecarlo": ["samples"]}
+
+
+def test_robustness_steps_skipped_without_the_flag(quick_report):
+    _, out, res = quick_report
+    names = list(res["steps"])
+    assert names[-len(ROBUSTNESS_STEPS):] == ROBUSTNESS_STEPS  # registered last
+    for n in ROBUSTNESS_STEPS:
+        st = res["steps"][n]
+        assert st["status"] == "skipped" and st["note"] == "runs only with --robustness", n
+        assert st["section"] == "beyond the paper" and "figures" not in st and "numbers" not in st
+    assert all(s["section"] == "paper" for n, s in res["steps"].items() if n not in ROBUSTNESS_STEPS)
+    assert res["robustness"] == {"requested": False, "steps": ROBUSTNESS_STEPS}
+    assert res["options"]["robustness"] is False
+    assert res["findings"] == [] and res["summary"]["findings"] == 0
+    assert set(ROBUSTNESS_STEPS) <= set(res["summary"]["steps_skipped"])
+    assert not any(c["id"].startswith("robust") for c in res["claims"])
+    assert not any(f.startswith(("tables/robust", "figures/robust")) for f in
+                   json.loads((out / MARKER).read_text())["files"])
+    html = (out / "index.html").read_text()
+    assert "Beyond the paper: robustness" in html
+    assert "run only with <code>flexarm reproduce --robustness</code>" in html
+
+
+def test_robustness_section(quick_robustness_report):
+    code, out, res = quick_robustness_report
+    assert code == 0
+    assert res["options"]["robustness"] is True and res["robustness"]["requested"] is True
+    assert "--robustness" in res["command"]
+    for n in ROBUSTNESS_STEPS:
+        st = res["steps"][n]
+        assert st["status"] == "ok", (n, st["error"])
+        assert st["section"] == "beyond the paper"
+        assert sorted(st["figures"]) == sorted(ROBUSTNESS_FIGURES[n])
+        for f in st["figures"].values():
+            assert (out / f["png"]).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and (out / f["svg"]).is_file()
+        for t in st["tables"].values():
+            rows = list(csv.reader(io.StringIO((out / t["csv"]).read_text())))
+            assert rows[0] == t["columns"] and len(rows) - 1 == t["shape"][0] > 0
+    # findings: their own kind and list, never claims of the paper, never errata
+    fids = [f["id"] for f in res["findings"]]
+    assert fids == [i for n in ROBUSTNESS_STEPS for i in res["steps"][n]["findings"]]
+    assert set(fids) == {"robustness.nominal_map", "robust_inertia.overestimate", "robust_inertia.underestimate",
+                         "robust_damping.underestimate", "robust_damping.overestimate", "robust_damping.delay",
+                         "robust_sensor.design_shift", "robust_montecarlo.failure_probability"}
+    for f in res["findings"]:
+        assert CLAIM_KEYS <= set(f) and f["verdict"] == FINDING and f["paper_value"] is None
+        assert f["equation_or_figure"] == "beyond the paper" and f["evidence"]["summary"] and f["computed_value"]
+    assert res["summary"]["findings"] == len(fids) and FINDING not in res["summary"]["verdicts"]
+    assert not set(fids) & {c["id"] for c in res["claims"]}
+    # the one paper claim they bear on: the globally stable closed loop, read for the implemented loop
+    by = {c["id"]: c for c in res["claims"]}
+    gs = by["robust_damping.globally_stable"]
+    assert gs["paper_value"] == paper.CLOSED_LOOP_STABLE and gs["verdict"] == DOES_NOT_HOLD
+    assert by["closedloop.stable"]["verdict"] == HOLDS  # the exactly compensated loop is stable
+    assert res["steps"]["robust_damping"]["claims"] == ["robust_damping.globally_stable"]
+    # the numbers behind the findings
+    num = {n: res["steps"][n]["numbers"] for n in ROBUSTNESS_STEPS}
+    assert num["robustness"]["executor"] == "serial" and num["robustness"]["nominal"]["stable_fraction"] == 1.0
+    nominal = res["steps"]["robustness"]["tables"]["nominal"]["rows"]
+    assert len(nominal) == 64 and all(r[2] > 0 for r in nominal)
+    assert num["robustness"]["design_stability_degree"] == pytest.approx(0.934362507, abs=1e-8)
+    inertia = num["robust_inertia"]
+    assert len(inertia["delta_inertia"]) == 10 and all(v < 0 for v in inertia["stability_degree"])
+    assert {math.copysign(1, d) for d in inertia["delta_inertia"]} == {-1.0, 1.0}
+    assert inertia["growth_limit_dI_to_0"] == pytest.approx(1.02855 * paper.K_I, rel=1e-5)
+    thr = num["robust_damping"]["thresholds"]
+    pos = [r for r in thr["inertia"] if r["delta_inertia"] > 0 and r["zeta_1"] is not None]
+    assert [r["zeta_1"] for r in pos] == sorted(r["zeta_1"] for r in pos)  # more error, more damping
+    assert all(r["zeta_1"] is None for r in thr["inertia"] if r["delta_inertia"] < 0)
+    assert all(r["stability_degree"] < 0 for r in num["robust_damping"]["undamped_delay"])
+    assert num["robust_sensor"]["passive_ratio_bound"] == pytest.approx((1 - paper.K_SIM) / paper.K_SIM)
+    gains = res["steps"]["robust_sensor"]["tables"]["gains"]
+    i_k, i_sd = gains["columns"].index("k'"), gains["columns"].index("stability degree [1/T]")
+    for r in gains["rows"]:
+        if abs(r[i_k] - 0.5) > 1e-9:
+            assert (r[i_sd] > 0) == (r[i_k] < 0.5), r
+    fp = num["robust_montecarlo"]["failure_probability"]
+    from flexarm.sweep import wilson_interval
+
+    assert fp["n"] == 100 and (fp["probability"], fp["ci_low"], fp["ci_high"]) == pytest.approx(
+        wilson_interval(fp["failures"], fp["n"]))
+    bs = num["robust_montecarlo"]["by_sign"]
+    assert bs["negative"]["failures"] == bs["negative"]["n"] > 0  # an over-estimated I_h always fails
+    # the page: a separate section with its own findings table; the claims table has the paper's claims only
+    page = _parse(out / "index.html")
+    html = (out / "index.html").read_text()
+    assert page.finding_rows == fids and page.claim_rows == [c["id"] for c in res["claims"]]
+    assert html.index("id='results'") < html.index("id='beyond'") < html.index("id='errata'")
+    beyond = html[html.index("id='beyond'"):html.index("id='errata'")]
+    for n in ROBUSTNESS_STEPS:
+        assert f"id='step-{n}'" in beyond
+        for f in res["steps"][n]["figures"].values():
+            assert html_escape(f["caption"]) in beyond
+    assert "findings, not claims of the paper" in beyond
+    assert "id='erratum-robust_damping_globally_stable'" in html
+    missing = [link for link in page.links if link not in page.ids]
+    assert not missing, missing[:5]
+
+
+def test_robustness_light_hub_arm():
+    """For a lighter hub than the paper's the residual inertias scale with I_h (they used to exceed it)."""
+    from flexarm.arm import Arm
+    from flexarm.steps import STEPS
+
+    arm = Arm(0.307, 0.85, 5.425, 0.004, name="light hub")
+    rep = run_report(arm, quick=True, robustness=True, progress=False,
+                     steps=[STEPS.get(n) for n in ("robustness", "robust_inertia", "robust_damping")])
+    assert [r.status for r in rep.records] == ["ok"] * 3, [r.error for r in rep.records]
+    num = rep.records[1].result.numbers
+    assert max(num["delta_inertia"]) == pytest.approx(arm.hub_inertia) and all(v < 0 for v in
+                                                                               num["stability_degree"])
+    thr = rep.records[2].result.numbers["thresholds"]["inertia"]
+    assert [r["delta_inertia"] / arm.hub_inertia for r in thr] == pytest.approx([-1e-2, 1e-4, 1e-2, 0.1, 1.0])
 
 
 # ---------------------------------------------------------------------------
@@ -512,6 +643,8 @@ def test_runner_isolates_and_validates():
     steps.add("f", "uses b", needs=("b",))(lambda ctx: StepResult())
     steps.add("g", "certified only", certified=True)(lambda ctx: StepResult())
     steps.add("h", "full runs only", skip_quick=True)(lambda ctx: StepResult())
+    steps.add("r", "beyond the paper", robustness=True)(lambda ctx: StepResult(
+        claims=[finding("r.x", "s", "computed in words", evidence={"summary": "how"})]))
     steps.add("i", "reads a", needs=("a",))(lambda ctx: StepResult(numbers={"n": len(ctx.result("a").claims)}))
     recs = {r.name: r for r in run_report(steps=steps, quick=True, progress=False).records}
     assert recs["a"].status == "ok"
@@ -522,6 +655,12 @@ def test_runner_isolates_and_validates():
     assert recs["f"].status == "failed" and "needs the result of step 'b', which is failed" in recs["f"].error
     assert recs["g"].status == "skipped" and recs["g"].note == "runs only with --certified"
     assert recs["h"].status == "skipped" and recs["h"].note == "not run with --quick"
+    assert recs["r"].status == "skipped" and recs["r"].note == "runs only with --robustness"
+    assert recs["r"].section == "beyond the paper" and recs["a"].section == "paper"
+    rep = run_report(steps=[s for s in steps if s.name in ("a", "r")], robustness=True, progress=False)
+    assert [r.status for r in rep.records] == ["ok", "ok"]
+    assert [c.id for c in rep.claims] == ["c"] and [c.id for c in rep.findings] == ["r.x"]
+    assert rep.summary()["findings"] == 1 and rep.to_json()["findings"][0]["verdict"] == FINDING
     assert recs["i"].status == "ok" and recs["i"].result.numbers == {"n": 1}
     with pytest.raises(ValueError, match="already registered"):
         steps.add("a", "again")
@@ -684,6 +823,12 @@ def test_numeric_claim_verdicts():
     assert qualitative_claim("q", "s", "w", "p", "c", False, applies=False).verdict == NOT_APPLICABLE
     with pytest.raises(ValueError, match="verdict"):
         Claim("q", "s", "w", 1, 1, "maybe")
+    f = finding("f", "s", "what was computed", evidence={"summary": "how"})
+    assert f.verdict == FINDING and f.is_finding and not f.is_erratum and not f.holds and f.paper_value is None
+    with pytest.raises(ValueError, match="summary"):
+        finding("f", "s", "what", evidence={})
+    with pytest.raises(ValueError, match="in words"):
+        finding("f", "s", "", evidence={"summary": "how"})
 
 
 def test_context_figure_needs_no_pyplot():

@@ -24,6 +24,12 @@ Verdicts (:data:`VERDICTS`):
     the claim concerns the paper's arm and the study is for another arm
     (``--params``): the paper's value is shown for reference, not compared.
 
+A result that is *not* a claim of the paper -- a finding beyond it, such as the
+robustness results of ``flexarm reproduce --robustness`` -- has the kind
+:data:`FINDING` (``"finding"``) instead of a verdict (:func:`finding`): it is
+never compared with a printed value, never an erratum, and the report lists it
+apart from the paper's claims (``results.json`` ``"findings"``).
+
 The printed precision of a value is read from :mod:`flexarm.paper`, which
 stores each number as printed: the shortest ``repr`` of the float gives its
 decimals (``0.157`` -> 3, ``4.439e-2`` -> 5, ``1.0`` -> 0 since ``1`` is
@@ -41,10 +47,12 @@ __all__ = [
     "AGREES",
     "DISAGREES",
     "DOES_NOT_HOLD",
+    "FINDING",
     "HOLDS",
     "NOT_APPLICABLE",
     "VERDICTS",
     "Claim",
+    "finding",
     "numeric_claim",
     "printed_decimals",
     "qualitative_claim",
@@ -56,6 +64,8 @@ HOLDS = "holds"
 DOES_NOT_HOLD = "does not hold"
 NOT_APPLICABLE = "not applicable"
 VERDICTS = (AGREES, DISAGREES, HOLDS, DOES_NOT_HOLD, NOT_APPLICABLE)
+#: the kind of a result beyond the paper: not a verdict on a claim of the paper (see :func:`finding`)
+FINDING = "finding"
 
 #: verdicts that make a claim an erratum (listed in the report's errata section)
 ERRATA_VERDICTS = (DISAGREES, DOES_NOT_HOLD)
@@ -79,7 +89,8 @@ class Claim:
     computed_value : float or str or None
         What ``flexarm`` computes (a number, a text, or None if not computed).
     verdict : str
-        One of :data:`VERDICTS`.
+        One of :data:`VERDICTS`, or :data:`FINDING` for a result beyond the
+        paper (:func:`finding`; then ``paper_value`` is None).
     evidence : dict
         ``{"summary": str, "command": str, "figure": str, ...}``: the
         explanation, the command that shows it, and the key of the figure in
@@ -106,8 +117,8 @@ class Claim:
     step: str = ""
 
     def __post_init__(self):
-        if self.verdict not in VERDICTS:
-            raise ValueError(f"verdict must be one of {VERDICTS}, got {self.verdict!r}")
+        if self.verdict not in VERDICTS + (FINDING,):
+            raise ValueError(f"verdict must be one of {VERDICTS} (or {FINDING!r}), got {self.verdict!r}")
         if not isinstance(self.id, str) or not self.id.strip():
             raise ValueError(f"claim id must be a non-empty string, got {self.id!r}")
 
@@ -115,6 +126,11 @@ class Claim:
     def is_erratum(self) -> bool:
         """True when the claim does not hold (verdict disagrees / does not hold)."""
         return self.verdict in ERRATA_VERDICTS
+
+    @property
+    def is_finding(self) -> bool:
+        """True for a result beyond the paper (:func:`finding`), not a claim of the paper."""
+        return self.verdict == FINDING
 
     @property
     def holds(self) -> bool:
@@ -241,3 +257,23 @@ def qualitative_claim(id: str, statement: str, where: str, paper_value: str, com
     if not isinstance(holds, bool):
         holds = bool(holds)
     return Claim(id, statement, where, paper_value, computed, HOLDS if holds else DOES_NOT_HOLD, ev)
+
+
+def finding(id: str, statement: str, computed: str, *, where: str = "beyond the paper",
+            evidence: dict | None = None) -> Claim:
+    """A result beyond the paper: what was computed, with its evidence; no printed value, no verdict.
+
+    The report lists findings apart from the paper's claims (their own table in
+    the "Beyond the paper" section, ``results.json`` ``"findings"``); they are
+    never errata. ``computed`` states the result in words (with its numbers),
+    ``evidence`` needs a ``summary`` (how it was computed) and should give a
+    ``command`` and a ``figure``, as for a claim. A finding that bears on a claim
+    of the paper does not replace that claim: add the claim as well, with its
+    verdict (:func:`qualitative_claim`).
+    """
+    ev = dict(evidence or {})
+    if not str(ev.get("summary", "")).strip():
+        raise ValueError(f"finding {id!r}: evidence['summary'] must say how it was computed")
+    if not isinstance(computed, str) or not computed.strip():
+        raise ValueError(f"finding {id!r}: computed must state the result in words, got {computed!r}")
+    return Claim(id, statement, where, None, computed, FINDING, ev)

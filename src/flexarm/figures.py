@@ -20,6 +20,7 @@ __all__ = [
     "baseline_figure",
     "breakaway_figure",
     "closed_loop_figure",
+    "damping_threshold_figure",
     "design_figure",
     "fig5_convergence_figure",
     "fig5_figure",
@@ -27,8 +28,12 @@ __all__ = [
     "fig6_issue_reading_figure",
     "fig6_issue_runs",
     "eq27_convergence_figure",
+    "inertia_mismatch_figure",
+    "montecarlo_figure",
     "output_zero_locus",
     "residues_figure",
+    "robustness_heatmap_figure",
+    "sensor_gain_figure",
     "static_shape_figure",
     "table1_figure",
     "zero_count_figure",
@@ -633,3 +638,151 @@ def fig6_issue_runs(*, arm=None, modes=(16, 64, 256), t_end: float = 0.2, dt: fl
 
     case = {**fig6("issue"), "t_end": t_end}
     return {n: simulate(**case, arm=arm or PAPER_ARM, modes=n, estimate_error=False, dt=dt) for n in modes}
+
+
+# ---------------------------------------------------------------------------
+# beyond the paper: robustness (flexarm.robust, flexarm.sweep; ``reproduce --robustness``)
+# ---------------------------------------------------------------------------
+
+
+def robustness_heatmap_figure(result, x: str = "ki", y: str = "k", *, mark=None, title: str | None = None):
+    """Heat map of the exact stability degree of a grid study, with its zero contour; a Figure without pyplot.
+
+    Parameters
+    ----------
+    result : flexarm.sweep.SweepResult
+        A grid study with the axes ``x`` and ``y`` (other axes: worst case).
+    mark : (float, float), optional
+        A point ``(x, y)`` to mark (e.g. the paper's design k_I = 7.533, k = 0.4).
+    title : str, optional
+        Replaces the default title of :func:`flexarm.sweep.heatmap_figure`.
+    """
+    from .sweep import heatmap_figure
+
+    fig, ax = _new_figure(figsize=(7.5, 4.8))
+    heatmap_figure(result, x, y, ax=ax)
+    for other in fig.axes:
+        if other is not ax:  # the colour bar: its label names the clipping and can be long
+            other.yaxis.label.set_fontsize(8)
+    if mark is not None:
+        ax.plot([mark[0]], [mark[1]], marker="*", ms=13, color="gold", mec="k", ls="none",
+                label=f"paper's design ({x} = {mark[0]:g}, {y} = {mark[1]:g})")
+        ax.legend(fontsize=8, loc="lower right")
+    if title:
+        ax.set_title(title, fontsize=10)
+    return fig
+
+
+def inertia_mismatch_figure(study):
+    """Growth rate (and frequency) of the rightmost closed-loop pole against the residual hub inertia |dI|.
+
+    ``study`` is a :class:`flexarm.robust.InertiaStudy` (undamped); drawn by its ``plot``.
+    """
+    fig, ax = _new_figure(figsize=(7.0, 4.5))
+    study.plot(ax)
+    return fig
+
+
+def damping_threshold_figure(thresholds, hub_inertia: float):
+    """The smallest Kelvin-Voigt damping zeta_1 that makes the loop stable, against dI/I_h and the delay.
+
+    Parameters
+    ----------
+    thresholds : dict
+        ``{"inertia": [{"delta_inertia", "zeta_1", ...}], "delay": [{"delay", "zeta_1", ...}]}`` as in
+        :attr:`flexarm.sweep.RobustnessStudy.thresholds` (from :func:`flexarm.robust.damping_threshold`);
+        ``zeta_1`` None: not stabilised by any zeta_1 <= 0.05 (drawn as a cross at the top of the axis).
+    hub_inertia : float
+        I_h of the arm [kg m^2], for the ratio dI/I_h.
+    """
+    from .robust import MAX_DAMPING
+
+    fig, (ax, bx) = _new_figure(2, figsize=(11.0, 4.2))
+    rows = [r for r in thresholds["inertia"] if r["delta_inertia"] > 0]
+    ok = [r for r in rows if r["zeta_1"] is not None]
+    bad = [r for r in rows if r["zeta_1"] is None]
+    ax.loglog([r["delta_inertia"] / hub_inertia for r in ok], [r["zeta_1"] for r in ok], "o-", color="C0",
+              label="zeta_1 needed (bisection, rtol 1e-3)")
+    if bad:
+        ax.loglog([r["delta_inertia"] / hub_inertia for r in bad], [MAX_DAMPING] * len(bad), "x", color="C3", ms=9,
+                  label=f"not stable for any zeta_1 <= {MAX_DAMPING:g}")
+    ax.axhspan(1e-3, 1e-2, color="0.85", alpha=0.6, label="typical structural damping of a metal link")
+    neg = [r for r in thresholds["inertia"] if r["delta_inertia"] < 0]
+    if neg:
+        ax.text(0.02, 0.97, "dI < 0 (over-estimated I_h): not stabilised by any damping\n(" + ", ".join(
+            f"dI/I_h = {r['delta_inertia'] / hub_inertia:.3g}" for r in neg) + ")", transform=ax.transAxes,
+            va="top", fontsize=8)
+    ax.set_xlabel("dI / I_h = (I_h - I_h_hat) / I_h")
+    ax.set_ylabel("zeta_1 (damping ratio of mode 1)")
+    ax.set_title("(a) under-estimated hub inertia (dI > 0)", fontsize=10)
+    ax.legend(fontsize=8, loc="lower right")
+    d = thresholds["delay"]
+    okd = [r for r in d if r["zeta_1"] is not None]
+    bx.loglog([r["delay"] for r in okd], [r["zeta_1"] for r in okd], "s-", color="C1", label="zeta_1 needed")
+    bx.axhspan(1e-3, 1e-2, color="0.85", alpha=0.6, label="typical structural damping of a metal link")
+    bx.set_xlabel("loop delay tau_d [s]")
+    bx.set_ylabel("zeta_1")
+    bx.set_title("(b) loop delay (exact hub-inertia compensation)", fontsize=10)
+    bx.legend(fontsize=8, loc="lower right")
+    return fig
+
+
+def sensor_gain_figure(curves, k: float):
+    """The exact stability degree against the sensor-gain ratio g_lambda/g_shear, with the bounds in k'.
+
+    Parameters
+    ----------
+    curves : dict
+        ``{label: (ratio, stability_degree)}`` arrays (one curve per family, e.g. g_shear = 1 varying
+        g_lambda, and g_lambda = 1 varying g_shear).
+    k : float
+        The designed output weight: the loop is that of G_yu(k') at the gain k_I g, ``k' = k g_lambda/g``,
+        passive (stable for every k_I) iff ``k' < 1/2``, i.e. ``g_lambda/g_shear < (1 - k)/k``, minimum
+        phase iff ``k' <= 2 - sqrt 2``.
+    """
+    fig, ax = _new_figure(figsize=(7.0, 4.4))
+    for j, (label, (r, sd)) in enumerate(curves.items()):
+        ax.plot(r, sd, ".-" if j == 0 else "x--", ms=4, color=f"C{j}", label=label)
+    k_mp = 2.0 - math.sqrt(2.0)
+    r_pass = (1.0 - k) / k
+    r_mp = k_mp * (1.0 - k) / (k * (1.0 - k_mp))
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.axvline(r_pass, color="C3", lw=1.0, ls=":", label=f"k' = 1/2: g_lambda/g_shear = (1-k)/k = {r_pass:.4g}")
+    ax.axvline(r_mp, color="C4", lw=1.0, ls="-.", label=f"k' = 2 - sqrt 2 (minimum phase up to {r_mp:.4g})")
+    ax.set_xlabel("g_lambda / g_shear (force-sensor gain / shear-sensor gain)")
+    ax.set_ylabel("stability degree (1/T)")
+    ax.set_title(f"sensor gain errors at k = {k:g}: G = g G_yu(k'), k' = k g_lambda/g", fontsize=10)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def montecarlo_figure(result, by: str = "inertia_error_ratio"):
+    """A Monte-Carlo robustness study: (a) the stability degree of each sample against ``by``, (b) where they fail.
+
+    ``result`` is a Monte-Carlo :class:`flexarm.sweep.SweepResult`. (a) uses a symmetric-log axis (an
+    over-estimated hub inertia makes the stability degree very negative); (b) is the histogram of ``by`` for the
+    stable and the unstable samples (stacked), titled with the failure probability (stability degree <= 0) and
+    its 95 % Wilson interval.
+    """
+    fig, (ax, bx) = _new_figure(2, figsize=(11.0, 4.2))
+    x = np.asarray(result.table[by], dtype=float)
+    sd = np.asarray(result.table["stability_degree"], dtype=float)
+    stable = sd > 0
+    ax.plot(x[stable], sd[stable], ".", color="C0", ms=4, label=f"stable ({int(stable.sum())})")
+    ax.plot(x[~stable], sd[~stable], "x", color="C3", ms=4, label=f"unstable ({int((~stable).sum())})")
+    ax.set_yscale("symlog", linthresh=1.0)
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_xlabel(by)
+    ax.set_ylabel("stability degree (1/T), symlog")
+    ax.set_title(f"(a) each sample against {by}", fontsize=10)
+    ax.legend(fontsize=8)
+    bins = np.linspace(float(np.min(x)), float(np.max(x)), 21) if x.size and np.ptp(x) > 0 else 10
+    bx.hist([x[stable], x[~stable]], bins=bins, stacked=True, color=["C0", "C3"], label=["stable", "unstable"])
+    f = result.failure_probability()
+    bx.set_xlabel(by)
+    bx.set_ylabel("samples")
+    if f.get("n"):
+        bx.set_title(f"(b) P(unstable) = {f['probability']:.3g} ({f['failures']}/{f['n']}), "
+                     f"{100 * f['confidence']:.0f} % CI [{f['ci_low']:.3g}, {f['ci_high']:.3g}]", fontsize=10)
+    bx.legend(fontsize=8)
+    return fig

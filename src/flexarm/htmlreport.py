@@ -2,9 +2,10 @@
 
 Sections: summary; claims table (one row per claim, each linking to its
 evidence); results and evidence step by step (figures with captions,
-numbers, tables); errata (every claim that does not hold, with its numbers,
-plot and the command to rerun); arm parameters and software versions; step
-timings and failures. Figures are embedded as base64 PNG; the PNG/SVG files
+numbers, tables); beyond the paper (the ``--robustness`` steps: findings that
+are not claims of the paper, with their own table); errata (every claim that
+does not hold, with its numbers, plot and the command to rerun); arm
+parameters and software versions; step timings and failures. Figures are embedded as base64 PNG; the PNG/SVG files
 and CSV tables next to it are linked relatively.
 """
 
@@ -16,8 +17,9 @@ import json
 import math
 import re
 
-from .claims import AGREES, DISAGREES, DOES_NOT_HOLD, HOLDS, NOT_APPLICABLE
+from .claims import AGREES, DISAGREES, DOES_NOT_HOLD, FINDING, HOLDS, NOT_APPLICABLE
 from .fileio import json_ready
+from .report import SECTION_BEYOND
 
 __all__ = ["render_html", "slug"]
 
@@ -26,10 +28,12 @@ MAX_TABLE_ROWS = 40
 #: rows shown of a CSV-only table (a long time series, ``Table(..., in_json=False)``): a preview
 MAX_SERIES_ROWS = 8
 
-_VERDICT_CLASS = {AGREES: "ok", HOLDS: "ok", DISAGREES: "bad", DOES_NOT_HOLD: "bad", NOT_APPLICABLE: "na"}
+_VERDICT_CLASS = {AGREES: "ok", HOLDS: "ok", DISAGREES: "bad", DOES_NOT_HOLD: "bad", NOT_APPLICABLE: "na",
+                  FINDING: "info"}
 
 _CSS = """
-:root { --ok: #1a7f37; --bad: #c62828; --na: #6e7781; --warn: #9a6700; --line: #d0d7de; --soft: #f6f8fa; }
+:root { --ok: #1a7f37; --bad: #c62828; --na: #6e7781; --warn: #9a6700; --info: #0550ae; --line: #d0d7de;
+        --soft: #f6f8fa; }
 * { box-sizing: border-box; }
 body { font: 15px/1.5 system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; color: #1f2328; margin: 0; }
 header, main, footer { max-width: 1180px; margin: 0 auto; padding: 0 1.2rem; }
@@ -54,6 +58,9 @@ table.claims td.text { font-size: 12.5px; } table.claims .badge { white-space: n
 .badge { display: inline-block; padding: .05rem .45rem; border-radius: .7rem; font-size: 12.5px; font-weight: 600;
          white-space: nowrap; border: 1px solid currentColor; }
 .badge.ok { color: var(--ok); } .badge.bad { color: var(--bad); } .badge.na { color: var(--na); }
+.badge.info { color: var(--info); }
+section#beyond { border-top: 3px double var(--info); margin-top: 2.5rem; }
+.box.info { border-left-color: var(--info); }
 .badge.failed { color: var(--bad); } .badge.skipped { color: var(--warn); } .badge.okstep { color: var(--ok); }
 .box { border: 1px solid var(--line); border-left: 4px solid var(--na); padding: .5rem .8rem; margin: .8rem 0;
        background: #fff; }
@@ -164,9 +171,10 @@ class _Page:
     def __init__(self, report):
         self.r = report
         self.claims = report.claims
+        self.findings = report.findings
         self.slugs = {}
         used = set()
-        for c in self.claims:
+        for c in self.claims + self.findings:
             s, i = slug(c.id), 1
             while s in used:
                 i += 1
@@ -188,7 +196,8 @@ class _Page:
 arm&rdquo;, Trans. CSME 37(3), 2013 &mdash; computed from the exact (infinite-dimensional) model by flexarm
 {_e(r.software.get('flexarm', ''))} on {_e(r.created)} for the arm <strong>{_e(r.arm.name)}</strong>.</p>
 <nav><a href="#summary">Summary</a><a href="#claims">Claims</a><a href="#results">Results</a>
-<a href="#errata">Errata</a><a href="#environment">Arm &amp; software</a><a href="#timings">Timings</a></nav>
+<a href="#beyond">Beyond the paper</a><a href="#errata">Errata</a><a href="#environment">Arm &amp; software</a>
+<a href="#timings">Timings</a></nav>
 </header>"""
 
     def summary(self) -> str:
@@ -212,6 +221,15 @@ arm&rdquo;, Trans. CSME 37(3), 2013 &mdash; computed from the exact (infinite-di
         if r.options.get("quick"):
             out.append("<div class='box warn'>Run with <code>--quick</code>: smaller grids and fewer modes "
                        "(the same claims and outputs).</div>")
+        rob = r.robustness_info()
+        if rob["requested"]:
+            out.append(f"<div class='box info'><a href='#beyond'>Beyond the paper: robustness</a> &mdash; "
+                       f"{len(self.findings)} findings (results of the exact model under implementation errors, not "
+                       "claims of the paper: they have no verdict and are listed apart), plus the paper claims they "
+                       "bear on, which are in the claims table.</div>")
+        elif rob["steps"]:
+            out.append("<div class='box'>The steps beyond the paper (robustness: "
+                       f"{_e(', '.join(rob['steps']))}) were not run; add <code>--robustness</code>.</div>")
         cert = r.certified_info()
         if cert["requested"] or not cert["steps"]:
             note = cert.get("note") or f"certified steps: {', '.join(cert['steps'])}"
@@ -227,7 +245,9 @@ arm&rdquo;, Trans. CSME 37(3), 2013 &mdash; computed from the exact (infinite-di
                    "digit, u.l.d.); <em>disagrees</em> &mdash; it does not, or the exact model has no such value; "
                    "<em>holds</em> / <em>does not hold</em> &mdash; a qualitative claim, with its evidence; "
                    "<em>not applicable</em> &mdash; a printed value for the paper's arm, not compared for another "
-                   "arm.</p>")
+                   "arm" + ("; <em>finding</em> (beyond the paper only) &mdash; a result of the exact model that is "
+                            "not a claim of the paper: no printed value, no verdict" if self.findings else "")
+                   + ".</p>")
         if self.fig_no:
             items = "".join(f"<li><a href='#fig-{slug(k.replace('/', '-'))}'>Figure {n}</a>: "
                             f"{_e(self.images[k]['caption'])}</li>" for k, n in self.fig_no.items())
@@ -271,42 +291,87 @@ arm&rdquo;, Trans. CSME 37(3), 2013 &mdash; computed from the exact (infinite-di
 
     def results(self) -> str:
         out = ["<section id='results'><h2>3. Results and evidence</h2>"]
-        by_step = {}
-        for c in self.claims:
-            by_step.setdefault(c.step, []).append(c)
-        for i, rec in enumerate(self.r.records, 1):
-            out.append(f"<section class='step' id='step-{slug(rec.name)}'><h3>3.{i} {_e(rec.title)}</h3>")
-            out.append(f"<p class='muted'>step <code>{_e(rec.name)}</code> {_step_badge(rec.status)} "
-                       f"{rec.seconds:.2f} s</p>")
-            if rec.status == "failed":
-                out.append(f"<div class='box bad'><strong>This step failed</strong>: <code>{_e(rec.error)}</code>. "
-                           f"Its results and claims are missing; see <a href='#timings'>the traceback</a>.</div>")
-            elif rec.status == "skipped":
-                out.append(f"<div class='box warn'>Skipped: {_e(rec.note)}.</div>")
-            res = rec.result
-            if res is None:
-                out.append("</section>")
-                continue
-            if res.summary:
-                out.append(f"<p>{_e(res.summary)}</p>")
-            for n in rec.images:
-                out.append(self.figure(f"{rec.name}/{n}"))
-            if res.numbers:
-                cells = "".join(f"<tr><td><code>{_e(k)}</code></td><td class='{_num_class(v)}'>{_fmt(v, 12)}</td>"
-                                "</tr>" for k, v in res.numbers.items())
-                out.append(f"<details><summary>Numbers ({len(res.numbers)})</summary><table><tbody>{cells}"
-                           "</tbody></table></details>")
-            for n, t in res.tables.items():
-                out.append(_table_html(t, f"tables/{rec.name}-{n}.csv"))
-            claims = by_step.get(rec.name, [])
-            if claims:
-                out.append(f"<h4>Claims checked in this step ({len(claims)})</h4>")
-                for c in claims:
-                    out.append(self.evidence(c))
-            if rec.warnings:
-                items = "".join(f"<li><code>{_e(w)}</code></li>" for w in rec.warnings)
-                out.append(f"<div class='box warn'>Warnings raised in this step:<ul>{items}</ul></div>")
+        for i, rec in enumerate((r for r in self.r.records if r.section != SECTION_BEYOND), 1):
+            out.append(self.step_section(rec, f"3.{i}"))
+        out.append("</section>")
+        return "\n".join(out)
+
+    def beyond(self) -> str:
+        recs = [r for r in self.r.records if r.section == SECTION_BEYOND]
+        out = ["<section id='beyond'><h2>4. Beyond the paper: robustness</h2>"]
+        if not recs:
+            out.append("<p class='muted'>This study has no steps beyond the paper.</p></section>")
+            return "\n".join(out)
+        if all(r.status == "skipped" for r in recs):
+            names = ", ".join(f"<code id='step-{slug(r.name)}'>{_e(r.name)}</code>" for r in recs)
+            out.append(f"<div class='box'>Not run: the steps {names} run only with "
+                       "<code>flexarm reproduce --robustness</code> (the exact closed loop under a hub-inertia "
+                       "estimate error, a loop delay, structural damping and sensor gain errors; a Monte-Carlo "
+                       "failure probability).</div></section>")
+            return "\n".join(out)
+        out.append("<p>What the paper does not study: the exact closed loop of Eq. (28) under the implementation "
+                   "errors a real controller has &mdash; an estimate I&#770;<sub>h</sub> &ne; I<sub>h</sub> in the "
+                   "acceleration feedback &tau; = I&#770;<sub>h</sub> &theta;&#776; + u, a loop delay, force and "
+                   "shear sensor gain errors &mdash; with and without structural (Kelvin&ndash;Voigt) damping, "
+                   "computed over all modes (<code>flexarm.robust</code>, <code>flexarm.sweep</code>; derivations in "
+                   "docs/robustness.md). These are <strong>findings, not claims of the paper</strong>: they have no "
+                   "printed value and no verdict. Where one bears on a claim of the paper, that claim is in the "
+                   "<a href='#claims'>claims table</a> with its verdict.</p>")
+        if self.findings:
+            rows = []
+            for i, c in enumerate(self.findings, 1):
+                sl = self.slugs[c.id]
+                rows.append(f"<tr class='finding' id='finding-{sl}' data-finding-id='{_e(c.id)}'>"
+                            f"<td class='num'>{i}</td><td><span class='claimid'>{_e(c.id)}</span>{_e(c.statement)}"
+                            f"</td><td class='text'>{_e(c.computed_value)}</td>"
+                            f"<td><a href='#evidence-{sl}'>evidence</a></td></tr>")
+            out.append("<table class='claims findings'><colgroup><col style='width:3.5%'><col style='width:30%'>"
+                       "<col style='width:58%'><col style='width:8.5%'></colgroup><thead><tr><th>#</th>"
+                       "<th>finding (id)</th><th>result</th><th></th></tr></thead><tbody>" + "\n".join(rows)
+                       + "</tbody></table>")
+        for i, rec in enumerate(recs, 1):
+            out.append(self.step_section(rec, f"4.{i}"))
+        out.append("</section>")
+        return "\n".join(out)
+
+    def step_section(self, rec, number: str) -> str:
+        out = []
+        out.append(f"<section class='step' id='step-{slug(rec.name)}'><h3>{number} {_e(rec.title)}</h3>")
+        out.append(f"<p class='muted'>step <code>{_e(rec.name)}</code> {_step_badge(rec.status)} "
+                   f"{rec.seconds:.2f} s</p>")
+        if rec.status == "failed":
+            out.append(f"<div class='box bad'><strong>This step failed</strong>: <code>{_e(rec.error)}</code>. "
+                       f"Its results and claims are missing; see <a href='#timings'>the traceback</a>.</div>")
+        elif rec.status == "skipped":
+            out.append(f"<div class='box warn'>Skipped: {_e(rec.note)}.</div>")
+        res = rec.result
+        if res is None:
             out.append("</section>")
+            return "\n".join(out)
+        if res.summary:
+            out.append(f"<p>{_e(res.summary)}</p>")
+        for n in rec.images:
+            out.append(self.figure(f"{rec.name}/{n}"))
+        if res.numbers:
+            cells = "".join(f"<tr><td><code>{_e(k)}</code></td><td class='{_num_class(v)}'>{_fmt(v, 12)}</td>"
+                            "</tr>" for k, v in res.numbers.items())
+            out.append(f"<details><summary>Numbers ({len(res.numbers)})</summary><table><tbody>{cells}"
+                       "</tbody></table></details>")
+        for n, t in res.tables.items():
+            out.append(_table_html(t, f"tables/{rec.name}-{n}.csv"))
+        claims = [c for c in res.claims if not c.is_finding]
+        findings = [c for c in res.claims if c.is_finding]
+        if findings:
+            out.append(f"<h4>Findings of this step ({len(findings)})</h4>")
+            for c in findings:
+                out.append(self.evidence(c))
+        if claims:
+            out.append(f"<h4>Claims of the paper checked in this step ({len(claims)})</h4>")
+            for c in claims:
+                out.append(self.evidence(c))
+        if rec.warnings:
+            items = "".join(f"<li><code>{_e(w)}</code></li>" for w in rec.warnings)
+            out.append(f"<div class='box warn'>Warnings raised in this step:<ul>{items}</ul></div>")
         out.append("</section>")
         return "\n".join(out)
 
@@ -318,13 +383,15 @@ arm&rdquo;, Trans. CSME 37(3), 2013 &mdash; computed from the exact (infinite-di
             if fig in self.fig_no else ""
         cmd = f"<br><span class='muted'>rerun:</span> <code>{_e(ev['command'])}</code>" if ev.get("command") else ""
         err = f" <a href='#erratum-{sl}'>erratum</a>" if c.is_erratum else ""
+        row = f"finding-{sl}" if c.is_finding else f"claim-{sl}"
+        result = f"<br>{_e(_sentence(c.computed_value))}" if c.is_finding else ""
         return (f"<div class='evidence' id='evidence-{sl}'>{_badge(c.verdict)} <strong>{_e(c.statement)}</strong> "
-                f"<span class='muted'>({_e(c.equation_or_figure)}; <a href='#claim-{sl}'>{_e(c.id)}</a>{err})"
-                f"</span><br>{_e(_sentence(ev.get('summary', '')))}{figref}{cmd}</div>")
+                f"<span class='muted'>({_e(c.equation_or_figure)}; <a href='#{row}'>{_e(c.id)}</a>{err})"
+                f"</span>{result}<br>{_e(_sentence(ev.get('summary', '')))}{figref}{cmd}</div>")
 
     def errata(self) -> str:
         errata = [c for c in self.claims if c.is_erratum]
-        out = ["<section id='errata'><h2>4. Errata</h2>"]
+        out = ["<section id='errata'><h2>5. Errata</h2>"]
         if not errata:
             out.append("<p>Every checked claim holds.</p></section>")
             return "\n".join(out)
@@ -366,8 +433,8 @@ arm&rdquo;, Trans. CSME 37(3), 2013 &mdash; computed from the exact (infinite-di
                            for k, v, u in arm_rows)
         sw = "".join(f"<tr><th>{_e(k)}</th><td>{_e(v)}</td></tr>" for k, v in r.software.items())
         opts = "".join(f"<tr><th>{_e(k)}</th><td>{_fmt(v)}</td></tr>" for k, v in r.options.items()
-                       if k != "certified_steps")
-        return (f"<section id='environment'><h2>5. Arm parameters and software</h2><div style='display:flex;"
+                       if k not in ("certified_steps", "robustness_steps"))
+        return (f"<section id='environment'><h2>6. Arm parameters and software</h2><div style='display:flex;"
                 f"gap:2rem;flex-wrap:wrap'><div><h3>Arm</h3><table><tbody>{arm_html}</tbody></table></div>"
                 f"<div><h3>Software</h3><table><tbody>{sw}</tbody></table></div>"
                 f"<div><h3>Run</h3><table><tbody><tr><th>command</th><td><code>{_e(r.command)}</code></td></tr>"
@@ -382,7 +449,7 @@ arm&rdquo;, Trans. CSME 37(3), 2013 &mdash; computed from the exact (infinite-di
             rows.append(f"<tr><td><a href='#step-{slug(rec.name)}'>{_e(rec.name)}</a></td><td>{_e(rec.title)}</td>"
                         f"<td>{_step_badge(rec.status)}</td><td class='num'>{rec.seconds:.3f}</td>"
                         f"<td class='num'>{nw}</td><td>{note}</td></tr>")
-        out = [f"<section id='timings'><h2>6. Steps: timings and failures</h2><table><thead><tr><th>step</th>"
+        out = [f"<section id='timings'><h2>7. Steps: timings and failures</h2><table><thead><tr><th>step</th>"
                f"<th>title</th><th>status</th><th>seconds</th><th>warnings</th><th>error / note</th></tr></thead>"
                f"<tbody>{''.join(rows)}</tbody><tfoot><tr><th colspan='3'>total</th>"
                f"<td class='num'>{self.r.seconds:.3f}</td><td colspan='2'></td></tr></tfoot></table>"]
@@ -397,7 +464,7 @@ arm&rdquo;, Trans. CSME 37(3), 2013 &mdash; computed from the exact (infinite-di
 def render_html(report) -> str:
     """The whole page for a :class:`flexarm.report.Report`."""
     p = _Page(report)
-    body = "\n".join([p.header(), "<main>", p.summary(), p.claims_table(), p.results(), p.errata(),
+    body = "\n".join([p.header(), "<main>", p.summary(), p.claims_table(), p.results(), p.beyond(), p.errata(),
                       p.environment(), p.timings(), "</main>"])
     return (f"<!DOCTYPE html>\n<html lang='en'>\n<head>\n<meta charset='utf-8'>\n"
             f"<meta name='viewport' content='width=device-width, initial-scale=1'>\n"

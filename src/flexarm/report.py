@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .arm import PAPER_ARM, Arm
-from .claims import VERDICTS, Claim
+from .claims import FINDING, VERDICTS, Claim
 from .fileio import json_ready
 from .validation import InputError
 
@@ -70,6 +70,9 @@ __all__ = [
 MARKER = ".flexarm-report"
 #: version of the results.json layout (``docs/user-guide.md`` documents it)
 SCHEMA = "flexarm.reproduce/1"
+#: ``section`` of a step in results.json: a step of the paper, or one beyond it (``robustness=True``)
+SECTION_PAPER = "paper"
+SECTION_BEYOND = "beyond the paper"
 #: PNG resolution of the report's figures
 DPI = 120
 
@@ -164,7 +167,9 @@ class StepResult:
     figures : dict of Plot
     claims : list of Claim
         A claim's ``evidence["figure"]`` may name a figure of this step
-        (``"name"``) or of an earlier one (``"step/name"``).
+        (``"name"``) or of an earlier one (``"step/name"``). Findings beyond
+        the paper (:func:`flexarm.claims.finding`, kind ``"finding"``) go here
+        too; the report lists them apart from the paper's claims.
     """
 
     summary: str = ""
@@ -202,6 +207,9 @@ class Step:
     skip_quick : bool
         Not run with ``--quick`` (use ``ctx.quick`` to run a smaller case instead
         where possible).
+    robustness : bool
+        Runs only with ``--robustness``: a step beyond the paper, shown in the
+        page's "Beyond the paper: robustness" section.
     """
 
     name: str
@@ -210,6 +218,11 @@ class Step:
     needs: tuple = ()
     certified: bool = False
     skip_quick: bool = False
+    robustness: bool = False
+
+    @property
+    def section(self) -> str:
+        return SECTION_BEYOND if self.robustness else SECTION_PAPER
 
 
 class StepList(list):
@@ -225,7 +238,8 @@ class StepList(list):
     ['demo']
     """
 
-    def add(self, name: str, title: str, *, needs=(), certified: bool = False, skip_quick: bool = False):
+    def add(self, name: str, title: str, *, needs=(), certified: bool = False, skip_quick: bool = False,
+            robustness: bool = False):
         """Decorator: append ``func`` as step ``name`` (order of registration = order in the report)."""
         _check_name("step", name)
         if name in self.names():
@@ -235,7 +249,7 @@ class StepList(list):
                 raise ValueError(f"step {name!r} needs {n!r}, which is not registered before it")
 
         def deco(func):
-            self.append(Step(name, title, func, tuple(needs), certified, skip_quick))
+            self.append(Step(name, title, func, tuple(needs), certified, skip_quick, robustness))
             return func
 
         return deco
@@ -267,14 +281,22 @@ class Context:
         ``--quick``: use smaller grids / fewer modes (same outputs).
     certified : bool
         ``--certified`` was given.
+    robustness : bool
+        ``--robustness`` was given.
     records : dict
         ``name -> StepRecord`` of the steps run so far.
+    shared : dict
+        Objects a step hands to later steps of the same run (not JSON: e.g. a
+        study result that several steps present); ``ctx.result(name)`` is the
+        way to read another step's reported results.
     """
 
     arm: Arm = PAPER_ARM
     quick: bool = False
     certified: bool = False
     records: dict = field(default_factory=dict)
+    robustness: bool = False
+    shared: dict = field(default_factory=dict)
 
     @property
     def is_paper_arm(self) -> bool:
@@ -313,10 +335,11 @@ class StepRecord:
     note: str | None = None
     warnings: list = field(default_factory=list)
     images: dict = field(default_factory=dict)  # figure name -> {"png": bytes, "svg": bytes, "caption": str}
+    section: str = SECTION_PAPER
 
     def to_dict(self) -> dict:
-        d = {"title": self.title, "status": self.status, "seconds": self.seconds, "error": self.error,
-             "traceback": self.traceback, "note": self.note, "warnings": self.warnings}
+        d = {"title": self.title, "section": self.section, "status": self.status, "seconds": self.seconds,
+             "error": self.error, "traceback": self.traceback, "note": self.note, "warnings": self.warnings}
         r = self.result
         if r is not None:
             d["summary"] = r.summary
@@ -330,7 +353,8 @@ class StepRecord:
                 d["tables"][n] = td
             d["figures"] = {n: {"png": f"figures/{self.name}-{n}.png", "svg": f"figures/{self.name}-{n}.svg",
                                 "caption": im["caption"]} for n, im in self.images.items()}
-            d["claims"] = [c.id for c in r.claims]
+            d["claims"] = [c.id for c in r.claims if not c.is_finding]
+            d["findings"] = [c.id for c in r.claims if c.is_finding]
         return d
 
 
@@ -442,7 +466,7 @@ def _validate(step: Step, res, seen_claims: dict, records: dict) -> None:
     for c in res.claims:
         if not isinstance(c, Claim):
             raise TypeError(f"claims must be Claim records, got {type(c).__name__}")
-        if c.verdict not in VERDICTS:
+        if c.verdict not in VERDICTS and c.verdict != FINDING:
             raise ValueError(f"claim {c.id!r} has an unknown verdict {c.verdict!r}")
         if c.id in ids or c.id in seen_claims:
             other = step.name if c.id in ids else seen_claims[c.id]
@@ -474,7 +498,7 @@ def run_steps(ctx: Context, steps, *, progress: bool = True) -> list:
     display = _Progress(len(steps)) if progress else None
     try:
         for st in steps:
-            rec = StepRecord(st.name, st.title)
+            rec = StepRecord(st.name, st.title, section=st.section)
             if display:
                 display.start(st)
             _run_one(st, rec, ctx, seen_claims, renderer)
@@ -494,6 +518,9 @@ def run_steps(ctx: Context, steps, *, progress: bool = True) -> list:
 def _run_one(st: Step, rec: StepRecord, ctx: Context, seen_claims: dict, renderer: _Renderer) -> None:
     if st.certified and not ctx.certified:
         rec.status, rec.note = "skipped", "runs only with --certified"
+        return
+    if st.robustness and not ctx.robustness:
+        rec.status, rec.note = "skipped", "runs only with --robustness"
         return
     if st.skip_quick and ctx.quick:
         rec.status, rec.note = "skipped", "not run with --quick"
@@ -602,13 +629,22 @@ class Report:
     software: dict
     command: str
 
-    @property
-    def claims(self) -> list:
+    def _all_claims(self) -> list:
         out = []
         for r in self.records:
             if r.result is not None:
                 out.extend(r.result.claims)
         return out
+
+    @property
+    def claims(self) -> list:
+        """The claims of the paper (with their verdicts), in report order; findings excluded."""
+        return [c for c in self._all_claims() if not c.is_finding]
+
+    @property
+    def findings(self) -> list:
+        """Results beyond the paper (kind ``"finding"``), in report order."""
+        return [c for c in self._all_claims() if c.is_finding]
 
     @property
     def failed(self) -> list:
@@ -621,6 +657,7 @@ class Report:
             "claims": len(claims),
             "verdicts": verdicts,
             "errata": sum(c.is_erratum for c in claims),
+            "findings": len(self.findings),
             "steps": len(self.records),
             "steps_ok": sum(r.status == "ok" for r in self.records),
             "steps_failed": [r.name for r in self.failed],
@@ -635,40 +672,49 @@ class Report:
             info["note"] = "no certified (interval-arithmetic) step is available yet; all results are floating point"
         return info
 
+    def robustness_info(self) -> dict:
+        """Whether the steps beyond the paper (``--robustness``) were requested, and which exist."""
+        return {"requested": bool(self.options.get("robustness")), "steps": self.options.get("robustness_steps", [])}
+
     def to_json(self) -> dict:
         return json_ready({
             "schema": SCHEMA,
             "title": "Reproduction and audit of Liu & Lin (2013), Trans. CSME 37(3)",
             "created": self.created,
             "command": self.command,
-            "options": {k: v for k, v in self.options.items() if k != "certified_steps"},
+            "options": {k: v for k, v in self.options.items() if k not in ("certified_steps", "robustness_steps")},
             "arm": {**self.arm.to_dict(), "is_paper_arm": self.arm.is_paper_arm},
             "software": self.software,
             "summary": self.summary(),
             "certified": self.certified_info(),
+            "robustness": self.robustness_info(),
             "claims": [c.to_dict() for c in self.claims],
+            "findings": [c.to_dict() for c in self.findings],
             "steps": {r.name: r.to_dict() for r in self.records},
             "timings": [{"step": r.name, "status": r.status, "seconds": r.seconds} for r in self.records],
             "total_seconds": self.seconds,
         })
 
 
-def run_report(arm: Arm = PAPER_ARM, *, quick: bool = False, certified: bool = False, steps=None,
-               progress: bool = True, command: str = "", params: str | None = None) -> Report:
+def run_report(arm: Arm = PAPER_ARM, *, quick: bool = False, certified: bool = False, robustness: bool = False,
+               steps=None, progress: bool = True, command: str = "", params: str | None = None) -> Report:
     """Run the study (default :data:`flexarm.steps.STEPS`) and return the :class:`Report`.
 
-    Nothing is written; see :func:`write_report`.
+    ``certified`` / ``robustness`` also run the steps registered with
+    ``certified=True`` / ``robustness=True`` (otherwise they are listed as
+    skipped). Nothing is written; see :func:`write_report`.
     """
     if steps is None:
         from .steps import STEPS as steps
     steps = list(steps)
-    ctx = Context(arm=arm, quick=quick, certified=certified)
+    ctx = Context(arm=arm, quick=quick, certified=certified, robustness=robustness)
     created = _dt.datetime.now(_dt.UTC).replace(microsecond=0).isoformat().replace("+00:00", "Z")
     t0 = time.perf_counter()
     records = run_steps(ctx, steps, progress=progress)
     seconds = time.perf_counter() - t0
-    options = {"quick": quick, "certified": certified, "params": params,
-               "certified_steps": [s.name for s in steps if s.certified]}
+    options = {"quick": quick, "certified": certified, "robustness": robustness, "params": params,
+               "certified_steps": [s.name for s in steps if s.certified],
+               "robustness_steps": [s.name for s in steps if s.robustness]}
     return Report(arm, records, options, created, seconds, software_versions(),
                   command or "flexarm reproduce")
 

@@ -6,7 +6,7 @@ model, reads the printed values from :mod:`flexarm.paper` (never retyped
 here) and returns its numbers, tables, figures and claims. See
 ``docs/report.md`` for how to add a step.
 
-Steps present (the analyses of the other modules join as they land):
+Steps, in report order:
 
 ``arm``           the arm and its derived epsilon, T (Eq. 6, Sec. 3)
 ``table1``        Table 1, every printed entry against the exact root and the 6-pair truncation (72 claims)
@@ -21,6 +21,9 @@ Steps present (the analyses of the other modules join as they land):
 ``baseline``      direct force feedback through G_lambda_tau (Eq. 16): RHP zeros, unstable for every k_I
 ``fig5``, ``fig6`` the simulations of Sec. 3: Figs. 5 and 6 and their claims (:mod:`.steps_simulate`)
 ``final_values``  the final values of the Fig. 5 run (Sec. 3) from the static solution
+
+Beyond the paper, only with ``--robustness`` (``robustness=True``; :mod:`.steps_robustness`), registered last:
+``robustness``, ``robust_inertia``, ``robust_damping``, ``robust_sensor``, ``robust_montecarlo``.
 """
 
 from __future__ import annotations
@@ -29,7 +32,16 @@ import math
 
 import numpy as np
 
-from . import figures, paper, steps_certified, steps_closedloop, steps_minphase, steps_passivity, steps_simulate
+from . import (
+    figures,
+    paper,
+    steps_certified,
+    steps_closedloop,
+    steps_minphase,
+    steps_passivity,
+    steps_robustness,
+    steps_simulate,
+)
 from .claims import numeric_claim
 from .report import Plot, StepList, StepResult, Table
 from .static import static_solution
@@ -248,3 +260,8 @@ def final_values_step(ctx):
                                        "rigid-body line x theta and elastic deflection v(x).")},
         claims=claims,
     )
+
+
+# ---------------------------------------------------------------------------
+# Beyond the paper (issue 7): the robustness steps, last, only with --robustness (:mod:`.steps_robustness`)
+steps_robustness.register(STEPS)

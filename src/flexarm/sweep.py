@@ -1616,7 +1616,11 @@ def robustness_study(k: float = 0.4, ki: float = 7.533, *, arm: Arm = PAPER_ARM,
     from .robust import damping_threshold, inertia_mismatch_study
 
     nominal = run_study(make_spec(ranges={"k": "-0.5:0.45:8", "ki": "0.5:30:8:log"}, arm=arm), executor=executor)
-    inertia = inertia_mismatch_study(k, ki, arm=arm)
+    # the residual inertias are fractions of the arm's I_h (the values below are for the paper's I_h = 0.01 kg m^2):
+    # absolute values would exceed the hub inertia of a lighter hub (dI <= I_h), and every step would be refused
+    rel = arm.hub_inertia / PAPER_ARM.hub_inertia
+    inertia = inertia_mismatch_study(k, ki, [v * rel for v in (-1e-2, -1e-3, -1e-4, -1e-6, 1e-8, 1e-6, 1e-5, 1e-4,
+                                                               1e-3, 1e-2)], arm=arm)
     grid = make_spec(ranges={"inertia_error_ratio": "-0.01,-0.0001,0.0001,0.001,0.01,0.1",
                              "damping": "1e-6:0.05:7:log"}, fixed={"k": k, "ki": ki}, arm=arm)
     inertia_damping = run_study(grid, executor=executor)
@@ -1625,7 +1629,7 @@ def robustness_study(k: float = 0.4, ki: float = 7.533, *, arm: Arm = PAPER_ARM,
                                   "g_shear": "lognormal:1:0.02"}, arm=arm)
     montecarlo = run_study(mc, executor=executor)
     thr = {"inertia": [], "delay": []}
-    for dI in (-1e-4, 1e-6, 1e-4, 1e-3, 1e-2):
+    for dI in (-1e-4 * rel, 1e-6 * rel, 1e-4 * rel, 1e-3 * rel, 1e-2 * rel):
         r = damping_threshold(k, ki, arm=arm, delta_inertia=dI)
         thr["inertia"].append({"delta_inertia": dI, **r})
     for tau in (1e-4, 1e-3):

@@ -12,7 +12,7 @@ def register(group: click.Group) -> None:
     group.add_command(reproduce_cmd)
 
 
-def _command_line(out_dir, params, quick, certified) -> str:
+def _command_line(out_dir, params, quick, certified, robustness=False) -> str:
     parts = ["flexarm", "reproduce", "--out", str(out_dir)]
     if params:
         parts += ["--params", str(params)]
@@ -20,6 +20,8 @@ def _command_line(out_dir, params, quick, certified) -> str:
         parts.append("--quick")
     if certified:
         parts.append("--certified")
+    if robustness:
+        parts.append("--robustness")
     return " ".join(parts)
 
 
@@ -29,8 +31,11 @@ def _command_line(out_dir, params, quick, certified) -> str:
 @click.option("--quick", is_flag=True, help="Smaller grids and fewer modes: the same claims and outputs, faster.")
 @click.option("--certified", is_flag=True,
               help="Also run the certified (interval-arithmetic) steps, where available (results.json says which).")
+@click.option("--robustness", is_flag=True,
+              help="Also run the steps beyond the paper: the robustness study (hub-inertia mismatch, delay, damping, "
+                   "sensor gains, Monte Carlo), in its own section of the report (about 5 s more).")
 @arm_options
-def reproduce_cmd(out_dir, quick, certified, arm, as_json):
+def reproduce_cmd(out_dir, quick, certified, robustness, arm, as_json):
     """Reproduce and audit the paper: every table, figure and claim, as DIR/index.html.
 
     Writes DIR/index.html (one self-contained page: summary, claims table with
@@ -39,19 +44,21 @@ def reproduce_cmd(out_dir, quick, certified, arm, as_json):
     of each step), DIR/tables/*.csv and DIR/figures/*.png|svg. A failing step
     is reported in the page and the exit code is 1; the other steps still run.
     With --params, printed values that depend on the paper's arm are marked
-    'not applicable'.
+    'not applicable'. With --robustness the page gets a section "Beyond the
+    paper: robustness" (findings, not claims of the paper, plus the one paper
+    claim they bear on).
     """
     params = click.get_current_context().params.get("params")
     check_out_dir(out_dir)  # refuse a foreign directory before any work
-    command = _command_line(out_dir, params, quick, certified)
-    report = run_report(arm, quick=quick, certified=certified, command=command, params=params)
+    command = _command_line(out_dir, params, quick, certified, robustness)
+    report = run_report(arm, quick=quick, certified=certified, robustness=robustness, command=command, params=params)
     if certified and not report.options["certified_steps"]:
         warn("--certified: no certified (interval-arithmetic) step is available yet; all results are floating point")
     out = write_report(report, out_dir)
     s = report.summary()
     if as_json:
         emit({"out": str(out), "index": str(out / "index.html"), "results": str(out / "results.json"),
-              "summary": s, "certified": report.certified_info()})
+              "summary": s, "certified": report.certified_info(), "robustness": report.robustness_info()})
     else:
         v = ", ".join(f"{n} {k}" for k, n in s["verdicts"].items() if n)
         click.echo(f"{s['claims']} claims: {v}")
@@ -59,6 +66,9 @@ def reproduce_cmd(out_dir, quick, certified, arm, as_json):
             if c.is_erratum:
                 comp = c.computed_value if isinstance(c.computed_value, str) else format(c.computed_value, ".8g")
                 click.echo(f"  erratum  {c.id}: {c.statement} (printed {c.paper_value!r}, computed {comp})")
+        if s["findings"]:
+            click.echo(f"{s['findings']} findings beyond the paper (robustness): "
+                       + ", ".join(c.id for c in report.findings))
         failed = s["steps_failed"]
         click.echo(f"{s['steps']} steps in {s['seconds']:.2f} s" + (f", FAILED: {', '.join(failed)}" if failed else ""))
         click.echo(f"report: {out / 'index.html'}")
