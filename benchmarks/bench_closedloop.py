@@ -21,12 +21,9 @@ sys.path.insert(0, str(Path(__file__).parent))
 from _common import best_of, report  # noqa: E402
 
 from flexarm import PAPER_ARM  # noqa: E402
-from flexarm.closedloop import (  # noqa: E402
-    closed_loop_poles,
-    stability_degree,
-    stability_degree_grid,
-    truncated_plant,
-)
+from flexarm.plant import truncated_plant  # noqa: E402
+from flexarm.poles import closed_loop_poles  # noqa: E402
+from flexarm.stability import stability_degree, stability_degree_grid  # noqa: E402
 
 
 def mp_poles(k, ki, starts):

@@ -22,8 +22,10 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).parent))
 from _common import best_of, report  # noqa: E402
 
-from flexarm.closedloop import closed_loop_poles, stability_degree, truncated_plant  # noqa: E402
+from flexarm.plant import truncated_plant  # noqa: E402
+from flexarm.poles import closed_loop_poles  # noqa: E402
 from flexarm.robust import RobustPlant, robust_stability_degree  # noqa: E402
+from flexarm.stability import stability_degree  # noqa: E402
 from flexarm.sweep import make_spec, run_study  # noqa: E402
 
 

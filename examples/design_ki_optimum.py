@@ -13,9 +13,9 @@ Headline: the exact stability degree at the paper's k_I relative to the exact op
 import numpy as np
 
 from flexarm import paper
-from flexarm.closedloop import stability_degree
 from flexarm.design import design_ki, sd_curve
 from flexarm.figures import design_figure
+from flexarm.stability import stability_degree
 
 K = paper.K_SIM
 DESIGN = design_ki(K, pairs=(1, 2, 4, 6))

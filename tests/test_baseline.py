@@ -9,8 +9,8 @@ import pytest
 
 from flexarm import PAPER_ARM, G_lambda_tau
 from flexarm.baseline import LambdaTauPlant, baseline_poles, baseline_study
-from flexarm.closedloop import TruncatedPlant
 from flexarm.fileio import json_ready
+from flexarm.plant import TruncatedPlant
 
 
 def test_baseline_poles_exact_and_counted():

@@ -12,19 +12,14 @@ import numpy as np
 import pytest
 
 from flexarm import PAPER_ARM, InputError
-from flexarm.closedloop import (
-    K_MINIMUM_PHASE,
-    YuPlant,
-    characteristic,
-    closed_loop_poles,
-    gain_root_locus,
-    high_mode_study,
-    k_regime,
-    stability_degree,
-    truncated_plant,
-    yu_asymptotic_pole,
-)
+from flexarm.continuation import characteristic
 from flexarm.fileio import json_ready
+from flexarm.highmodes import yu_asymptotic_pole
+from flexarm.locus import gain_root_locus
+from flexarm.plant import YuPlant, truncated_plant
+from flexarm.poles import closed_loop_poles, high_mode_study
+from flexarm.regime import K_MINIMUM_PHASE, k_regime
+from flexarm.stability import stability_degree
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -233,7 +228,7 @@ def test_example_fig4():
 
 
 def test_grid_equals_pointwise():
-    from flexarm.closedloop import stability_degree_grid
+    from flexarm.stability import stability_degree_grid
 
     ks = [-1.0, 0.4]
     kis = [0.5, 3.0, 12.0]
@@ -257,3 +252,48 @@ def test_integrator_pole_runs_to_minus_ki_squared():
     cl = closed_loop_poles(0.4, 100.0, radius=3000, count_check=False)
     p = cl.s_hat[cl.mode == 0][0]
     assert p.imag == 0 and p.real == pytest.approx(-100.0**2 * 0.6**2 / 2, rel=1e-4)
+
+
+def test_public_names_stay_importable_from_closedloop():
+    """flexarm.closedloop re-exports the names of the small modules it was split into (the same objects)."""
+    import importlib
+
+    import flexarm.closedloop as cl
+
+    homes = {"continuation": ["PoleCountError", "characteristic"],
+             "highmodes": ["TailBound", "yu_asymptotic_decay", "yu_asymptotic_pole", "yu_tail"],
+             "locus": ["GainRootLocus", "gain_root_locus", "output_zero_omega"],
+             "plant": ["TruncatedPlant", "YuPlant", "truncated_plant"],
+             "poles": ["ClosedLoopPoles", "HighModeStudy", "closed_loop_poles", "high_mode_study"],
+             "regime": ["K_MINIMUM_PHASE", "K_PASSIVE", "check_ki", "k_regime"],
+             "stability": ["StabilityDegree", "stability_degree", "stability_degree_grid"]}
+    listed = []
+    for mod, names in homes.items():
+        home = importlib.import_module(f"flexarm.{mod}")
+        for name in names:
+            assert getattr(cl, name) is getattr(home, name), name
+            assert name in home.__all__, name
+        listed += names
+    assert sorted(cl.__all__) == sorted(listed)
+
+
+def test_gain_root_locus_figure_is_not_pyplot():
+    """GainRootLocus.figure builds a matplotlib.figure.Figure without pyplot: nothing for the caller to close."""
+    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
+
+    loc = gain_root_locus(0.4, [0.5, 7.533], pairs=(1,), radius=100.0)
+    before = plt.get_fignums()
+    fig = loc.figure()
+    assert isinstance(fig, Figure) and len(fig.axes) == 2
+    assert plt.get_fignums() == before
+
+
+def test_cli_closedloop_warns_once_on_stderr(run_cli):
+    """Outside the passive set the regime warning goes to stderr once and not to stdout."""
+    msg = k_regime(0.55)[2]
+    code, out, err = run_cli("closedloop", "--k", "0.55", "--ki", "1", "--radius", "100")
+    assert code == 0
+    assert err.count(msg) == 1 and err.startswith("Warning: ")
+    assert msg not in out and "warning" not in out.lower()
+    assert "stability degree" in out

@@ -7,8 +7,9 @@ import json
 import pytest
 
 from flexarm import InputError
-from flexarm.closedloop import stability_degree, truncated_plant
 from flexarm.design import design_ki, sd_curve
+from flexarm.plant import truncated_plant
+from flexarm.stability import stability_degree
 
 
 @pytest.fixture(scope="module")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from flexarm import PAPER_ARM, G_yu, InputError
-from flexarm.closedloop import truncated_plant
+from flexarm.plant import truncated_plant
 
 control = pytest.importorskip("control")
 

@@ -9,8 +9,10 @@ import pytest
 from scipy.special import lambertw
 
 from flexarm import PAPER_ARM, InputError
-from flexarm.closedloop import YuPlant, _solve_modes, closed_loop_poles, stability_degree
+from flexarm.continuation import solve_modes as _solve_modes
 from flexarm.contour import winding_number
+from flexarm.plant import YuPlant
+from flexarm.poles import closed_loop_poles
 from flexarm.robust import (
     RobustPlant,
     asymptotic_decay,
@@ -23,6 +25,7 @@ from flexarm.robust import (
     robust_stability_degree,
 )
 from flexarm.special import beta_from_shat, terms
+from flexarm.stability import stability_degree
 
 K, KI = 0.4, 7.533
 

@@ -10,7 +10,7 @@ import pytest
 
 import flexarm.sweep as sw
 from flexarm import PAPER_ARM, InputError
-from flexarm.closedloop import closed_loop_poles
+from flexarm.poles import closed_loop_poles
 from flexarm.sweep import (
     SweepError,
     load_result,

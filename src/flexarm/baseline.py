@@ -10,7 +10,7 @@ Eq. (16),
 which depends on epsilon and has the real zeros ``s_hat = +-2 a_n^2``
 (right half-plane for +). Its closed-loop poles are the zeros of the entire
 ``chi = s_hat l (2S/beta^2 + eps s_hat^2 R/beta^3) + k_I l Q/beta`` (plant
-protocol of :mod:`flexarm.closedloop`).
+protocol of :mod:`flexarm.plant`).
 
 Findings (``docs/closedloop.md``): on the imaginary axis ``G_lambda_tau(j w)`` is
 real (a function of ``s_hat^2`` with real coefficients), so the loop function
@@ -30,7 +30,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .arm import PAPER_ARM, Arm
-from .closedloop import ClosedLoopPoles, check_ki, closed_loop_poles
+from .poles import ClosedLoopPoles, closed_loop_poles
+from .regime import check_ki
 from .roots import force_pole_roots
 from .transfer import G_lambda_tau
 from .validation import InputError
@@ -40,7 +41,7 @@ __all__ = ["BaselineStudy", "LambdaTauPlant", "baseline_poles", "baseline_study"
 
 @dataclass(frozen=True)
 class LambdaTauPlant:
-    """G_lambda_tau (Eq. 16) in the plant protocol of :mod:`flexarm.closedloop`."""
+    """G_lambda_tau (Eq. 16) in the plant protocol of :mod:`flexarm.plant`."""
 
     arm: Arm = PAPER_ARM
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["ContourError", "Winding", "circle", "winding_number"]
+__all__ = ["ContourError", "Winding", "circle", "rectangle", "winding_number"]
 
 
 class ContourError(RuntimeError):
@@ -40,6 +40,22 @@ class Winding:
 def circle(center: complex, radius: float):
     """Parametrisation t in [0, 1] -> center + radius e^{2 pi i t} (counter-clockwise)."""
     return lambda t: center + radius * np.exp(2j * np.pi * np.asarray(t, dtype=float))
+
+
+def rectangle(x0: float, x1: float, y0: float, y1: float):
+    """Parametrisation t in [0, 1] -> the boundary of ``[x0, x1] x [y0, y1]`` (counter-clockwise from ``x0 + j y0``).
+
+    Each side takes a quarter of t, at uniform speed.
+    """
+    corners = np.array([x0 + 1j * y0, x1 + 1j * y0, x1 + 1j * y1, x0 + 1j * y1, x0 + 1j * y0])
+
+    def path(t):
+        t = np.asarray(t, dtype=float) * 4.0
+        i = np.minimum(np.floor(t).astype(int), 3)
+        f = t - i
+        return corners[i] + f * (corners[i + 1] - corners[i])
+
+    return path
 
 
 def winding_number(f, path, *, t0: float = 0.0, t1: float = 1.0, n0: int = 512, max_step: float = np.pi / 8,

@@ -1,7 +1,7 @@
 r"""Gain design: the integral gain k_I that maximises the stability degree.
 
 The stability degree ``sigma(k_I) = -sup Re p`` over all closed-loop poles
-of Eq. (29) (:func:`flexarm.closedloop.stability_degree`) grows like
+of Eq. (29) (:func:`flexarm.stability.stability_degree`) grows like
 ``k_I (1 - 2k)`` for small gains (every pole moves left by ``k_I l A_i/2``)
 and falls to 0 for large ones (the first pair ends on the first zero
 ``j w_a1`` of G_yu), so it has an interior maximum. :func:`design_ki` finds it
@@ -20,7 +20,9 @@ from scipy.optimize import minimize_scalar
 
 from . import paper
 from .arm import PAPER_ARM, Arm
-from .closedloop import check_ki, k_regime, stability_degree, truncated_plant
+from .plant import truncated_plant
+from .regime import check_ki, k_regime
+from .stability import stability_degree
 from .validation import InputError, check_count, check_k
 
 __all__ = ["GainDesign", "design_ki", "sd_curve"]

@@ -2,7 +2,7 @@ r"""Truncated models as python-control objects (optional extra ``control``).
 
 Both truncations of G_yu (Eq. 20) are finite modal models
 ``G_N = A0 + sum_{i<=N} A_i s^2/(s^2 + w_i^2)``
-(:func:`flexarm.closedloop.truncated_plant`): ``kind="pairs"`` is the N-pair
+(:func:`flexarm.plant.truncated_plant`): ``kind="pairs"`` is the N-pair
 product of Eq. (25), ``kind="modes"`` the N-term Mittag-Leffler series of
 Eq. (26). With the states ``x_i = w_i q_i``, ``v_i = q_i'`` (``q_i'' = -w_i^2
 q_i + u``) the realisation is
@@ -24,7 +24,8 @@ from __future__ import annotations
 import numpy as np
 
 from .arm import PAPER_ARM, Arm
-from .closedloop import TruncatedPlant, check_ki, truncated_plant
+from .plant import TruncatedPlant, truncated_plant
+from .regime import check_ki
 from .validation import InputError
 
 __all__ = ["integral_controller", "require_control", "statespace", "to_statespace", "to_transfer_function",

@@ -334,7 +334,7 @@ def closed_loop_figure(studies):
     Parameters
     ----------
     studies : list of HighModeStudy
-        From :func:`flexarm.closedloop.high_mode_study`; the first is the
+        From :func:`flexarm.poles.high_mode_study`; the first is the
         case of interest (e.g. the paper's k, k_I), the others (e.g. k = 1/2
         and k > 1/2) show what changes outside the passive set.
 
@@ -400,7 +400,7 @@ def design_figure(design, zoom_ki, zoom):
     matplotlib.figure.Figure
         The curves with the exact optimum, the truncations' optima inside the
         range and the paper's k_I (the whole range of k_I is panel (b) of the
-        Fig. 4 figure, :meth:`flexarm.closedloop.GainRootLocus.figure`).
+        Fig. 4 figure, :meth:`flexarm.locus.GainRootLocus.figure`).
     """
     fig, bx = _new_figure(1, figsize=(7.5, 4.4))
     x = np.asarray(zoom_ki, dtype=float)

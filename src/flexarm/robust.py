@@ -4,7 +4,7 @@ The paper's loop (Eqs. 18-20, 28) assumes exact hub-inertia compensation
 ``tau = I_h theta_ddot + u``, exact force and shear sensors and no delay. This
 module builds the plant from the input u with the main implementation errors
 as an exact (infinite-dimensional) transfer function in the plant protocol of
-:mod:`flexarm.closedloop`, so that :func:`flexarm.closedloop.closed_loop_poles`
+:mod:`flexarm.plant`, so that :func:`flexarm.closedloop.closed_loop_poles`
 and :func:`flexarm.closedloop.stability_degree` give its closed-loop poles and
 stability degree over all modes (derivations in ``docs/robustness.md``):
 
@@ -54,20 +54,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .arm import PAPER_ARM, Arm
-from .closedloop import (
-    K_MINIMUM_PHASE,
-    K_PASSIVE,
-    ClosedLoopPoles,
-    StabilityDegree,
-    TailBound,
-    check_ki,
-    closed_loop_poles,
-    stability_degree,
-    yu_asymptotic_pole,
-    yu_tail,
-)
+from .continuation import PoleCountError, characteristic, mode_poles, solve_modes
+from .contour import ContourError, rectangle
+from .highmodes import TAIL_NMAX, TailBound, yu_asymptotic_pole, yu_tail
+from .plant import YuPlant
+from .poles import ClosedLoopPoles, closed_loop_poles, count_zeros, search_missing
+from .regime import K_MINIMUM_PHASE, K_PASSIVE, check_ki
 from .roots import _clamped_pinned, _newton_bracketed
 from .special import beta_from_shat, force_pole_function, terms
+from .stability import StabilityDegree, stability_degree
 from .transfer import _reduced_derivatives
 from .validation import InputError, check_finite, check_k, check_positive
 
@@ -91,7 +86,6 @@ MAX_KI_DELAY = 0.5
 #: largest first-mode damping ratio accepted (structural damping of a metal link is 1e-4 .. 1e-2)
 MAX_DAMPING = 0.05
 _SQRT2 = math.sqrt(2.0)
-_TAIL_NMAX = 1_000_000
 
 
 def effective_weight(k: float, g_lambda: float = 1.0, g_shear: float = 1.0) -> tuple[float, float]:
@@ -127,7 +121,7 @@ def _check_nonneg(name, value, unit):
 
 @dataclass(frozen=True)
 class RobustPlant:
-    r"""The plant from u with implementation errors, in the plant protocol of :mod:`flexarm.closedloop`.
+    r"""The plant from u with implementation errors, in the plant protocol of :mod:`flexarm.plant`.
 
     Parameters
     ----------
@@ -233,7 +227,7 @@ class RobustPlant:
     def max_modes(self) -> int:
         """Damped plants only: labels up to the oscillatory modes with ``w_n <= omega_cut``."""
         if not math.isfinite(self.omega_cut):
-            return _TAIL_NMAX + 10
+            return TAIL_NMAX + 10
         return self.n_real + self._count_omega(self.omega_cut)
 
     @property
@@ -386,7 +380,7 @@ class RobustPlant:
 
     @property
     def _sensor_only(self) -> bool:
-        """Only sensor gain errors: G = g G_yu(k'), whose high modes closedloop knows exactly."""
+        """Only sensor gain errors: G = g G_yu(k'), whose high modes flexarm.highmodes knows exactly."""
         return self.delta_inertia == 0 and self.delay == 0 and self.damping == 0
 
     def mode_guess(self, n, ki):
@@ -455,7 +449,7 @@ class RobustPlant:
     def tail(self, ki: float, n_from: int) -> TailBound:
         """Lower bound of the decay rates of all modes with label ``>= n_from`` (asymptotics; docs/robustness.md).
 
-        Only sensor gain errors: the exact expansion of G_yu (:func:`flexarm.closedloop.yu_tail` with
+        Only sensor gain errors: the exact expansion of G_yu (:func:`flexarm.highmodes.yu_tail` with
         ``k'`` and ``k_I g``). Otherwise the first-order decay of the module docstring on the continuous
         range of beta beyond the tail's first mode, both parities, with the relative margin
         ``(6 + 4 k_I g)/beta`` (none below ``beta = 3 k_I g``); with a delay the worst phase of
@@ -499,8 +493,6 @@ class RobustPlant:
         """Label beyond which the tail bound exceeds ``best`` (or is close enough to its limit); capped."""
         K = float(ki)
         if self._sensor_only:
-            from .closedloop import YuPlant
-
             return YuPlant(self.k_eff, self.arm).tail_modes_needed(K * self.gain, best)
         grid = self._grid(math.pi)
         prof = self._profile(K, grid)
@@ -512,7 +504,7 @@ class RobustPlant:
         if self.delta_inertia == 0 and self.tau_hat > 0 and self.c_hat == 0:
             b = min(float(grid[bad[-1]]) * 1.01, 1.01e3 * (6.0 + 4.0 * K * self.gain))
         m = int(math.ceil(b / math.pi)) + 2
-        return int(min(self.n_real + m, _TAIL_NMAX, self.max_modes))
+        return int(min(self.n_real + m, TAIL_NMAX, self.max_modes))
 
     def describe(self) -> str:
         parts = [f"k = {self.k:g}"]
@@ -635,11 +627,9 @@ def robust_stability_degree(plant: RobustPlant, ki: float) -> StabilityDegree:
     -ln|s_hat| / (2 tau_hat)``), which no continuation starts from: their count in the box
     ``[-X, X_r] x [-Y, Y]`` (``X = 3 k_I g + 10``, Y between two modes and above the height where the
     chain has left the box) is checked with the argument principle, missing roots are found by the
-    rectangle search of :mod:`flexarm.closedloop`, and when the continuation itself fails (a retarded root
+    rectangle search :func:`flexarm.poles.search_missing`, and when the continuation itself fails (a retarded root
     meets a tracked one) every root in the box is found by the search.
     """
-    from .closedloop import PoleCountError
-
     ki = check_ki(ki)
     if ki * plant.gain * plant.tau_hat > MAX_KI_DELAY:
         raise InputError(f"k_I g tau_d/T = {ki * plant.gain * plant.tau_hat:.3g} exceeds {MAX_KI_DELAY:g}: with so "
@@ -660,8 +650,6 @@ def robust_stability_degree(plant: RobustPlant, ki: float) -> StabilityDegree:
 
 def _search_box(plant, ki):
     """(X, X_r, Y, N): the box of :func:`robust_stability_degree` and the last mode label inside it."""
-    from .closedloop import characteristic
-
     K = float(ki) * plant.gain
     X = 3.0 * K * (1.0 + abs(plant.k_eff)) + 10.0
     if plant.c_hat > 0:  # keep the essential singularity at -1/c_hat out of the box
@@ -692,27 +680,19 @@ def _search_box(plant, ki):
 def _box_count(plant, ki, box):
     """Argument-principle count of chi in the rectangle ``box = (x0, x1, y0, y1)``, with the
     distance-to-zero refinement (a root near an edge cannot hide inside one segment)."""
-    from .closedloop import _rect_path, characteristic
-    from .contour import winding_number
-
-    return winding_number(lambda z: characteristic(plant, z, ki, derivative=True)[:2], _rect_path(*box),
-                          n0=1024, with_derivative=True)
+    return count_zeros(plant, ki, rectangle(*box), n0=1024)
 
 
 def _boxed_stability_degree(plant, ki):
-    from .closedloop import PoleCountError, _mode_poles, _search_missing
-
     X, Xr, Y, N = _search_box(plant, ki)
     continued = True
     try:
-        P, L, _ = _mode_poles(plant, ki, N)
+        P, L, _ = mode_poles(plant, ki, N)
     except PoleCountError:  # a retarded root met a tracked one: find every root in the box by the search
         P, L = np.zeros(0, complex), np.zeros(0, int)
         continued = False
     full = np.concatenate([P, np.conj(P[P.imag > 0])])
     inbox = full[(full.real > -X) & (full.real < Xr) & (np.abs(full.imag) < Y)]
-    from .contour import ContourError
-
     for attempt in range(4):  # a box edge through a root: move it a little
         try:
             w = _box_count(plant, ki, (-X, Xr, -Y, Y))
@@ -723,20 +703,20 @@ def _boxed_stability_degree(plant, ki):
         raise PoleCountError(f"the box [-{X:.4g}, {Xr:.4g}] x [-{Y:.4g}, {Y:.4g}] passes through closed-loop poles")
     extra = np.zeros(0, complex)
     if w.count != inbox.size:
-        extra = np.array(_search_missing(plant, ki, inbox, max(X, Y), box=(-X, Xr, -Y, Y)), dtype=complex)
+        extra = np.array(search_missing(plant, ki, inbox, max(X, Y), box=(-X, Xr, -Y, Y)), dtype=complex)
         extra = extra[extra.imag >= -1e-12 * np.abs(extra)]
         if w.count != inbox.size + 2 * np.sum(extra.imag > 1e-12 * np.abs(extra)) + np.sum(
                 np.abs(extra.imag) <= 1e-12 * np.abs(extra)):
             raise PoleCountError(f"{plant.describe()}, k_I = {ki:g} (k_I tau/T = {ki * plant.tau_hat:.3g}): the "
                                  f"argument principle counts {w.count} closed-loop poles in the box [-{X:.3g}, "
                                  f"{Xr:.3g}] x [-{Y:.4g}, {Y:.4g}] but {inbox.size + extra.size} were found")
-    # modes inside the box are covered (continued or searched); the tail loop of closedloop goes on from N + 1
+    # modes inside the box are covered (continued or searched); the tail loop of stability_degree goes on from N + 1
     cand = np.concatenate([P[P.imag >= 0], extra]) if P.size or extra.size else np.zeros(0, complex)
     if cand.size == 0:
         raise PoleCountError("no closed-loop pole found in the box")
     j = int(np.argmax(cand.real))
     lab = L[j] if j < P[P.imag >= 0].size and P.size else -1
-    sd = stability_degree(plant, ki, arm=plant.arm, _poles=(np.array([cand[j]]), np.array([N])))
+    sd = stability_degree(plant, ki, arm=plant.arm, poles=(np.array([cand[j]]), np.array([N])))
     who = sd.limited_by
     if who == f"mode {N}" and lab != N:
         where = f"{cand[j].real:.6g}{cand[j].imag:+.6g}j"
@@ -898,8 +878,6 @@ class InertiaStudy:
 def inertia_mismatch_study(k: float = 0.4, ki: float = 7.533, delta_values=None, *, arm: Arm = PAPER_ARM,
                            damping: float = 0.0) -> InertiaStudy:
     """Exact stability degree and unstable modes for residual hub inertias ``delta_values`` [kg m^2]."""
-    from .closedloop import _solve_modes
-
     if delta_values is None:
         delta_values = [-1e-2, -1e-3, -1e-4, -1e-6, 1e-8, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2]
     ki = check_ki(ki)
@@ -915,12 +893,12 @@ def inertia_mismatch_study(k: float = 0.4, ki: float = 7.533, delta_values=None,
         lim.append(s.limited_by)
         lab = int(s.limited_by.split()[-1]) if s.limited_by.startswith("mode") else None
         if lab is not None:
-            right.append(_solve_modes(p, ki, np.array([lab]))[0][0] if lab > 0 else np.nan)
+            right.append(solve_modes(p, ki, np.array([lab]))[0][0] if lab > 0 else np.nan)
         else:
             right.append(np.nan + 0j)
         top = max(lab or 1, 8) - p.n_real
         m = np.arange(1, max(top, 1) + 1)
-        poles = _solve_modes(p, ki, m + p.n_real)[0]
+        poles = solve_modes(p, ki, m + p.n_real)[0]
         un = np.flatnonzero(poles.real > 0)
         fu.append(poles[un[0]] if un.size else np.nan + 0j)
         fum.append(int(m[un[0]]) if un.size else 0)

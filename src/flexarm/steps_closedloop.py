@@ -46,7 +46,7 @@ def _fmt_k(k):
 
 
 def _regime_label(k):
-    from .closedloop import K_MINIMUM_PHASE, K_PASSIVE
+    from .regime import K_MINIMUM_PHASE, K_PASSIVE
 
     if k < K_PASSIVE:
         return "passive (k < 1/2)"
@@ -76,18 +76,12 @@ def _check_regimes(rows):
         raise AssertionError("the exact stability verdict does not hold on the regime grid: " + "; ".join(bad))
 
 
-def _close_pyplot(fig):
-    """Detach a figure made with pyplot (``GainRootLocus.figure``) from pyplot; the runner renders it later."""
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
-    return fig
-
-
 # ---------------------------------------------------------------------------
 def closedloop_step(ctx):
     """The exact closed loop at the paper's k = 0.4, k_I = 7.533: poles, count, stability degree, high modes."""
-    from .closedloop import K_PASSIVE, closed_loop_poles, high_mode_study, stability_degree
+    from .poles import closed_loop_poles, high_mode_study
+    from .regime import K_PASSIVE
+    from .stability import stability_degree
 
     arm = ctx.arm
     k, ki = paper.K_SIM, paper.K_I
@@ -203,7 +197,9 @@ def closedloop_step(ctx):
 # ---------------------------------------------------------------------------
 def fig4_step(ctx):
     """Fig. 4: the root locus in k_I (exact and N-pair truncations) and "stable for all 0 < k_I < inf"."""
-    from .closedloop import K_MINIMUM_PHASE, K_PASSIVE, gain_root_locus, output_zero_omega, stability_degree_grid
+    from .locus import gain_root_locus, output_zero_omega
+    from .regime import K_MINIMUM_PHASE, K_PASSIVE
+    from .stability import stability_degree_grid
     from .transfer import G_yu
 
     arm = ctx.arm
@@ -298,7 +294,7 @@ def fig4_step(ctx):
                                            f"({kig.size} gains) for each k"),
         },
         figures={
-            "root_locus": Plot(_close_pyplot(loc.figure()),
+            "root_locus": Plot(loc.figure(),
                                f"Fig. 4 reproduced (k = {k:g}): closed-loop poles as k_I goes from {ki[0]:g} to "
                                f"{ki[-1]:g}, exact (lines) and {pairs_txt}-pair truncations (dots); right: the "
                                "stability degree, positive for every gain but vanishing at both ends."),
@@ -310,8 +306,8 @@ def fig4_step(ctx):
 # ---------------------------------------------------------------------------
 def design_step(ctx):
     """k_I = 7.533 (Sec. 3): the stability-degree optimum of the 2-pair model; the exact optimum and the loss."""
-    from .closedloop import stability_degree
     from .design import design_ki, sd_curve
+    from .stability import stability_degree
 
     arm = ctx.arm
     k, kp = paper.K_SIM, paper.K_I

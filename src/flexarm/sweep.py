@@ -670,8 +670,9 @@ def evaluate_point(point: dict, metrics=(), options: dict | None = None) -> dict
     are those of :func:`flexarm.closedloop.closed_loop_poles` (``flexarm
     closedloop``); otherwise :class:`flexarm.robust.RobustPlant`.
     """
-    from .closedloop import k_regime, stability_degree
+    from .regime import k_regime
     from .robust import RobustPlant, robust_stability_degree
+    from .stability import stability_degree
 
     arm = _arm_of(point)
     k, ki = float(point["k"]), float(point["ki"])

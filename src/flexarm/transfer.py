@@ -148,7 +148,7 @@ class ExactTF:
 
         With ``derivative=True`` returns ``(num, den, dnum, dden)``, the
         derivatives d/d s_hat of the unscaled functions times the same factor.
-        Used by :mod:`flexarm.closedloop` (characteristic function
+        Used by :func:`flexarm.continuation.characteristic` (the characteristic function
         ``s den + k_I l num``).
         """
         shat = np.asarray(shat, dtype=complex)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import click
@@ -20,13 +21,13 @@ def register(group: click.Group) -> None:
 
 
 def _ki(value):
-    from ..closedloop import check_ki
+    from ..regime import check_ki
 
     return check_ki(value)
 
 
 def _warn_k(k):
-    from ..closedloop import k_regime
+    from ..regime import k_regime
 
     msg = k_regime(k)[2]
     if msg:
@@ -53,7 +54,7 @@ def closedloop_cmd(k, ki, radius, out, arm, as_json):
 
     Units: s_hat = T s, T = sqrt(rho l^4/EI); u(t) = (k_I l/T) * integral of (y_d - y) dt.
     """
-    from ..closedloop import closed_loop_poles
+    from ..poles import closed_loop_poles
 
     ki = _ki(ki)
     if not (math.isfinite(radius) and radius > 0):
@@ -65,8 +66,8 @@ def closedloop_cmd(k, ki, radius, out, arm, as_json):
         write_json(out, d)
     if as_json:
         emit(d)
-    else:
-        click.echo(str(cl).replace("\nWarning: ", "\n(warning) "))
+    else:  # the regime warning went to stderr (_warn_k): the table alone on stdout
+        click.echo(str(dataclasses.replace(cl, warnings=[])))
 
 
 @click.command("design-ki")
@@ -86,8 +87,8 @@ def design_cmd(k, modes, kind, ki_min, ki_max, arm, as_json):
     d = design_ki(k, pairs=_ints(modes, "modes"), kind=kind, ki_range=(ki_min, ki_max), arm=arm)
     if as_json:
         emit(d.to_dict())
-    else:
-        click.echo(str(d).replace("\nWarning: ", "\n(warning) "))
+    else:  # the regime warning went to stderr (_warn_k)
+        click.echo(str(dataclasses.replace(d, warnings=[])))
 
 
 @click.command("baseline")
@@ -120,7 +121,7 @@ def gain_cmd(k, out, ki_min, ki_max, points, pairs, radius, arm, as_json):
     """Fig. 4: root locus of the closed loop in k_I, exact and N-pair truncations, with the stability degree."""
     import numpy as np
 
-    from ..closedloop import gain_root_locus
+    from ..locus import gain_root_locus
 
     lo, hi = _ki(ki_min), _ki(ki_max)
     if not lo < hi:
