@@ -26,7 +26,8 @@ from flexarm.plant import truncated_plant  # noqa: E402
 from flexarm.poles import closed_loop_poles  # noqa: E402
 from flexarm.robust import RobustPlant, robust_stability_degree  # noqa: E402
 from flexarm.stability import stability_degree  # noqa: E402
-from flexarm.sweep import make_spec, run_study  # noqa: E402
+from flexarm.sweeprunner import run_study  # noqa: E402
+from flexarm.sweepspec import make_spec  # noqa: E402
 
 
 def study():

@@ -462,7 +462,7 @@ def test_robustness_section(quick_robustness_report):
         if abs(r[i_k] - 0.5) > 1e-9:
             assert (r[i_sd] > 0) == (r[i_k] < 0.5), r
     fp = num["robust_montecarlo"]["failure_probability"]
-    from flexarm.sweep import wilson_interval
+    from flexarm.sweepresult import wilson_interval
 
     assert fp["n"] == 100 and (fp["probability"], fp["ci_low"], fp["ci_high"]) == pytest.approx(
         wilson_interval(fp["failures"], fp["n"]))

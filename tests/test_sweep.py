@@ -9,18 +9,15 @@ import numpy as np
 import pytest
 
 import flexarm.sweep as sw
+import flexarm.sweeprunner as runner
 from flexarm import PAPER_ARM, InputError
+from flexarm.pointmetrics import step_metrics
 from flexarm.poles import closed_loop_poles
-from flexarm.sweep import (
-    SweepError,
-    load_result,
-    load_spec,
-    make_spec,
-    parse_range,
-    run_study,
-    step_metrics,
-    wilson_interval,
-)
+from flexarm.sweepparams import parse_range
+from flexarm.sweepresult import wilson_interval
+from flexarm.sweeprunner import SweepError, run_study
+from flexarm.sweepspec import load_spec, make_spec
+from flexarm.sweepstore import load_result
 
 
 @pytest.fixture(scope="module")
@@ -154,7 +151,7 @@ def test_resume_after_interruption(tmp_path, monkeypatch, client):
             raise RuntimeError("simulated worker crash")
         return real(point, metrics, options)
 
-    monkeypatch.setattr(sw, "evaluate_point", flaky)
+    monkeypatch.setattr(runner, "evaluate_point", flaky)
     out = tmp_path / "study"
     with pytest.raises(SweepError) as e:
         run_study(spec, out, executor="dask", client=client)
@@ -169,11 +166,11 @@ def test_resume_after_interruption(tmp_path, monkeypatch, client):
     part = load_result(out)
     assert len(part) == 6 and not part.complete
     # resume (the crash is gone): only the failed chunk is computed
-    monkeypatch.setattr(sw, "evaluate_point", real)
+    monkeypatch.setattr(runner, "evaluate_point", real)
     with pytest.raises(InputError, match="--resume"):
         run_study(spec, out, executor="serial")
     calls.clear()
-    monkeypatch.setattr(sw, "evaluate_point", lambda *a, **k: (calls.append(a[0]["k"]), real(*a, **k))[1])
+    monkeypatch.setattr(runner, "evaluate_point", lambda *a, **k: (calls.append(a[0]["k"]), real(*a, **k))[1])
     res = run_study(spec, out, executor="dask", client=client, resume=True)
     assert len(calls) == 2 and res.info["chunks_resumed"] == 3
     assert res.complete and len(np.unique(res.table["point"])) == len(res) == 8
@@ -196,7 +193,7 @@ def test_worker_error_names_the_point_serial_too(monkeypatch):
             raise ValueError("bad point")
         return {c: 0 for c in sw.BASE_METRICS} | {"limited_by": "x"}
 
-    monkeypatch.setattr(sw, "evaluate_point", boom)
+    monkeypatch.setattr(runner, "evaluate_point", boom)
     with pytest.raises(SweepError, match=r"point 3 \{k=0.3, delta_inertia=0.001\}: ValueError: bad point") as e:
         run_study(spec, executor="serial")
     assert len(e.value.result) == 3  # the other chunks' results are kept
@@ -362,3 +359,42 @@ def test_response_metric_with_the_modal_engine():
     assert np.array_equal(r.table["settling_time"][ok], fe.table["settling_time"])
     with pytest.raises(InputError, match="modal response engine"):
         make_spec(fixed={"delay": 1e-3}, metrics=("response",), response={"engine": "modal"})
+
+
+def test_public_names_stay_importable_from_sweep():
+    """flexarm.sweep re-exports the names of the small modules it was split into (the same objects)."""
+    import importlib
+
+    homes = {"sweepparams": ["Axis", "COLUMNS", "Distribution", "PARAMETERS", "Param", "canonical_name",
+                             "parse_distribution", "parse_range"],
+             "pointmetrics": ["BASE_METRICS", "METRICS", "Metric", "evaluate_point", "metric_columns",
+                              "register_metric", "step_metrics"],
+             "sweepspec": ["StudySpec", "load_spec", "make_spec"],
+             "sweepfigures": ["curve_figure", "heatmap_figure", "histogram_figure", "stable_region_figure"],
+             "sweepresult": ["SweepResult", "wilson_interval"],
+             "sweepstore": ["load_result"],
+             "sweeprunner": ["DEFAULT_PROCESSES", "SweepError", "SweepPointError", "run_chunk", "run_study"],
+             "robustnessstudy": ["RobustnessStudy", "robustness_study"]}
+    listed = []
+    for mod, names in homes.items():
+        home = importlib.import_module(f"flexarm.{mod}")
+        for name in names:
+            assert getattr(sw, name) is getattr(home, name), name
+            assert name in home.__all__, name
+        listed += names
+    assert sorted(sw.__all__) == sorted(listed)
+
+
+def test_sweep_modules_import_downwards_only():
+    """The modules of flexarm.sweep import one another in one direction (the order of flexarm.sweep's table)."""
+    import ast
+    import importlib
+
+    order = ["sweepparams", "pointmetrics", "sweepspec", "sweepfigures", "sweepresult", "sweepstore", "sweeprunner",
+             "robustnessstudy", "sweep"]
+    for i, mod in enumerate(order):
+        path = importlib.import_module(f"flexarm.{mod}").__file__
+        tree = ast.parse(open(path, encoding="utf-8").read())
+        deps = {(n.module or "").split(".")[0] for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.level}
+        upward = deps & set(order[i:])
+        assert not upward, f"flexarm.{mod} imports {sorted(upward)}"

@@ -650,14 +650,14 @@ def robustness_heatmap_figure(result, x: str = "ki", y: str = "k", *, mark=None,
 
     Parameters
     ----------
-    result : flexarm.sweep.SweepResult
+    result : flexarm.sweepresult.SweepResult
         A grid study with the axes ``x`` and ``y`` (other axes: worst case).
     mark : (float, float), optional
         A point ``(x, y)`` to mark (e.g. the paper's design k_I = 7.533, k = 0.4).
     title : str, optional
-        Replaces the default title of :func:`flexarm.sweep.heatmap_figure`.
+        Replaces the default title of :func:`flexarm.sweepfigures.heatmap_figure`.
     """
-    from .sweep import heatmap_figure
+    from .sweepfigures import heatmap_figure
 
     fig, ax = _new_figure(figsize=(7.5, 4.8))
     heatmap_figure(result, x, y, ax=ax)
@@ -690,7 +690,7 @@ def damping_threshold_figure(thresholds, hub_inertia: float):
     ----------
     thresholds : dict
         ``{"inertia": [{"delta_inertia", "zeta_1", ...}], "delay": [{"delay", "zeta_1", ...}]}`` as in
-        :attr:`flexarm.sweep.RobustnessStudy.thresholds` (from :func:`flexarm.robust.damping_threshold`);
+        :attr:`flexarm.robustnessstudy.RobustnessStudy.thresholds` (from :func:`flexarm.robust.damping_threshold`);
         ``zeta_1`` None: not stabilised by any zeta_1 <= 0.05 (drawn as a cross at the top of the axis).
     hub_inertia : float
         I_h of the arm [kg m^2], for the ratio dI/I_h.
@@ -759,7 +759,7 @@ def sensor_gain_figure(curves, k: float):
 def montecarlo_figure(result, by: str = "inertia_error_ratio"):
     """A Monte-Carlo robustness study: (a) the stability degree of each sample against ``by``, (b) where they fail.
 
-    ``result`` is a Monte-Carlo :class:`flexarm.sweep.SweepResult`. (a) uses a symmetric-log axis (an
+    ``result`` is a Monte-Carlo :class:`flexarm.sweepresult.SweepResult`. (a) uses a symmetric-log axis (an
     over-estimated hub inertia makes the stability degree very negative); (b) is the histogram of ``by`` for the
     stable and the unstable samples (stacked), titled with the failure probability (stability degree <= 0) and
     its 95 % Wilson interval.

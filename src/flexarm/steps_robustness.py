@@ -3,10 +3,11 @@
 The paper's loop (Eq. 28 with the acceleration feedback of Eq. 19, ``tau = I_h theta_ddot + u``) is studied under
 the implementation errors a real controller has -- an estimate ``I_h_hat != I_h``, a loop delay, force and shear
 sensor gain errors -- with and without structural (Kelvin-Voigt) damping, exactly and over all modes
-(:mod:`flexarm.robust`, :func:`flexarm.sweep.robustness_study`; derivations in ``docs/robustness.md``). The results
-are **findings** (:func:`flexarm.claims.finding`: no printed value, no verdict), listed in the page's section
-"Beyond the paper: robustness"; the one claim of the paper they bear on ("the globally stable infinite-dimensional
-closed loop system can be achieved", Sec. 1, Sec. 4) is a claim with a verdict (``robust_damping.globally_stable``).
+(:mod:`flexarm.robust`, :func:`flexarm.robustnessstudy.robustness_study`; derivations in
+``docs/robustness.md``). The results are **findings** (:func:`flexarm.claims.finding`: no printed value, no
+verdict), listed in the page's section "Beyond the paper: robustness"; the one claim of the paper they bear on
+("the globally stable infinite-dimensional closed loop system can be achieved", Sec. 1, Sec. 4) is a claim with a
+verdict (``robust_damping.globally_stable``).
 
 Registered last by :mod:`flexarm.steps` with ``robustness=True``: without ``--robustness`` they are listed as
 skipped, exactly as the certified step is without ``--certified``.
@@ -63,11 +64,11 @@ def _none(x):
 
 # ---------------------------------------------------------------------------
 def robustness_step(ctx):
-    """Run :func:`flexarm.sweep.robustness_study` once for the report; the nominal (k, k_I) map."""
+    """Run :func:`flexarm.robustnessstudy.robustness_study` once for the report; the nominal (k, k_I) map."""
     import time
 
     from .closedloop import stability_degree
-    from .sweep import robustness_study
+    from .robustnessstudy import robustness_study
 
     k, ki = paper.K_SIM, paper.K_I
     samples = _SAMPLES_QUICK if ctx.quick else _SAMPLES
@@ -477,7 +478,7 @@ def montecarlo_step(ctx):
                              "over all modes of each (flexarm.sweep, flexarm.robust); failure = stability degree <= 0",
                   "failure_probability": f})]
     srows = [["all", f["n"], f["failures"], f["probability"], f["ci_low"], f["ci_high"]]]
-    from .sweep import wilson_interval
+    from .sweepresult import wilson_interval
 
     for name, n, fl in (("dI < 0 (over-estimated I_h)", n_neg, f_neg), ("dI > 0 (under-estimated I_h)", n_pos, f_pos)):
         if n:

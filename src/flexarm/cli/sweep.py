@@ -68,7 +68,8 @@ def sweep_cmd(spec_path, samples, seed, dists, chunk_size, metrics, out, resume,
     `flexarm sweep --dist inertia_error_ratio=normal:0:0.02 --samples 10000 --seed 1 --out mc`.
     """
     from ..arm import PAPER_ARM
-    from ..sweep import SweepError, load_spec, run_study
+    from ..sweeprunner import SweepError, run_study
+    from ..sweepspec import load_spec
 
     ranges = {}
     for opt, canon in _PARAM_OPTIONS.items():
