@@ -19,14 +19,14 @@ sys.path.insert(0, str(Path(__file__).parent))
 from _common import best_of, report  # noqa: E402
 
 from flexarm import PAPER_ARM  # noqa: E402
-from flexarm.simulate.fem import _closed_loop, assemble, simulate_fem  # noqa: E402
+from flexarm.simulate.fem import assemble, closed_loop_matrices, simulate_fem  # noqa: E402
 
 K, KI = 0.4, 7.533
 
 
 def peer(E, t, yd):
     arm = PAPER_ARM
-    sys_ = _closed_loop(assemble(E), K, KI, 0.0, arm.epsilon)
+    sys_ = closed_loop_matrices(assemble(E), K, KI, 0.0, arm.epsilon)
     A, B, C, D = sys_["A"], sys_["B"], sys_["C"], sys_["D"]
     ff = arm.EI / arm.length**2
     tb = t / arm.T

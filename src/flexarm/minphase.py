@@ -51,7 +51,7 @@ import numpy as np
 from . import paper
 from .contour import ContourError, winding_number
 from .roots import clamped_pinned_roots, force_zero_roots, output_zero_roots
-from .special import _kc, terms, terms_real
+from .special import output_zero_coefficient, terms, terms_real
 from .validation import check_count, check_k
 
 __all__ = [
@@ -70,6 +70,7 @@ __all__ = [
     "table1_revisited",
     "ZerosRootLocus",
     "fig2_figure",
+    "locus_k_grid",
     "zeros_root_locus",
 ]
 
@@ -242,7 +243,7 @@ def six_pair_zeros(k, pairs: int = 6) -> np.ndarray:
 
     pairs = check_count("pairs", pairs, maximum=60)
     k = check_k(k, allow_minus_inf=True)
-    c = _kc(k)
+    c = output_zero_coefficient(k)
     A4 = _six_pair_a4(pairs)
     sc = A4[-1]
     pp, qq = np.array([1.0]), np.array([1.0])
@@ -382,7 +383,7 @@ def count_rhp_zeros(k, m: int, *, margin: float = SECTOR_MARGIN) -> ZeroCount:
     """
     k = check_k(k)
     m = check_count("m", m, maximum=100_000)
-    c = _kc(k)
+    c = output_zero_coefficient(k)
     rho = float(clamped_pinned_roots(2 * m).beta[-1])
     tot = _winding(c, lambda t: rho * np.exp(0.5j * np.pi * np.asarray(t)), 0.0, 1.0, n0=256)
     th0, th1 = margin, 0.5 * np.pi - margin
@@ -593,8 +594,12 @@ def minimum_phase_analysis(count: int = 10, *, certified: bool = False) -> Minim
 # ---------------------------------------------------------------------------
 
 
-def _locus_k_grid(points: int = 240) -> np.ndarray:
-    """k over (-inf, 1): log-spaced negative k, dense around the breakaways and near 1."""
+def locus_k_grid(points: int = 240) -> np.ndarray:
+    """The k grid of the zeros' root locus (Fig. 2) over (-inf, 1), about ``points`` values, sorted.
+
+    Log-spaced negative k down to -1e4, dense around the breakaways (the six-pair ones in range and the
+    break-in points) and near 1; the default of :func:`zeros_root_locus`.
+    """
     n = max(points // 6, 4)
     ks = np.concatenate([
         -np.logspace(4, -2, n), np.linspace(0.0, 0.58, n), np.linspace(0.5855, 0.6, n),
@@ -703,10 +708,10 @@ def zeros_root_locus(pairs: int = 6, exact: bool = True, k=None, exact_count: in
     exact : bool
         Also compute the exact zeros (``exact_count`` roots, default ``2 pairs``).
     k : array_like, optional
-        The k grid (default: :func:`_locus_k_grid`).
+        The k grid (default: :func:`locus_k_grid`).
     """
     pairs = check_count("pairs", pairs, maximum=60)
-    ks = _locus_k_grid() if k is None else np.asarray([check_k(v) for v in np.atleast_1d(k)], dtype=float)
+    ks = locus_k_grid() if k is None else np.asarray([check_k(v) for v in np.atleast_1d(k)], dtype=float)
     tz = np.array([six_pair_zeros(v, pairs) for v in ks])
     eb = None
     if exact:

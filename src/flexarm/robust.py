@@ -60,10 +60,10 @@ from .highmodes import TAIL_NMAX, TailBound, yu_asymptotic_pole, yu_tail
 from .plant import YuPlant
 from .poles import ClosedLoopPoles, closed_loop_poles, count_zeros, search_missing
 from .regime import K_MINIMUM_PHASE, K_PASSIVE, check_ki
-from .roots import _clamped_pinned, _newton_bracketed
+from .roots import clamped_pinned_values, newton_bracketed
 from .special import beta_from_shat, force_pole_function, terms
 from .stability import StabilityDegree, stability_degree
-from .transfer import _reduced_derivatives
+from .transfer import reduced_derivatives
 from .validation import InputError, check_finite, check_k, check_positive
 
 __all__ = [
@@ -351,7 +351,7 @@ class RobustPlant:
         num = g * (2.0 * scale + (1.0 - ke) * t.Pr2 + ke * t.Qr2)
         den = 2.0 * l * (t.Sr + 0.5 * de * z2 * t.Rr)
         if derivative:
-            d = _reduced_derivatives(se, beta, t, scale)
+            d = reduced_derivatives(se, beta, t, scale)
             dnum = g * ((1.0 - ke) * d["Pr"] + ke * d["Qr"]) * dse
             dden = 2.0 * l * (d["Sr"] + 0.5 * de * (2.0 * se * t.Rr + z2 * d["Rr"])) * dse
         if tau > 0:
@@ -547,7 +547,7 @@ def _perturbed_frequencies(count: int, deps: float) -> np.ndarray:
     m = np.arange(1, count + 1, dtype=float)
     if deps == 0:
         return (m * np.pi) ** 2
-    c = _clamped_pinned(count)
+    c = clamped_pinned_values(count)
     if deps > 0:
         lo = np.concatenate([[0.0], c[:-1]]) if count > 1 else np.array([0.0])
         hi = m * np.pi
@@ -566,7 +566,7 @@ def _perturbed_frequencies(count: int, deps: float) -> np.ndarray:
         D, dD = force_pole_function(xv, deps, derivative=True)
         return D, D / dD
 
-    beta = _newton_bracketed(fun, lo, hi, b, sign_lo)
+    beta = newton_bracketed(fun, lo, hi, b, sign_lo)
     return beta * beta
 
 

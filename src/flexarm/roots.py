@@ -34,18 +34,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .special import _kc, force_pole_function, output_zero_function, terms, terms_real
+from .special import force_pole_function, output_zero_coefficient, output_zero_function, terms, terms_real
 from .validation import InputError, check_count, check_k, check_positive
 
 __all__ = [
     "FAMILIES",
     "RootSet",
     "clamped_pinned_roots",
+    "clamped_pinned_values",
     "force_pole_roots",
     "force_zero_roots",
     "output_zero_roots",
     "pinned_roots",
     "find_roots",
+    "newton_bracketed",
 ]
 
 FAMILIES = ("output-zeros", "force-zeros", "clamped-pinned", "pinned", "force-poles")
@@ -194,13 +196,30 @@ def _zero_shat(b):
 # ---------------------------------------------------------------------------
 
 
-def _newton_bracketed(fun, lo, hi, x0, sign_lo, maxiter=200):
-    """Solve fun(x)[0] = 0 on (lo, hi) elementwise.
+def newton_bracketed(fun, lo, hi, x0, sign_lo, maxiter=200) -> np.ndarray:
+    """Solve ``f(x) = 0`` on ``(lo, hi)`` elementwise: vectorised Newton safeguarded by bisection.
 
-    ``fun(x)`` returns (f, step) where step = f / f' (any positive rescaling of
+    ``fun(x)`` returns ``(f, step)`` where ``step = f / f'`` (any positive rescaling of
     f is allowed as long as the sign is consistent with ``sign_lo``, the sign
     of f at ``lo``). A Newton step that leaves the current bracket is replaced
-    by bisection; the bracket shrinks with every sign evaluation.
+    by bisection; the bracket shrinks with every sign evaluation. Converged when
+    the step or the bracket is below 4 ulp of x, or after ``maxiter`` sweeps.
+
+    Parameters
+    ----------
+    fun : callable
+        ``fun(x) -> (f, step)`` on an array of the still active points.
+    lo, hi : array_like
+        Brackets with exactly one sign change of f each.
+    x0 : array_like
+        Starting points (replaced by the midpoint when outside the bracket).
+    sign_lo : array_like
+        ``sign(f(lo))``.
+
+    Returns
+    -------
+    ndarray
+        The roots, one per bracket.
     """
     lo = np.array(lo, dtype=float, copy=True)
     hi = np.array(hi, dtype=float, copy=True)
@@ -257,14 +276,19 @@ def clamped_pinned_roots(count: int) -> RootSet:
     :func:`output_zero_roots`).
     """
     count = check_count("count", count, maximum=MAX_COUNT)
-    c = _clamped_pinned(count)
+    c = clamped_pinned_values(count)
     t = terms_real(c)
     res = _rel_residual(t.R, 2 * t.S, c)
     return _result("clamped-pinned", c, c * c, np.full(count, "simple"), c.astype(complex), res,
                    np.arange(1, count + 1) * np.pi, (np.arange(1, count + 1) + 0.5) * np.pi)
 
 
-def _clamped_pinned(count: int) -> np.ndarray:
+def clamped_pinned_values(count: int) -> np.ndarray:
+    """The first ``count`` roots c_n of tan c = tanh c (A3) as an array (no checks, no RootSet).
+
+    The values of :func:`clamped_pinned_roots`, for the modules that need only the numbers (the
+    brackets ``(c_{n-1}, n pi)``, ``(n pi, c_n)`` of perturbed force poles in :mod:`flexarm.robust`).
+    """
     n = np.arange(1, count + 1, dtype=float)
     lo, hi = n * np.pi, (n + 0.5) * np.pi
     x0 = (n + 0.25) * np.pi - np.exp(-2 * (n + 0.25) * np.pi)
@@ -274,7 +298,7 @@ def _clamped_pinned(count: int) -> np.ndarray:
         t = terms_real(x)
         return t.R, t.R / (2.0 * t.S)
 
-    return _newton_bracketed(fun, lo, hi, x0, sign_lo)
+    return newton_bracketed(fun, lo, hi, x0, sign_lo)
 
 
 def force_zero_roots(count: int) -> RootSet:
@@ -294,7 +318,7 @@ def force_zero_roots(count: int) -> RootSet:
         t = terms_real(x)
         return t.P, t.P / (2.0 * t.C)
 
-    a = _newton_bracketed(fun, lo, hi, x0, sign_lo)
+    a = newton_bracketed(fun, lo, hi, x0, sign_lo)
     t = terms_real(a)
     return _result("force-zeros", a, 2 * a * a, np.full(count, "simple"), a.astype(complex),
                    _rel_residual(t.P, 2 * t.C, a), lo, hi)
@@ -318,7 +342,7 @@ def force_pole_roots(count: int, epsilon: float) -> RootSet:
     count = check_count("count", count, maximum=MAX_COUNT)
     eps = check_positive("epsilon", epsilon)
     n = np.arange(1, count + 1, dtype=float)
-    c = np.concatenate([[0.0], _clamped_pinned(count - 1)]) if count > 1 else np.array([0.0])
+    c = np.concatenate([[0.0], clamped_pinned_values(count - 1)]) if count > 1 else np.array([0.0])
     lo, hi = c, n * np.pi
     # sign of D at lo: D ~ 2 beta^2 > 0 at 0+; D(c_{n-1}) = 2 S(c_{n-1}), S(c_{n-1}) has sign -(-1)^n
     sign_lo = np.where(n == 1, 1.0, -((-1.0) ** n))
@@ -330,7 +354,7 @@ def force_pole_roots(count: int, epsilon: float) -> RootSet:
         D, dD = force_pole_function(x, eps, derivative=True)
         return D, D / dD
 
-    b = _newton_bracketed(fun, lo, hi, x0, sign_lo)
+    b = newton_bracketed(fun, lo, hi, x0, sign_lo)
     D, dD = force_pole_function(b, eps, derivative=True)
     return _result("force-poles", b, b * b, np.full(count, "simple"), b.astype(complex),
                    _rel_residual(D, dD, b), lo, hi, {"epsilon": eps})
@@ -343,7 +367,7 @@ def breakaway_values(count: int):
     is the value of k at which roots j and j+1 of N(beta, k) merge at
     beta = c_j; only odd j give k_j* < 1.
     """
-    c = np.concatenate([[0.0], _clamped_pinned(count)])
+    c = np.concatenate([[0.0], clamped_pinned_values(count)])
     # g = P/Q is stationary at c_j, so evaluating P/Q (not a form that uses
     # R(c_j) = 0) makes g_j insensitive to the rounding of c_j
     t = terms_real(c[1:])
@@ -370,7 +394,7 @@ def output_zero_roots(count: int, k: float) -> RootSet:
     """
     count = check_count("count", count, maximum=MAX_COUNT)
     k = check_k(k, allow_minus_inf=True)
-    cpar = _kc(k)
+    cpar = output_zero_coefficient(k)
     cj, gj = breakaway_values(count)
     lo, hi = cj[:-1], cj[1:]
     h = gj + cpar  # sign of N on the piece ends (N has the sign of Q (g + c), Q > 0)
@@ -398,7 +422,7 @@ def output_zero_roots(count: int, k: float) -> RootSet:
             F, dF = output_zero_function(x, k, derivative=True)
             return F, F / dF
 
-        beta[idx] = _newton_bracketed(fun, lo[idx], hi[idx], x0, hs[:-1][idx])
+        beta[idx] = newton_bracketed(fun, lo[idx], hi[idx], x0, hs[:-1][idx])
     nonreal = np.flatnonzero((status == "simple") & ~simple)
     status[nonreal] = "complex"
     cbeta = np.where(np.isfinite(beta), beta, np.nan).astype(complex)
@@ -470,7 +494,7 @@ def _locate_complex_pairs(nonreal, cj, k, maxiter=8, max_steps=4000):
     their brackets. A pair that cannot be followed within ``max_steps`` steps
     is NaN (its status stays ``"complex"``).
     """
-    cpar = _kc(k)
+    cpar = output_zero_coefficient(k)
     n = nonreal + 1
     j = np.where(n % 2 == 1, n, n - 1)
     uj, inv = np.unique(j, return_inverse=True)
@@ -557,7 +581,7 @@ def _locate_complex_pairs(nonreal, cj, k, maxiter=8, max_steps=4000):
 
         for lo, hi, member in ((np.sqrt(2.0) * a[uj[ray] - 1], rb, 0), (rb, np.sqrt(2.0) * a[uj[ray]], 1)):
             sign_lo = np.sign(phi(lo)[0])
-            r = _newton_bracketed(phi, lo, hi, 0.5 * (lo + hi), sign_lo)
+            r = newton_bracketed(phi, lo, hi, 0.5 * (lo + hi), sign_lo)
             fr, step = phi(r)
             ok = np.isfinite(step) & (np.abs(step) <= 1e-10 * r)  # Newton distance to the root
             val = np.where(ok, r * w, complex(np.nan, np.nan))

@@ -45,6 +45,8 @@ __all__ = [
     "output_zero_function",
     "force_pole_function",
     "SERIES_RADIUS",
+    "REDUCED_SERIES",
+    "output_zero_coefficient",
     "sin_scaled",
     "sinh_scaled",
 ]
@@ -67,9 +69,11 @@ def _coeffs(offset: int, alternating: bool, power2: int | None):
     return np.array(out[::-1])  # highest first for Horner
 
 
-# reduced series: value / beta^m as a power series in z = beta^4
-# (sin b + sinh b = 2 sum b^(4n+1)/(4n+1)!, cos b + cosh b = 2 sum b^(4n)/(4n)!, ...)
-_SER = {
+#: The reduced functions as power series in ``z = beta^4`` (16 terms, unscaled), used for
+#: ``|beta| <= SERIES_RADIUS``: ``{name: coefficients}``, highest power first (``numpy.polyval``), for
+#: Sr = S/beta^2, Pr = P/beta, Rr = R/beta^3, C, Qr = Q/beta, Qp = cos + cosh, Qppr = (sinh - sin)/beta^3
+#: (sin b + sinh b = 2 sum b^(4n+1)/(4n+1)!, cos b + cosh b = 2 sum b^(4n)/(4n)!, ...).
+REDUCED_SERIES = {
     "Sr": _coeffs(2, True, 1),  # S / beta^2
     "Pr": _coeffs(1, True, 1),  # P / beta
     "Rr": _coeffs(3, True, 2),  # R / beta^3
@@ -129,7 +133,7 @@ def _apply_series(vals: dict, beta, scale, small):
     b = beta[small]
     z = b**4
     sc = scale[small]
-    red = {k: _horner(c, z) for k, c in _SER.items()}
+    red = {k: _horner(c, z) for k, c in REDUCED_SERIES.items()}
     vals["Sr"][small] = red["Sr"] * sc
     vals["Pr"][small] = red["Pr"] * sc
     vals["Rr"][small] = red["Rr"] * sc
@@ -142,8 +146,8 @@ def _apply_series(vals: dict, beta, scale, small):
     vals["R"][small] = red["Rr"] * b**3 * sc
     vals["Q"][small] = red["Qr"] * b * sc
     # P/beta - 2 and Q/beta - 2 without cancellation: drop the n = 0 term
-    vals["Pr2"][small] = _tail(_SER["Pr"], z) * sc
-    vals["Qr2"][small] = _tail(_SER["Qr"], z) * sc
+    vals["Pr2"][small] = _tail(REDUCED_SERIES["Pr"], z) * sc
+    vals["Qr2"][small] = _tail(REDUCED_SERIES["Qr"], z) * sc
 
 
 def _tail(coef, z):
@@ -228,8 +232,14 @@ def terms_real(beta) -> Terms:
     return Terms(**vals, log_scale=np.abs(beta))
 
 
-def _kc(k):
-    """c = k / (1 - k) of Eq. (22); c = -1 for k = -inf."""
+def output_zero_coefficient(k) -> float:
+    """The coefficient ``c = k / (1 - k)`` of ``N/(1-k) = P + cQ`` (Eq. 22); ``c = -1`` for ``k = -inf``.
+
+    Examples
+    --------
+    >>> output_zero_coefficient(0.4), output_zero_coefficient(float("-inf"))
+    (0.6666666666666667, -1.0)
+    """
     k = float(k)
     return -1.0 if np.isneginf(k) else k / (1.0 - k)
 
@@ -246,7 +256,7 @@ def output_zero_function(beta, k, *, derivative: bool = False):
     by the same factor ``exp(-log_scale)`` (``dF`` is the derivative of the
     *unscaled* function, scaled).
     """
-    c = _kc(k)
+    c = output_zero_coefficient(k)
     opc = 0.0 if np.isneginf(float(k)) else 1.0 / (1.0 - float(k))  # 1 + c, formed without cancellation
     b = np.asarray(beta)
     real = not np.iscomplexobj(b)

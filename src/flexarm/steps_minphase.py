@@ -40,13 +40,13 @@ def _pi_bracket(offset: float) -> str:
 # ---------------------------------------------------------------------------
 def fig2_step(ctx):
     """Fig. 2: the root locus of the zeros, the paper's 6-pair truncation (corrected Eq. 21) and the exact one."""
-    from .minphase import _locus_k_grid, breakaway_points, fig2_figure, zeros_root_locus
+    from .minphase import breakaway_points, fig2_figure, locus_k_grid, zeros_root_locus
     from .roots import force_zero_roots, output_zero_roots
     from .special import terms_real
 
     pairs = paper.FIG2_PAIRS
     printed = paper.BREAKAWAYS_6PAIR
-    loc = zeros_root_locus(pairs, exact=True, k=_locus_k_grid(80 if ctx.quick else 240))
+    loc = zeros_root_locus(pairs, exact=True, k=locus_k_grid(80 if ctx.quick else 240))
     unlocated = int(np.sum(~np.isfinite(loc.exact_beta)))
     six = [d for d in loc.six_pair if d["in_range"]]
     if len(six) != len(printed):

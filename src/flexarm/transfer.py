@@ -40,7 +40,7 @@ from .roots import (
     output_zero_roots,
     pinned_roots,
 )
-from .special import _SER, SERIES_RADIUS, beta_from_shat, force_pole_function, sin_scaled, sinh_scaled, terms
+from .special import REDUCED_SERIES, SERIES_RADIUS, beta_from_shat, force_pole_function, sin_scaled, sinh_scaled, terms
 from .validation import InputError, check_count, check_k
 
 __all__ = [
@@ -54,6 +54,7 @@ __all__ = [
     "G_theta_u",
     "G_yu",
     "deflection_tf",
+    "reduced_derivatives",
     "transfer_function",
 ]
 
@@ -175,7 +176,7 @@ class ExactTF:
             raise AssertionError(key)
         if not derivative:
             return parts
-        d = _reduced_derivatives(shat, beta, t, scale)
+        d = reduced_derivatives(shat, beta, t, scale)
         if key == "y":
             dn, dd = (1.0 - self.k) * d["Pr"] + self.k * d["Qr"], 2.0 * l * d["Sr"]
         elif key == "lambda":
@@ -365,16 +366,32 @@ def G_lambda_tau(arm: Arm = PAPER_ARM) -> ExactTF:
     return transfer_function("lambda", "tau", arm=arm)
 
 
-_SER_DERIV = {name: np.polyder(_SER[name]) for name in ("Sr", "Pr", "Qr", "Rr")}
+_SER_DERIV = {name: np.polyder(REDUCED_SERIES[name]) for name in ("Sr", "Pr", "Qr", "Rr")}
 
 
-def _reduced_derivatives(shat, beta, t, scale) -> dict:
+def reduced_derivatives(shat, beta, t, scale) -> dict:
     """d/d s_hat of P/beta, Q/beta, R/beta^3, S/beta^2 (scaled like ``t``).
 
     ``d/ds = (-j / (2 beta)) d/dbeta`` with ``S' = P, P' = 2C, R' = 2S``,
     ``Q' = cos + cosh``; for ``|beta| <= SERIES_RADIUS`` the derivative of the
     Taylor series in ``z = beta^4 = -s_hat^2`` (``dz/ds = -2 s_hat``) is used
     instead, which avoids the cancellation of the closed forms near 0.
+
+    Parameters
+    ----------
+    shat : ndarray of complex
+        The points s_hat.
+    beta : ndarray of complex
+        ``beta_from_shat(shat)`` (same shape).
+    t : flexarm.special.Terms
+        ``terms(beta)``.
+    scale : ndarray
+        ``exp(-t.log_scale)``, the scale factor of ``t``.
+
+    Returns
+    -------
+    dict
+        ``{"Sr", "Pr", "Qr", "Rr": ndarray of complex}``, each times ``scale``.
     """
     with np.errstate(divide="ignore", invalid="ignore"):
         b2 = beta * beta

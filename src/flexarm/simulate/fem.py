@@ -61,6 +61,7 @@ __all__ = [
     "FEModel",
     "MAX_ELEMENTS",
     "assemble",
+    "closed_loop_matrices",
     "fe_closed_loop_poles",
     "fe_eigenvalues",
     "fe_transfer_function",
@@ -226,8 +227,15 @@ def _modal_form(form, Phi, mu, b, qs):
     return alpha, beta, gamma, cq @ qs + cu
 
 
-def _closed_loop(model: FEModel, k: float, ki: float, delta: float, eps_hat: float, extra: dict | None = None):
+def closed_loop_matrices(model: FEModel, k: float, ki: float, delta: float, eps_hat: float,
+                         extra: dict | None = None) -> dict:
     """Closed-loop matrices (dimensionless time): ``X' = A X + B r``, outputs ``C X + D r``, r = (y_d, d).
+
+    ``model`` from :func:`assemble`, ``k`` and ``ki`` of Eqs. (18), (28), ``delta = dI/(rho l^3)`` the
+    residual hub inertia and ``eps_hat = I_h_hat/(rho l^3)`` the compensated one (``delta = 0``,
+    ``eps_hat = epsilon``: the paper's loop); ``extra`` adds output forms. Returns ``{"A", "B", "C",
+    "D", "P", "Dqs", "names", "mu", "Phi", "b", "g0"}`` (outputs in ``names`` order, ``P`` the
+    quasi-static state per unit r).
 
     Modal coordinates ``q = Phi eta`` (``Phi^T K Phi = I``, ``Phi^T M_eff Phi = diag(mu)``),
     ``mu eta_tt + eta = b u``, ``b = Phi^T e``. The state is
@@ -439,7 +447,7 @@ def fe_closed_loop_poles(arm: Arm, k: float, ki: float, elements: int = 32, *,
     ki = check_positive("ki", ki)
     dI = check_finite("residual_inertia", residual_inertia)
     scale = arm.rho * arm.length**3
-    sys = _closed_loop(assemble(elements), k, ki, dI / scale, arm.epsilon - dI / scale)
+    sys = closed_loop_matrices(assemble(elements), k, ki, dI / scale, arm.epsilon - dI / scale)
     lam = np.linalg.eigvals(sys["A"])
     return lam[np.lexsort((lam.real, np.abs(lam.imag)))]
 
@@ -583,7 +591,7 @@ def _run(arm, k, ki, t, yd, d, E, lam_ss, dth, dI, xb, propagator):
     scale = arm.rho * l**3
     delta, eps_hat = dI / scale, arm.epsilon - dI / scale
     extra = {"v": _deflection_outputs(model, xb)} if xb is not None else None
-    sys = _closed_loop(model, k, ki, delta, eps_hat, extra)
+    sys = closed_loop_matrices(model, k, ki, delta, eps_hat, extra)
 
     # initial state: nodal vector q0, zero velocities, integrator xi0 (dimensionless)
     uf, ff = EI / l, EI / l**2  # moment and force units
