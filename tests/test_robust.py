@@ -263,3 +263,27 @@ def test_time_domain_growth_matches_the_exact_stability_degree():
     rate = np.polyfit(t[0:360:40][3:], np.log(env[3:]), 1)[0]
     sd = robust_stability_degree(RobustPlant(K, PAPER_ARM, 1e-3), KI)
     assert rate == pytest.approx(-sd.per_second, rel=0.02)  # 26.96 1/s
+
+
+def test_passive_edge_agrees_with_passivity():
+    """k' = 1/2 is passive as in flexarm.passivity (odd residues vanish) but has stability degree 0 (not 'stable')."""
+    from flexarm.passivity import passivity
+
+    edge = [RobustPlant(0.5, PAPER_ARM), RobustPlant(K, PAPER_ARM, g_lambda=1.5),  # k' = 0.4 * 1.5 / 1.2
+            RobustPlant(K, PAPER_ARM, g_shear=2.0 / 3.0)]  # k' = 0.4 / 0.8
+    for p in edge:
+        assert p.k_eff == 0.5 and passivity(p.k_eff).passive
+        assert p.passive and p.minimum_phase
+        sd = robust_stability_degree(p, KI)
+        assert abs(sd.value) < 1e-12  # on the axis: passive, not exponentially stable
+        assert sd.value == pytest.approx(stability_degree(p.k_eff, KI * p.gain).value, abs=1e-12)
+    above = RobustPlant(0.5 + 1e-9, PAPER_ARM)
+    below = RobustPlant(0.5 - 1e-9, PAPER_ARM)
+    assert not above.passive and not passivity(above.k_eff).passive
+    assert below.passive and passivity(below.k_eff).passive
+    assert not RobustPlant(K, PAPER_ARM, g_lambda=1.5 + 1e-9).passive
+    # damping keeps the edge passive and makes it exponentially stable; an inertia error or a delay is not passive
+    damped = RobustPlant(0.5, PAPER_ARM, damping=1e-3)
+    assert damped.passive and robust_stability_degree(damped, KI).value > 0
+    assert not RobustPlant(0.5, PAPER_ARM, 1e-6).passive
+    assert not RobustPlant(0.5, PAPER_ARM, delay=1e-4).passive

@@ -398,3 +398,26 @@ def test_sweep_modules_import_downwards_only():
         deps = {(n.module or "").split(".")[0] for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.level}
         upward = deps & set(order[i:])
         assert not upward, f"flexarm.{mod} imports {sorted(upward)}"
+
+
+def test_passive_edge_agrees_with_passivity_and_closedloop(run_cli):
+    """k' = 1/2 (nominal k = 1/2, or k = 0.4 with g_lambda = 1.5): passive, stability degree 0, not 'stable'."""
+    from flexarm.passivity import passivity
+    from flexarm.regime import k_regime
+
+    code, out, err = run_cli("sweep", "--k", "0.45,0.5,0.55", "--ki", "7.533", "--serial", "--no-figures", "--json")
+    assert code == 0, err
+    pts = json.loads(out)["points"]
+    code, out, err = run_cli("sweep", "--k", "0.4", "--ki", "7.533", "--g-lambda", "1.5", "--serial",
+                             "--no-figures", "--json")
+    assert code == 0, err
+    pts += json.loads(out)["points"]
+    for p in pts:
+        ke = p["k"] if p.get("g_lambda", 1.0) == 1.0 else 0.5
+        code, out2, _ = run_cli("closedloop", "--k", ke, "--ki", 7.533 * (1.2 if ke != p["k"] else 1.0), "--json")
+        d = json.loads(out2)
+        assert p["stability_degree"] == pytest.approx(d["stability_degree"], abs=1e-12)
+        assert p["passive"] == passivity(ke).passive == k_regime(ke)[1] == (ke <= 0.5)
+        assert p["stable"] == (p["stability_degree"] > 0) == (ke < 0.5)
+    assert [p["passive"] for p in pts] == [True, True, False, True]
+    assert abs(pts[1]["stability_degree"]) < 1e-12 and abs(pts[3]["stability_degree"]) < 1e-12

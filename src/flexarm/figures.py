@@ -737,8 +737,8 @@ def sensor_gain_figure(curves, k: float):
         g_lambda, and g_lambda = 1 varying g_shear).
     k : float
         The designed output weight: the loop is that of G_yu(k') at the gain k_I g, ``k' = k g_lambda/g``,
-        passive (stable for every k_I) iff ``k' < 1/2``, i.e. ``g_lambda/g_shear < (1 - k)/k``, minimum
-        phase iff ``k' <= 2 - sqrt 2``.
+        exponentially stable for every k_I iff ``k' < 1/2``, i.e. ``g_lambda/g_shear < (1 - k)/k`` (passive iff
+        ``k' <= 1/2``; stability degree 0 at the edge), minimum phase iff ``k' <= 2 - sqrt 2``.
     """
     fig, ax = _new_figure(figsize=(7.0, 4.4))
     for j, (label, (r, sd)) in enumerate(curves.items()):

@@ -527,10 +527,15 @@ class RobustPlant:
 
     @property
     def passive(self) -> bool:
-        """G/s_hat positive real: ``k' < 1/2``, g > 0, no inertia error (its residues change sign or a
+        """G/s_hat positive real: ``k' <= 1/2``, g > 0, no inertia error (its residues change sign or a
         real pole appears), no delay (not passive); damping keeps passivity (``s/(s^2 + 2 zeta w s + w^2)``
-        is positive real)."""
-        return bool(self.gain > 0 and self.k_eff < K_PASSIVE and self.delta_inertia == 0 and self.delay == 0)
+        is positive real).
+
+        As in :func:`flexarm.passivity.passivity`, the edge ``k' = 1/2`` is passive (the odd residues
+        vanish, the reduced function is positive real) but not exponentially stable: without damping
+        the odd modes stay on the imaginary axis (stability degree 0).
+        """
+        return bool(self.gain > 0 and self.k_eff <= K_PASSIVE and self.delta_inertia == 0 and self.delay == 0)
 
 
 def _lambertw_real(x):
