@@ -32,7 +32,7 @@ import numpy as np
 from .arm import PAPER_ARM, Arm
 from .poles import ClosedLoopPoles, closed_loop_poles
 from .regime import check_ki
-from .roots import force_pole_roots
+from .roots import force_pole_roots, force_zero_roots
 from .transfer import G_lambda_tau
 from .validation import InputError
 
@@ -153,7 +153,7 @@ class BaselineStudy:
             c = cmap(i / max(len(self.results) - 1, 1))
             ax.plot(r.s_hat.real, r.s_hat.imag, ".", color=c, ms=4,
                     label=f"k_I = {self.ki[i]:g}" if i in (0, len(self.results) - 1) else None)
-        z = 2 * np.array([2.36502037, 5.49780392, 8.63937983]) ** 2
+        z = force_zero_roots(3).omega  # 2 a_n^2, tan a + tanh a = 0
         ax.plot(z, 0 * z, "o", mfc="none", color="C3", label="RHP zeros 2 a_n^2")
         ax.axvline(0, color="k", lw=0.6)
         ax.set_xlabel("Re s_hat")
