@@ -14,11 +14,10 @@ I_h = 0.01 kg m^2) is :data:`PAPER_ARM`, the default everywhere.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from .validation import InputError, check_positive
+from .validation import InputError, check_positive, read_toml
 
 __all__ = ["Arm", "PAPER_ARM", "load_arm"]
 
@@ -120,12 +119,7 @@ def load_arm(path: str | Path | None) -> Arm:
     if path is None:
         return PAPER_ARM
     p = Path(path)
-    if not p.is_file():
-        raise InputError(f"params file {str(p)!r} does not exist or is not a file")
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
-        raise InputError(f"params file {str(p)!r} is not valid TOML: {e}") from None
+    data = read_toml(p, "params file")
     table = data.get("arm", data)
     if not isinstance(table, dict):
         raise InputError(f"params file {str(p)!r}: [arm] must be a table")

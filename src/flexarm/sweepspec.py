@@ -14,7 +14,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -34,7 +33,7 @@ from .sweepparams import (
     parse_distribution,
     parse_range,
 )
-from .validation import InputError, check_count, check_finite
+from .validation import InputError, check_count, check_finite, read_toml
 
 __all__ = ["StudySpec", "load_spec", "make_spec"]
 
@@ -291,12 +290,7 @@ def load_spec(path, *, arm: Arm | None = None, overrides: dict | None = None) ->
     data = {}
     if path is not None:
         p = Path(path)
-        if not p.is_file():
-            raise InputError(f"spec file {str(p)!r} does not exist or is not a file")
-        try:
-            data = tomllib.loads(p.read_text(encoding="utf-8"))
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
-            raise InputError(f"spec file {str(p)!r} is not valid TOML: {e}") from None
+        data = read_toml(p, "spec file")
         if arm is None and isinstance(data.get("arm"), dict):
             from .arm import load_arm
 

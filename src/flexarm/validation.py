@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 import numbers
+import tomllib
+from pathlib import Path
 
 __all__ = [
     "InputError",
@@ -17,6 +19,7 @@ __all__ = [
     "check_finite",
     "check_k",
     "check_positive",
+    "read_toml",
 ]
 
 
@@ -87,3 +90,14 @@ def check_count(name: str, value, *, maximum: int | None = None) -> int:
     if maximum is not None and n > maximum:
         raise InputError(f"{name} must be <= {maximum}, got {value!r}")
     return n
+
+
+def read_toml(path, what: str) -> dict:
+    """Parse the TOML file ``path``; ``what`` names it in the one-line error ("params file", "spec file")."""
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(f"{what} {str(p)!r} does not exist or is not a file")
+    try:
+        return tomllib.loads(p.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+        raise InputError(f"{what} {str(p)!r} is not valid TOML: {e}") from None
