@@ -19,7 +19,7 @@ venv: $(STAMP)
 reproduce: $(STAMP)
 	$(BIN)/flexarm reproduce --certified --out report
 
-# Headless Chromium for tests/test_browser.py, installed with apt-get when missing. Best effort: without
+# Headless Chromium for tests/report/test_browser.py, installed with apt-get when missing. Best effort: without
 # apt-get (or without root/sudo) nothing fails here and the browser test skips, saying why.
 browser-deps:
 	@if [ -x /usr/bin/chromium ] && [ -x /usr/bin/chromedriver ]; then :; \
@@ -41,6 +41,7 @@ test: $(STAMP) browser-deps
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples
+	$(BIN)/lint-imports
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

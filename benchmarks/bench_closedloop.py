@@ -1,6 +1,6 @@
 """Closed-loop poles and stability-degree grids: flexarm (exact) vs numpy eigenvalues and mpmath.findroot.
 
-Targets (issue 4): all closed-loop poles in |s_hat| <= 2000 in under 1 s; a 50 x 50 (k, k_I) grid of
+Targets: all closed-loop poles in |s_hat| <= 2000 in under 1 s; a 50 x 50 (k, k_I) grid of
 stability degrees in under 30 s on the 2-core machine. Peers, timed in the same run:
   * numpy.linalg.eigvals of the equivalent N-mode state-space model (Eq. 26 truncation; 2N+1 states)
     -- same number of poles in the region (N = 14) and a large model (N = 400), with its error;
@@ -21,9 +21,9 @@ sys.path.insert(0, str(Path(__file__).parent))
 from _common import best_of, report  # noqa: E402
 
 from flexarm import PAPER_ARM  # noqa: E402
-from flexarm.plant import truncated_plant  # noqa: E402
-from flexarm.poles import closed_loop_poles  # noqa: E402
-from flexarm.stability import stability_degree, stability_degree_grid  # noqa: E402
+from flexarm.control.plant import truncated_plant  # noqa: E402
+from flexarm.control.poles import closed_loop_poles  # noqa: E402
+from flexarm.control.stability import stability_degree, stability_degree_grid  # noqa: E402
 
 
 def mp_poles(k, ki, starts):

@@ -1,6 +1,6 @@
 """Root finding: flexarm vs mpmath.findroot on the same roots at the same tolerance.
 
-Target (issue 2): 10,000 roots of N(beta, 0.4) in under 50 ms, at least 100x
+Target: 10,000 roots of N(beta, 0.4) in under 50 ms, at least 100x
 faster than mpmath per root.
 """
 

@@ -1,6 +1,6 @@
 """Simulation engines: flexarm vs python-control forced_response and mpmath.invertlaplace, same cases.
 
-Targets (issue 5):
+Targets:
 * modal engine, N = 200 modes, Fig. 5 case, 0..2 s at 10 kHz output: under 0.5 s;
 * python-control ``forced_response`` on the same N-pair product model built the ordinary way
   (zpk -> ss -> feedback): the largest N it handles before overflow/NaN, and its time at N = 4
@@ -154,7 +154,7 @@ def main():
     report("simulate_vs_mpmath", rows,
            notes=(f"time ratios mpmath/flexarm: {ratios}; mpmath error measured against the modal engine, whose own "
                   "error is its change from N = 256 to 512 (and which agrees with an independent Bromwich integral "
-                  "to 2e-6, tests/test_simulate_modal.py)"))
+                  "to 2e-6, tests/simulate/test_simulate_modal.py)"))
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 """Parameter studies: points per second serial vs a local Dask cluster, and the per-point cost of the metrics.
 
-Issue 7: "points per second serial vs local cluster on this 2-core machine (ratio), and the per-point cost of
-the stability degree". Measured in one run (the machine is shared, so compare ratios, not seconds):
+Target: points per second serial vs a local cluster on this 2-core machine (the ratio), and the per-point
+cost of the stability degree. Measured in one run (the machine is shared, so compare ratios, not seconds):
   * the same study (a 10 x 12 (k, k_I) grid with an inertia-error axis: 240 points) run serially in this
     process, on a local cluster of 2 worker processes (1 thread each; the default) and on one in-process
     worker with 2 threads; cluster start-up timed separately;
@@ -22,12 +22,12 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).parent))
 from _common import best_of, report  # noqa: E402
 
-from flexarm.plant import truncated_plant  # noqa: E402
-from flexarm.poles import closed_loop_poles  # noqa: E402
-from flexarm.robust import RobustPlant, robust_stability_degree  # noqa: E402
-from flexarm.stability import stability_degree  # noqa: E402
-from flexarm.sweeprunner import run_study  # noqa: E402
-from flexarm.sweepspec import make_spec  # noqa: E402
+from flexarm.control.plant import truncated_plant  # noqa: E402
+from flexarm.control.poles import closed_loop_poles  # noqa: E402
+from flexarm.control.robust import RobustPlant, robust_stability_degree  # noqa: E402
+from flexarm.control.stability import stability_degree  # noqa: E402
+from flexarm.study.runner import run_study  # noqa: E402
+from flexarm.study.spec import make_spec  # noqa: E402
 
 
 def study():

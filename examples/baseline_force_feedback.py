@@ -15,9 +15,9 @@ against the first-order value ``-l A_1 / 2`` from the closed-form residue. The t
 import numpy as np
 
 from flexarm import PAPER_ARM
-from flexarm.baseline import baseline_poles, baseline_study
-from flexarm.figures import baseline_figure
-from flexarm.roots import force_zero_roots
+from flexarm.control.baseline import baseline_poles, baseline_study
+from flexarm.model.roots import force_zero_roots
+from flexarm.report.figures import baseline_figure
 
 STUDY = baseline_study(np.geomspace(0.01, 100.0, 17))
 ZEROS = force_zero_roots(5).omega  # 2 a_n^2

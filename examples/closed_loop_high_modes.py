@@ -17,8 +17,8 @@ that pole with mpmath (40 digits).
 """
 
 from flexarm import paper
-from flexarm.figures import closed_loop_figure
-from flexarm.poles import closed_loop_poles, high_mode_study
+from flexarm.control.poles import closed_loop_poles, high_mode_study
+from flexarm.report.figures import closed_loop_figure
 
 K, KI = paper.K_SIM, paper.K_I
 POLES = closed_loop_poles(K, KI)  # |s_hat| <= 2000, with the argument-principle count

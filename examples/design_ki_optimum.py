@@ -1,7 +1,7 @@
 """The paper's k_I = 7.533 (Sec. 3) as a gain design: the stability-degree optimum.
 
 The stability degree ``-sup Re p`` of the exact closed loop (Eq. 29) grows like ``k_I (1 - 2k)`` for
-small gains and falls to 0 for large ones, so it has an interior maximum (``flexarm.design.design_ki``).
+small gains and falls to 0 for large ones, so it has an interior maximum (``flexarm.control.design.design_ki``).
 At k = 0.4 the exact optimum is k_I* = 7.559176; the 2-pole-zero-pair truncation (Eq. 25) peaks at
 7.532764, which is the paper's 7.533 to its printed digits. The exact loop loses only about 1e-5 of its
 best stability degree at 7.533: the printed gain is practically optimal.
@@ -13,9 +13,9 @@ Headline: the exact stability degree at the paper's k_I relative to the exact op
 import numpy as np
 
 from flexarm import paper
-from flexarm.design import design_ki, sd_curve
-from flexarm.figures import design_figure
-from flexarm.stability import stability_degree
+from flexarm.control.design import design_ki, sd_curve
+from flexarm.control.stability import stability_degree
+from flexarm.report.figures import design_figure
 
 K = paper.K_SIM
 DESIGN = design_ki(K, pairs=(1, 2, 4, 6))

@@ -15,8 +15,8 @@ Headline: the fitted log-log slope of the corrected error against N at k = 0.4; 
 """
 
 from flexarm import paper
-from flexarm.figures import eq27_convergence_figure
-from flexarm.passivity import residue_convergence
+from flexarm.analysis.passivity import residue_convergence
+from flexarm.report.figures import eq27_convergence_figure
 
 convergences = [residue_convergence(k) for k in (-1.0, 0.3, paper.K_SIM)]
 slope = next(c["slope"] for c in convergences if c["k"] == paper.K_SIM)

@@ -28,7 +28,7 @@ Run ``python examples/fig2_zeros_root_locus.py`` to write ``fig2_zeros_root_locu
 """
 
 from flexarm import paper
-from flexarm.minphase import fig2_figure, minimum_phase_analysis, zeros_root_locus
+from flexarm.analysis.minphase import fig2_figure, minimum_phase_analysis, zeros_root_locus
 
 locus = zeros_root_locus(pairs=6, exact=True)
 analysis = minimum_phase_analysis(count=5)

@@ -21,9 +21,9 @@ Run: ``python examples/fig4_gain_root_locus.py`` (writes fig4_gain_root_locus.pn
 import numpy as np
 
 from flexarm import paper
-from flexarm.design import design_ki
-from flexarm.locus import gain_root_locus
-from flexarm.stability import stability_degree
+from flexarm.control.design import design_ki
+from flexarm.control.locus import gain_root_locus
+from flexarm.control.stability import stability_degree
 
 K = 0.4
 KI_PAPER = 7.533

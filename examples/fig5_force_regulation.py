@@ -29,7 +29,8 @@ Run ``python examples/fig5_force_regulation.py`` to see the figure.
 
 import numpy as np
 
-from flexarm import figures, paper, static_solution
+from flexarm import paper, static_solution
+from flexarm.report import figures
 from flexarm.simulate import simulate
 from flexarm.simulate.scenarios import fig5
 
@@ -54,7 +55,7 @@ HEADLINE = {"name": "theta(8 s) [rad]", "value": final_values["theta"], "expecte
 def visualize():
     """The three panels of Fig. 5 (exact modal response) with the paper's N = 1 and N = 4 products.
 
-    The same figure function as the report's step ``fig5`` (:func:`flexarm.figures.fig5_figure`).
+    The same figure function as the report's step ``fig5`` (:func:`flexarm.report.figures.fig5_figure`).
     """
     return figures.fig5_figure(result, {1: products[1], 4: products[4]}, label="exact (modal, N = 128)")
 

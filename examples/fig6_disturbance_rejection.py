@@ -7,7 +7,7 @@ joint-angle offset ``theta(0) - theta_ss = Delta_theta = -0.2 rad``, "the flexib
 remaining in the steady state". With the tip pinned, the link must deform; three readings
 (docs/simulation.md §6, ``flexarm.simulate.initial``):
 
-``issue``
+``input-step``
     ``w(x,0) = w_ss + Delta_theta phi(x)``, ``phi = x - 3x^2/(2l) + x^3/(2l^2)``, zero
     velocities, integrator unchanged. phi is the static shape of the root moment
     ``3 EI/l``, so the initial root moment ``u_ss + 3 EI Delta_theta/l`` differs from the
@@ -32,18 +32,19 @@ to. The table printed below shows the N-dependence of all three.
 """
 
 
-from flexarm import figures, paper, static_solution
+from flexarm import paper, static_solution
+from flexarm.report import figures
 from flexarm.simulate import simulate
 from flexarm.simulate.scenarios import FIG6_READING, fig6
 
-readings = ("issue", "bumpless", "smooth")
+readings = ("input-step", "bumpless", "smooth")
 results = {r: simulate(**fig6(r), modes=128) for r in readings}
 shown = results[FIG6_READING]
 static = static_solution(1.0)
 
 convergence = {r: {key: (e["max_abs_change"], e["converging"]) for key, e in res.error_estimate.items()}
                for r, res in results.items()}
-issue_min_lambda = {n: float(simulate(**fig6("issue"), modes=n, estimate_error=False).lam.min())
+input_step_min_lambda = {n: float(simulate(**fig6("input-step"), modes=n, estimate_error=False).lam.min())
                     for n in (16, 64, 256)}
 theta_final = float(shown.theta[-1])
 initial_contact_force = {r: float(res.lam[0]) for r, res in results.items()}
@@ -57,28 +58,28 @@ def visualize():
 
     Panel (c) also shows theta(t) of the two other readings (the same theta(0), different responses).
 
-    The same figure function as the report's step ``fig6`` (:func:`flexarm.figures.fig6_figure`).
+    The same figure function as the report's step ``fig6`` (:func:`flexarm.report.figures.fig6_figure`).
     """
     others = {r: res for r, res in results.items() if r != FIG6_READING}  # their theta(t) in panel (c)
     return figures.fig6_figure(shown, FIG6_READING, paper.FIG6_DELTA_THETA, others=others,
                                label=f"{FIG6_READING} reading, modal N = 128")
 
 
-def visualize_issue_reading():
-    """lambda(t) of the issue's reading for N = 16, 64, 256: it has no limit as N grows.
+def visualize_input_step():
+    """lambda(t) of the input-step reading for N = 16, 64, 256: it has no limit as N grows.
 
-    :func:`flexarm.figures.fig6_issue_reading_figure`, as in the report's step ``fig6``.
+    :func:`flexarm.report.figures.fig6_input_step_figure`, as in the report's step ``fig6``.
     """
-    return figures.fig6_issue_reading_figure(modes=(16, 64, 256))
+    return figures.fig6_input_step_figure(modes=(16, 64, 256))
 
 
 if __name__ == "__main__":
     for r, res in results.items():
         print(f"\n== reading '{r}' ==")
         print(res)
-    print("\nissue reading, min lambda vs N:", {n: round(v, 2) for n, v in issue_min_lambda.items()})
+    print("\nissue reading, min lambda vs N:", {n: round(v, 2) for n, v in input_step_min_lambda.items()})
     print(f"theta(2 s) = {theta_final:.6g} rad (steady state {static.theta:.6g} rad)")
     from flexarm.fileio import save_figure
 
     save_figure(visualize(), "fig6_disturbance_rejection.png")
-    save_figure(visualize_issue_reading(), "fig6_issue_reading.png")
+    save_figure(visualize_input_step(), "fig6_input_step.png")

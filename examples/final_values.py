@@ -13,8 +13,8 @@ Headline: the final joint angle theta for the paper's arm.
 """
 
 from flexarm import PAPER_ARM, paper, static_solution
-from flexarm.claims import printed_decimals
-from flexarm.figures import static_shape_figure
+from flexarm.report.claims import printed_decimals
+from flexarm.report.figures import static_shape_figure
 
 arm = PAPER_ARM
 sol = static_solution(1.0, arm)

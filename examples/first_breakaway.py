@@ -14,8 +14,8 @@ real positive double roots occur at a larger value of k".
 Headline: c_1 from the library's bracketed root finder.
 """
 
-from flexarm.figures import breakaway_figure
-from flexarm.roots import breakaway_values
+from flexarm.model.roots import breakaway_values
+from flexarm.report.figures import breakaway_figure
 
 c, g = breakaway_values(15)
 k_star = -g[1:] / (1 - g[1:])  # k_j* for j = 1, 2, ... (index j - 1)

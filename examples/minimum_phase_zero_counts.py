@@ -9,7 +9,7 @@ and for k > 2 - sqrt 2 every pair with k_j* < k has left the imaginary axis (two
 right half-plane each). The paper's "minimum phase iff k <= 0.592" therefore misclassifies
 (2 - sqrt 2, 0.592]. This script counts the zeros of the exact, scaled N/beta in the discs
 |s_hat| < c_2m^2 (and on the right-half-plane sector) by the argument principle, independently
-of that reasoning, on the regime grid of issue 3 plus the printed bound, and draws the counts
+of that reasoning, on the regime grid of k plus the printed bound, and draws the counts
 and the zeros in the right half-plane (the same figure as the report's ``minphase`` step).
 
 Headline: the zeros in Re s_hat > 0 with |s_hat| < c_6^2 at the printed bound k = 0.592 -- the
@@ -21,9 +21,9 @@ import math
 import numpy as np
 
 from flexarm import paper
-from flexarm.figures import zero_count_figure
-from flexarm.minphase import K_LIMIT, count_rhp_zeros, rhp_zeros
-from flexarm.roots import clamped_pinned_roots
+from flexarm.analysis.minphase import K_LIMIT, count_rhp_zeros, rhp_zeros
+from flexarm.model.roots import clamped_pinned_roots
+from flexarm.report.figures import zero_count_figure
 
 KP = paper.MINIMUM_PHASE_K_MAX
 GRID = {"-1": -1.0, "0.3": 0.3, "2 - sqrt 2 - 1e-6": K_LIMIT - 1e-6, "2 - sqrt 2 + 1e-6": K_LIMIT + 1e-6,

@@ -17,8 +17,8 @@ closed-form residues; expected (2/l)(1 - 2k) < 0. The test also recomputes it as
 """
 
 from flexarm import PAPER_ARM, paper
-from flexarm.figures import residues_figure
-from flexarm.passivity import passivity, residues
+from flexarm.analysis.passivity import passivity, residues
+from flexarm.report.figures import residues_figure
 
 K_NOT_PASSIVE = 0.55
 results = [passivity(k, 10) for k in (0.3, paper.K_SIM, 0.5, K_NOT_PASSIVE, 0.7)]

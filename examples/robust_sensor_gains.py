@@ -3,7 +3,7 @@
 With gains g_lambda (contact force) and g_shear (root shear) on the two measurements of the output of
 Eq. (18), ``y = (k-1)[g_shear EI v_xxx(0) + g_lambda lambda] + g_lambda lambda``, the plant is
 ``g G_yu(k')`` with ``k' = k g_lambda/g`` and ``g = (1-k) g_shear + k g_lambda``
-(``flexarm.robust.effective_weight``; docs/robustness.md Sec. 2). The loop stays passive, and so stable
+(``flexarm.control.robust.effective_weight``; docs/robustness.md Sec. 2). The loop stays passive, and so stable
 for every k_I, while ``k' < 1/2``, i.e. ``g_lambda/g_shear < (1 - k)/k`` (1.5 at the paper's k = 0.4).
 
 Headline: the gain ratio where the exact stability degree over all modes changes sign, found by bisection
@@ -14,8 +14,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 from flexarm import paper
-from flexarm.figures import sensor_gain_figure
-from flexarm.robust import RobustPlant, robust_stability_degree
+from flexarm.control.robust import RobustPlant, robust_stability_degree
+from flexarm.report.figures import sensor_gain_figure
 
 K, KI = paper.K_SIM, paper.K_I
 

@@ -19,7 +19,7 @@ Run ``python examples/table1_roots.py`` to print the table and write table1_root
 import math
 
 from flexarm import output_zero_roots, table1
-from flexarm.figures import table1_figure
+from flexarm.report.figures import table1_figure
 
 t = table1()
 beta_half = output_zero_roots(1, 0.5).beta[0]

@@ -24,7 +24,7 @@ def run_cli(capsys):
 def quick_robustness_report(tmp_path_factory):
     """`flexarm reproduce --quick --robustness` once per session: (exit code, report dir, results.json).
 
-    Shared by tests/test_report.py (the "Beyond the paper" section) and tests/test_browser.py (the page).
+    Shared by tests/report/test_report.py (the "Beyond the paper" section) and tests/report/test_browser.py (the page).
     """
     import json
 

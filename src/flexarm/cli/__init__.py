@@ -3,6 +3,9 @@
 Every subcommand accepts ``--params arm.toml`` (default: the paper's arm) and
 ``--json``. Bad input prints ``Error: <one line>`` on stderr and exits with
 code 2, never a traceback.
+
+The command-line layer, the top of the package: it may import every layer below it (report, study,
+control, simulate, analysis, model and the shared modules); nothing imports it but ``__main__``.
 """
 
 from __future__ import annotations
@@ -12,7 +15,7 @@ import sys
 
 import click
 
-from .. import __version__
+from .._version import __version__
 from ..validation import InputError
 
 #: modules under flexarm.cli that define commands (each exposes ``register(group)``)

@@ -7,8 +7,8 @@ import json
 
 import click
 
-from ..arm import load_arm
 from ..fileio import json_ready
+from ..model.arm import load_arm
 
 __all__ = ["KType", "arm_options", "console", "emit", "warn"]
 

@@ -21,13 +21,13 @@ def register(group: click.Group) -> None:
 
 
 def _ki(value):
-    from ..regime import check_ki
+    from ..control.regime import check_ki
 
     return check_ki(value)
 
 
 def _warn_k(k):
-    from ..regime import k_regime
+    from ..control.regime import k_regime
 
     msg = k_regime(k)[2]
     if msg:
@@ -54,7 +54,7 @@ def closedloop_cmd(k, ki, radius, out, arm, as_json):
 
     Units: s_hat = T s, T = sqrt(rho l^4/EI); u(t) = (k_I l/T) * integral of (y_d - y) dt.
     """
-    from ..poles import closed_loop_poles
+    from ..control.poles import closed_loop_poles
 
     ki = _ki(ki)
     if not (math.isfinite(radius) and radius > 0):
@@ -81,7 +81,7 @@ def closedloop_cmd(k, ki, radius, out, arm, as_json):
 @arm_options
 def design_cmd(k, modes, kind, ki_min, ki_max, arm, as_json):
     """The k_I maximising the stability degree (exact and N-pair truncations); what 7.533 is."""
-    from ..design import design_ki
+    from ..control.design import design_ki
 
     _warn_k(k)
     d = design_ki(k, pairs=_ints(modes, "modes"), kind=kind, ki_range=(ki_min, ki_max), arm=arm)
@@ -97,7 +97,7 @@ def design_cmd(k, modes, kind, ki_min, ki_max, arm, as_json):
 @arm_options
 def baseline_cmd(ki_values, radius, arm, as_json):
     """Direct integral force feedback tau = (k_I l/s)(lambda_d - lambda) through G_lambda_tau (Eq. 16)."""
-    from ..baseline import baseline_study
+    from ..control.baseline import baseline_study
 
     kis = [_ki(v) for v in ki_values] or None
     b = baseline_study(kis, radius=radius, arm=arm)
@@ -121,7 +121,7 @@ def gain_cmd(k, out, ki_min, ki_max, points, pairs, radius, arm, as_json):
     """Fig. 4: root locus of the closed loop in k_I, exact and N-pair truncations, with the stability degree."""
     import numpy as np
 
-    from ..locus import gain_root_locus
+    from ..control.locus import gain_root_locus
 
     lo, hi = _ki(ki_min), _ki(ki_max)
     if not lo < hi:

@@ -7,7 +7,7 @@ import click
 from ._common import KType, arm_options, emit
 from .rootlocus import rootlocus_group
 
-#: the regime grid of issue 3 for the argument-principle counts
+#: the regime grid of k (each regime of G_yu, its boundaries +- 1e-6) for the argument-principle counts
 REGIME_K = (-1000.0, -1.0, 0.0, 0.3, 0.5, "K-1e-6", "K+1e-6", 0.7, 0.95)
 
 
@@ -18,7 +18,7 @@ def register(group: click.Group) -> None:
 
 
 def _regime_counts(m: int) -> list[dict]:
-    from ..minphase import K_LIMIT, count_rhp_zeros
+    from ..analysis.minphase import K_LIMIT, count_rhp_zeros
 
     out = []
     for k in REGIME_K:
@@ -40,7 +40,7 @@ def minphase_cmd(count, certified, radii, arm, as_json):
 
     The zeros of G_yu do not depend on the arm (Eq. 22 is dimensionless).
     """
-    from ..minphase import minimum_phase_analysis, table1_revisited
+    from ..analysis.minphase import minimum_phase_analysis, table1_revisited
 
     r = minimum_phase_analysis(count, certified=certified)
     d = r.to_dict()
@@ -72,7 +72,7 @@ def minphase_cmd(count, certified, radii, arm, as_json):
 @arm_options
 def passivity_cmd(k, count, arm, as_json):
     """Is G_yu/s_hat passive (positive real) at this k? Residues, interlacing, PR test (Sec. 2.3)."""
-    from ..passivity import passivity
+    from ..analysis.passivity import passivity
 
     r = passivity(k, count, arm)
     if as_json:
@@ -90,8 +90,8 @@ def passivity_cmd(k, count, arm, as_json):
 @arm_options
 def zeros_cmd(pairs, exact, out, arm, as_json):
     """Fig. 2: root locus of the zeros of G_yu for k in (-inf, 1), truncated and (with --exact) exact."""
+    from ..analysis.minphase import fig2_figure, zeros_root_locus
     from ..fileio import save_figure
-    from ..minphase import fig2_figure, zeros_root_locus
 
     if out is not None and not out.lower().endswith((".png", ".svg", ".pdf")):
         raise click.UsageError(f"--out must end in .png, .svg or .pdf, got {out!r}")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from ..report import check_out_dir, run_report, write_report
+from ..report.runner import check_out_dir, run_report, write_report
 from ._common import arm_options, emit, warn
 
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import click
 
 from ..fileio import write_atomic
-from ..roots import FAMILIES, find_roots
-from ..tables import table1
+from ..model.roots import FAMILIES, find_roots
+from ..model.tables import table1
 from ._common import KType, arm_options, emit
 
 

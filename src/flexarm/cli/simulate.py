@@ -59,7 +59,7 @@ def _progress_runner(work: float, enabled: bool):
               help="y_d(t) [N]: a formula in t (e.g. '1 - exp(-10*t)', the default) or a CSV file (t, y_d).")
 @click.option("--disturbance-theta", "delta_theta", type=float, default=0.0, show_default=True,
               help="Fig. 6: initial joint-angle offset from the steady state [rad] (paper: -0.2).")
-@click.option("--perturbation", type=click.Choice(["issue", "bumpless", "smooth"]), default="issue",
+@click.option("--perturbation", type=click.Choice(["input-step", "bumpless", "smooth"]), default="input-step",
               show_default=True, help="Reading of the Fig. 6 offset (docs/simulation.md, section 6).")
 @click.option("--steady-lambda", "steady_lambda", type=float, default=None,
               help="Start from the closed-loop steady state with this contact force [N].")

@@ -67,9 +67,9 @@ def sweep_cmd(spec_path, samples, seed, dists, chunk_size, metrics, out, resume,
     Examples: `flexarm sweep --k 0.3:0.6:31 --ki 1:20:39 --out study`;
     `flexarm sweep --dist inertia_error_ratio=normal:0:0.02 --samples 10000 --seed 1 --out mc`.
     """
-    from ..arm import PAPER_ARM
-    from ..sweeprunner import SweepError, run_study
-    from ..sweepspec import load_spec
+    from ..model.arm import PAPER_ARM
+    from ..study.runner import SweepError, run_study
+    from ..study.spec import load_spec
 
     ranges = {}
     for opt, canon in _PARAM_OPTIONS.items():

@@ -1,4 +1,4 @@
-r"""Time-domain simulation of the closed loop (issue 5): modal, product and finite-element engines.
+r"""The simulation layer: the closed loop in time, with modal, product and finite-element engines.
 
 One entry point, :func:`simulate`, behind which three engines compute the same case:
 
@@ -20,6 +20,10 @@ One entry point, :func:`simulate`, behind which three engines compute the same c
 
 The conventions (dimensionless time ``t/T``, ``u = EI v_xx(0,t)``, the controller
 ``u(t) = (k_I l/T) int (y_d - y) dt``) and the derivations are in ``docs/simulation.md``.
+
+What it may import: :mod:`flexarm.model` and the shared modules (:mod:`flexarm.validation`,
+:mod:`flexarm.fileio`, :mod:`flexarm.paper`). It is independent of :mod:`flexarm.control` (the same
+layer) and of everything above (``pyproject.toml``'s import-linter contracts).
 """
 
 from __future__ import annotations
@@ -28,8 +32,8 @@ import math
 
 import numpy as np
 
-from ..arm import PAPER_ARM, Arm
-from ..static import static_solution
+from ..model.arm import PAPER_ARM, Arm
+from ..model.static import static_solution
 from ..validation import InputError, check_count, check_finite, check_k
 from .engine import closed_loop_response
 from .initial import READINGS, InitialState, modal_initial
@@ -153,7 +157,7 @@ def _run_fem(arm, k, ki, t, ref, dist, E, xs, opts):
         steady = (0.0 if steady is None else steady) + 3 * arm.EI * dth / arm.length**2
         dth = 0.0
     elif dth != 0.0 and opts["perturbation"] == "smooth":
-        raise InputError("the fem engine implements the 'issue' and 'bumpless' Fig. 6 readings, not 'smooth'")
+        raise InputError("the fem engine implements the 'input-step' and 'bumpless' Fig. 6 readings, not 'smooth'")
     yd = ref(t)
     d = dist(t) if dist is not None else None
     # the error estimate (E/2, E/4) is made by simulate() itself, not by the engine
@@ -188,7 +192,7 @@ def _estimate(runs, keys):
 
 def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm = PAPER_ARM, reference=None,
              method: str = "modal", modes: int = 128, elements: int = 32, dt: float | None = None, t=None,
-             steady_lambda: float | None = None, delta_theta: float = 0.0, perturbation: str = "issue",
+             steady_lambda: float | None = None, delta_theta: float = 0.0, perturbation: str = "input-step",
              initial: InitialState | None = None, disturbance=None, residual_inertia: float = 0.0, x=None,
              estimate_error: bool = True, tail_correction: bool = True, progress=None) -> SimulationResult:
     r"""Simulate the closed loop of Eq. (28) on the arm.
@@ -218,9 +222,10 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
         Start from the closed-loop steady state with this contact force [N] instead of rest.
     delta_theta : float
         Fig. 6: initial joint-angle offset from the steady state [rad] (paper: -0.2).
-    perturbation : {"issue", "bumpless", "smooth"}
+    perturbation : {"input-step", "bumpless", "smooth"}
         How the offset is realised (``docs/simulation.md`` §6,
-        :mod:`~flexarm.simulate.initial`); "issue" is the issue's reading.
+        :mod:`~flexarm.simulate.initial`); "input-step" carries the offset by the static shape of a root moment
+        and leaves the integrator unchanged, which acts as a step of the input.
     initial : InitialState, optional
         Any initial beam shape, velocity and integrator state (modal/product).
     disturbance : number, str, Reference or (t, d), optional

@@ -1,8 +1,8 @@
-r"""Finite-element engine: cubic Hermite beam elements for Eqs. (1)-(5) (issue 5, item 3).
+r"""Finite-element engine: cubic Hermite beam elements for Eqs. (1)-(5).
 
 An independent cross-check of the exact (transfer-function) model: the
 original PDE and boundary conditions are discretised directly, without using
-any of the transcendental functions of :mod:`flexarm.special`. The full
+any of the transcendental functions of :mod:`flexarm.model.special`. The full
 derivation is in ``docs/fem.md``; in short, in the dimensionless variables
 ``xb = x/l``, ``tb = t/T``, ``wb = w/l`` (so rho = l = EI = 1):
 
@@ -32,7 +32,7 @@ derivation is in ``docs/fem.md``; in short, in the dimensionless variables
   the eigenbasis of A for inputs that are linear between samples (matrix
   exponential, first-order hold); the only discretisation error is the spatial
   one (O(h^4) for eigenvalues and transfer functions, measured in
-  ``tests/test_fem.py``), plus rounding.
+  ``tests/simulate/test_fem.py``), plus rounding.
 
 Examples
 --------
@@ -54,7 +54,7 @@ from functools import cached_property
 import numpy as np
 import scipy.linalg as sla
 
-from ..arm import Arm
+from ..model.arm import Arm
 from ..validation import InputError, check_count, check_finite, check_k, check_positive
 
 __all__ = [

@@ -9,8 +9,8 @@ for every m. Projections:
 **Fig. 6 readings** (``docs/simulation.md`` §6) of "theta(0) - theta_ss = Delta_theta, link
 otherwise at steady state":
 
-``"issue"``
-    The issue's reading: ``w(x,0) = w_ss + Delta_theta phi(x)``,
+``"input-step"``
+    The offset as an input step: ``w(x,0) = w_ss + Delta_theta phi(x)``,
     ``phi = x - 3x^2/(2l) + x^3/(2l^2)``, zero velocities, integrator unchanged.
     phi is the static shape of the root moment ``3 EI/l`` (``eta_m += 3 EI Delta_theta/l``
     for all m) while the controller keeps ``u(0) = u_ss``: the initial state violates
@@ -38,13 +38,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arm import Arm
+from ..model.arm import Arm
 from ..validation import InputError, check_finite
 from .engine import InitialModal
 
 __all__ = ["READINGS", "InitialState", "fig6_shape", "modal_initial", "phi_shape"]
 
-READINGS = ("issue", "bumpless", "smooth")
+READINGS = ("input-step", "bumpless", "smooth")
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,7 @@ class InitialState:
 
 
 def phi_shape(x, l):
-    """The issue's Fig. 6 perturbation phi(x) = x - 3x^2/(2l) + x^3/(2l^2) (phi'(0) = 1)."""
+    """The input-step Fig. 6 perturbation phi(x) = x - 3x^2/(2l) + x^3/(2l^2) (phi'(0) = 1)."""
     x = np.asarray(x, dtype=float)
     return x - 1.5 * x**2 / l + 0.5 * x**3 / l**2
 
@@ -87,10 +87,10 @@ def _smooth_coefficients(k: float, l: float):
     raise InputError(f"no smooth Fig. 6 shape exists for k = {k:g}")  # pragma: no cover
 
 
-def fig6_shape(x, arm: Arm, k: float, reading: str = "issue"):
+def fig6_shape(x, arm: Arm, k: float, reading: str = "input-step"):
     """The perturbation shape per unit Delta_theta of a reading, at positions x [m]."""
     x = np.asarray(x, dtype=float)
-    if reading in ("issue", "bumpless"):
+    if reading in ("input-step", "bumpless"):
         return phi_shape(x, arm.length)
     m, c = _smooth_coefficients(k, arm.length)
     return sum(cj * np.sin(mj * np.pi * x / arm.length) for mj, cj in zip(m, c, strict=True))
@@ -126,7 +126,7 @@ def _root_moment(func, arm: Arm) -> float:
 
 
 def modal_initial(arm: Arm, k: float, N: int, *, steady_lambda=None, delta_theta: float = 0.0,
-                  reading: str = "issue", initial: InitialState | None = None, d0: float = 0.0) -> InitialModal:
+                  reading: str = "input-step", initial: InitialState | None = None, d0: float = 0.0) -> InitialModal:
     """The initial state in modal coordinates (N modes) for the options of :func:`flexarm.simulate.simulate`.
 
     ``d0`` is the input disturbance at t = 0: a steady state keeps the plant input
@@ -150,7 +150,7 @@ def modal_initial(arm: Arm, k: float, N: int, *, steady_lambda=None, delta_theta
     u_c = U - d0
     mismatch = 0.0
     if dth != 0.0:
-        if reading in ("issue", "bumpless"):
+        if reading in ("input-step", "bumpless"):
             dU = 3.0 * EI * dth / l
             eta += dU
             if reading == "bumpless":

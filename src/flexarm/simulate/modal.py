@@ -19,8 +19,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import zeta
 
-from ..arm import Arm
-from ..transfer import deflection_tf, transfer_function
+from ..model.arm import Arm
+from ..model.transfer import deflection_tf, transfer_function
 from .openloop import OUTPUT_KEYS, OpenLoopModel
 
 __all__ = ["modal_plant"]

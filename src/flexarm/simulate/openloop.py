@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..arm import Arm
+from ..model.arm import Arm
 
 __all__ = ["OUTPUT_KEYS", "OpenLoopModel"]
 

@@ -22,8 +22,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..arm import Arm
-from ..transfer import transfer_function
+from ..model.arm import Arm
+from ..model.transfer import transfer_function
 from .openloop import OUTPUT_KEYS, OpenLoopModel
 
 __all__ = ["product_plant", "product_residues"]

@@ -24,10 +24,10 @@ def fig5(t_end: float = 2.0) -> dict:
     return {"k": paper.K_SIM, "ki": paper.K_I, "t_end": t_end, "reference": exponential(1.0, 10.0)}
 
 
-def fig6(reading: str = "issue", t_end: float = 2.0) -> dict:
+def fig6(reading: str = "input-step", t_end: float = 2.0) -> dict:
     """Fig. 6, disturbance rejection: the 1 N steady state with ``theta(0) - theta_ss = -0.2 rad``.
 
-    ``reading`` selects how the offset is realised (``"issue"``, ``"bumpless"``, ``"smooth"``;
+    ``reading`` selects how the offset is realised (``"input-step"``, ``"bumpless"``, ``"smooth"``;
     :mod:`flexarm.simulate.initial`).
     """
     lam = paper.FINAL_VALUES["lambda"]

@@ -1,0 +1,82 @@
+"""The closed-form static solution of the constrained arm (Eqs. 1-5 at rest).
+
+At rest the link is a beam with w(0) = w(l) = 0, w_xx(l) = 0 and a root
+moment u = EI v_xx(0) = -EI w_xx(0); the shear is constant, so for a contact
+force lambda (``docs/derivation.md``):
+
+* ``u = tau = lambda l`` (theta_ddot = 0), ``v_xx(0) = lambda l / EI``,
+* ``EI v_xxx(0) = -lambda`` (so y = lambda for every k),
+* ``theta = lambda l^2 / (3 EI)``,
+* ``v(x) = (lambda l^3/EI)(xb^2/2 - xb^3/6)``,
+  ``w(x) = (lambda l^3/EI)(xb/3 - xb^2/2 + xb^3/6)``, xb = x/l.
+
+For the paper's arm and lambda = 1 N this gives the printed final values of
+Sec. 3: 0.85 N m, 0.157 1/m, 4.439e-2 rad.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..validation import check_finite
+from .arm import PAPER_ARM, Arm
+
+__all__ = ["StaticSolution", "static_solution"]
+
+
+@dataclass(frozen=True)
+class StaticSolution:
+    """Steady state for a contact force ``lam`` [N] on ``arm``."""
+
+    arm: Arm
+    lam: float
+
+    @property
+    def u(self) -> float:
+        """Root bending moment EI v_xx(0) [N m] (= tau at rest)."""
+        return self.lam * self.arm.length
+
+    @property
+    def tau(self) -> float:
+        """Joint torque [N m]."""
+        return self.u
+
+    @property
+    def vxx0(self) -> float:
+        """Root curvature v_xx(0) [1/m]."""
+        return self.u / self.arm.EI
+
+    @property
+    def shear(self) -> float:
+        """Root shear force EI v_xxx(0) [N]."""
+        return -self.lam
+
+    @property
+    def theta(self) -> float:
+        """Joint angle [rad]."""
+        return self.lam * self.arm.length**2 / (3.0 * self.arm.EI)
+
+    def y(self, k: float) -> float:
+        """The output of Eq. (18): equals lambda at rest for every k."""
+        return (k - 1.0) * (self.shear + self.lam) + self.lam
+
+    def v(self, x):
+        """Deflection v(x) [m] relative to the hub frame."""
+        xb = np.asarray(x, dtype=float) / self.arm.length
+        return self.lam * self.arm.length**3 / self.arm.EI * (xb**2 / 2 - xb**3 / 6)
+
+    def w(self, x):
+        """Neutral-axis position w(x) = x theta - v(x) [m] (Eq. 1)."""
+        x = np.asarray(x, dtype=float)
+        return x * self.theta - self.v(x)
+
+    def to_dict(self) -> dict:
+        return {"lambda": self.lam, "u": self.u, "tau": self.tau, "vxx0": self.vxx0, "shear": self.shear,
+                "theta": self.theta}
+
+
+def static_solution(lam: float = 1.0, arm: Arm = PAPER_ARM) -> StaticSolution:
+    """Static solution for contact force ``lam`` [N] (default 1 N, the paper's Fig. 5 limit)."""
+    return StaticSolution(arm, check_finite("lambda", lam))

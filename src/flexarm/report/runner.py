@@ -1,0 +1,569 @@
+"""The reproduction report: ordered study steps, run in isolation, written whole or not at all.
+
+A *step* is a function of a :class:`Context` that returns a
+:class:`StepResult` -- its numbers, tables (:class:`Table`, written as CSV),
+figures (:class:`Plot`, a matplotlib Figure with a caption, written as PNG and
+SVG and embedded in the page) and :class:`~flexarm.report.claims.Claim` records.
+Steps are registered in order in a :class:`StepList` (the study is
+:data:`flexarm.report.steps.STEPS`); ``docs/report.md`` explains how to add one.
+
+:func:`run_steps` runs them with a rich progress display on stderr and
+records each step's wall time. A step that raises is marked ``"failed"`` with
+its error and traceback; the other steps still run and keep their results.
+:func:`write_report` writes ``index.html``, ``results.json``, ``tables/*.csv``
+and ``figures/*.png|svg`` into a temporary sibling directory and swaps it into
+place at the end, so an interrupted run never leaves a half-written report
+and never loses the previous one. A directory that exists, is not empty and
+was not written by a previous report (no :data:`MARKER` file, or files the
+previous report did not write) is refused, never overwritten.
+"""
+
+from __future__ import annotations
+
+import csv
+import ctypes
+import ctypes.util
+import datetime as _dt
+import io
+import json
+import math
+import multiprocessing
+import os
+import pickle
+import platform
+import re
+import shutil
+import sys
+import time
+import traceback
+import uuid
+import warnings
+from concurrent.futures import Future, ProcessPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..model.arm import PAPER_ARM, Arm
+from .claims import FINDING, VERDICTS, Claim
+from ..fileio import json_ready
+from ..validation import InputError
+from .step import Context, Plot, Step, StepRecord, StepResult, Table, _check_name
+
+__all__ = [
+    "MARKER",
+    "SCHEMA",
+    "Report",
+    "check_out_dir",
+    "run_report",
+    "run_steps",
+    "software_versions",
+    "write_report",
+]
+
+#: marker file that identifies a directory written by ``flexarm reproduce``
+MARKER = ".flexarm-report"
+#: version of the results.json layout (``docs/user-guide.md`` documents it)
+SCHEMA = "flexarm.reproduce/1"
+#: PNG resolution of the report's figures
+DPI = 120
+
+
+def _render(fig) -> dict:
+    """PNG and SVG of ``fig``.
+
+    A figure with a layout engine (constrained/tight) is laid out once, on the
+    PNG draw, and the SVG reuses that layout; only figures without one get
+    ``bbox_inches="tight"`` (an extra draw pass). Rendering is most of the
+    report's run time.
+    """
+    import matplotlib
+
+    out = {}
+    laid_out = fig.get_layout_engine() is not None
+    with matplotlib.rc_context({"svg.hashsalt": "flexarm"}):  # reproducible SVG ids
+        for fmt in ("png", "svg"):
+            buf = io.BytesIO()
+            meta = {"Date": None} if fmt == "svg" else {"Software": None}
+            fig.savefig(buf, format=fmt, dpi=DPI, bbox_inches=None if laid_out else "tight", metadata=meta)
+            out[fmt] = buf.getvalue()
+            if laid_out:
+                fig.set_layout_engine("none")  # keep the positions computed for the PNG
+    return out
+
+
+def _render_pickled(data: bytes) -> dict:
+    return _render(pickle.loads(data))
+
+
+class _Renderer:
+    """Renders step figures to PNG and SVG, in a second process when there is a second core.
+
+    Drawing the figures is about half of the report's run time, so it runs
+    beside the computation of the next steps: each figure is pickled to one
+    worker process (forked before any display thread starts). With one core,
+    no ``fork``, or a figure that cannot be pickled, it renders in-process.
+    """
+
+    def __init__(self, parallel: bool | None = None):
+        self.pool = None
+        if parallel is None:
+            parallel = (os.cpu_count() or 1) > 1 and "fork" in multiprocessing.get_all_start_methods()
+        if parallel:
+            try:
+                self.pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("fork"))
+                self.pool.submit(int).result()  # start the worker now
+            except (OSError, ValueError, RuntimeError):  # pragma: no cover - no processes here
+                self.pool = None
+
+    def submit(self, fig) -> Future:
+        if self.pool is not None:
+            try:
+                return self.pool.submit(_render_pickled, pickle.dumps(fig))
+            except (pickle.PicklingError, TypeError, AttributeError, RuntimeError):
+                pass  # not picklable (or the pool is gone): draw it here
+        fut: Future = Future()
+        try:
+            fut.set_result(_render(fig))
+        except Exception as e:  # noqa: BLE001 -- reported as the step's failure when collected
+            fut.set_exception(e)
+        return fut
+
+    def close(self) -> None:
+        if self.pool is not None:
+            self.pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _collect_images(rec: StepRecord) -> None:
+    """Wait for a step's figures; a figure that fails to render fails its step."""
+    for n, im in rec.images.items():
+        fut = im.pop("future", None)
+        if fut is None:
+            continue
+        try:
+            im.update(fut.result())
+        except Exception as e:  # noqa: BLE001
+            rec.status, rec.result = "failed", None
+            rec.error = f"rendering figure {n!r} failed: {type(e).__name__}: {e}"
+            rec.traceback = "".join(traceback.format_exception(e, limit=-8))
+    if rec.status == "failed":
+        rec.images = {}
+
+
+def _check_number(path: str, v):
+    if isinstance(v, dict):
+        for k, x in v.items():
+            _check_number(f"{path}.{k}", x)
+    elif isinstance(v, (list, tuple)):
+        for i, x in enumerate(v):
+            _check_number(f"{path}[{i}]", x)
+    elif isinstance(v, float) and math.isnan(v):
+        raise ValueError(f"number {path} is NaN")
+    elif hasattr(v, "tolist") and not isinstance(v, (str, bytes)):  # numpy arrays and scalars
+        _check_number(path, v.tolist())
+
+
+def _validate(step: Step, res, seen_claims: dict, records: dict) -> None:
+    if not isinstance(res, StepResult):
+        raise TypeError(f"step {step.name!r} must return a StepResult, got {type(res).__name__}")
+    for kind, items, cls in (("table", res.tables, Table), ("figure", res.figures, Plot)):
+        for n, item in items.items():
+            _check_name(kind, n)
+            if not isinstance(item, cls):
+                raise TypeError(f"{kind} {n!r} must be a {cls.__name__}, got {type(item).__name__}")
+    for n, v in res.numbers.items():
+        _check_number(n, v)
+    ids = set()
+    for c in res.claims:
+        if not isinstance(c, Claim):
+            raise TypeError(f"claims must be Claim records, got {type(c).__name__}")
+        if c.verdict not in VERDICTS and c.verdict != FINDING:
+            raise ValueError(f"claim {c.id!r} has an unknown verdict {c.verdict!r}")
+        if c.id in ids or c.id in seen_claims:
+            other = step.name if c.id in ids else seen_claims[c.id]
+            raise ValueError(f"claim id {c.id!r} is already used by step {other!r}")
+        ids.add(c.id)
+        fig = c.evidence.get("figure")
+        if fig:
+            owner, _, fname = fig.rpartition("/")
+            owner = owner or step.name
+            ok = (fname in res.figures) if owner == step.name else (
+                owner in records and fname in records[owner].images)
+            if not ok:
+                raise ValueError(f"claim {c.id!r} refers to figure {fig!r}, which does not exist")
+            c.evidence["figure"] = f"{owner}/{fname}"
+        c.step = step.name
+
+
+def run_steps(ctx: Context, steps, *, progress: bool = True) -> list:
+    """Run ``steps`` in order; return their :class:`StepRecord` list.
+
+    Each step's exceptions are caught (status ``"failed"``, error and
+    traceback kept) so the other steps still run; warnings raised in a step
+    are recorded with it. ``KeyboardInterrupt`` stops the run.
+    """
+    steps = list(steps)
+    seen_claims: dict = {}
+    records = []
+    renderer = _Renderer()
+    display = _Progress(len(steps)) if progress else None
+    try:
+        for st in steps:
+            rec = StepRecord(st.name, st.title, section=st.section)
+            if display:
+                display.start(st)
+            _run_one(st, rec, ctx, seen_claims, renderer)
+            ctx.records[st.name] = rec
+            records.append(rec)
+            if display:
+                display.done(rec)
+        for rec in records:
+            _collect_images(rec)
+    finally:
+        if display:
+            display.stop()
+        renderer.close()
+    return records
+
+
+def _run_one(st: Step, rec: StepRecord, ctx: Context, seen_claims: dict, renderer: _Renderer) -> None:
+    if st.certified and not ctx.certified:
+        rec.status, rec.note = "skipped", "runs only with --certified"
+        return
+    if st.robustness and not ctx.robustness:
+        rec.status, rec.note = "skipped", "runs only with --robustness"
+        return
+    if st.skip_quick and ctx.quick:
+        rec.status, rec.note = "skipped", "not run with --quick"
+        return
+    for n in st.needs:
+        dep = ctx.records.get(n)
+        if dep is not None and dep.status == "skipped":
+            rec.status, rec.note = "skipped", f"needs step {n!r}, which was skipped ({dep.note})"
+            return
+    t0 = time.perf_counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            for n in st.needs:
+                ctx.result(n)
+            res = st.func(ctx)
+            _validate(st, res, seen_claims, ctx.records)
+            images = {n: {"future": renderer.submit(p.figure), "caption": p.caption} for n, p in res.figures.items()}
+        except Exception as e:  # noqa: BLE001 -- isolation is the point: record it, go on
+            rec.status = "failed"
+            rec.error = f"{type(e).__name__}: {e}"
+            rec.traceback = traceback.format_exc(limit=-8)
+        else:
+            rec.status, rec.result, rec.images = "ok", res, images
+            for n in res.figures:
+                res.figures[n].figure = None  # rendered; let matplotlib free it
+            for c in res.claims:
+                seen_claims[c.id] = st.name
+    rec.seconds = time.perf_counter() - t0
+    msgs = []
+    for w in caught:
+        m = f"{w.category.__name__}: {w.message} ({Path(w.filename).name}:{w.lineno})"
+        if m not in msgs:
+            msgs.append(m)
+    rec.warnings = msgs
+
+
+class _Progress:
+    """rich progress on stderr: a bar over the steps and one line per finished step."""
+
+    def __init__(self, total: int):
+        from rich.console import Console
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            SpinnerColumn,
+            TextColumn,
+            TimeElapsedColumn,
+        )
+
+        self.console = Console(stderr=True, highlight=False)
+        self.progress = Progress(SpinnerColumn(), TextColumn("{task.description}"), BarColumn(),
+                                 MofNCompleteColumn(), TimeElapsedColumn(), console=self.console, transient=True)
+        self.task = self.progress.add_task("reproduce", total=total)
+        self.progress.start()
+
+    def start(self, st: Step) -> None:
+        self.progress.update(self.task, description=f"{st.name}: {st.title}")
+
+    def done(self, rec: StepRecord) -> None:
+        mark = {"ok": "[green]ok[/]", "failed": "[bold red]FAILED[/]", "skipped": "[yellow]skipped[/]"}[rec.status]
+        extra = f" -- {rec.error}" if rec.error else (f" -- {rec.note}" if rec.note else "")
+        from rich.markup import escape
+
+        self.progress.console.print(f"  {mark} {rec.name} ({rec.seconds:.2f} s){escape(extra)}")
+        self.progress.advance(self.task)
+
+    def stop(self) -> None:
+        self.progress.stop()
+
+
+# ---------------------------------------------------------------------------
+# the report
+# ---------------------------------------------------------------------------
+
+
+def software_versions() -> dict:
+    """Versions of Python, the numerical stack, flexarm and the platform."""
+    from importlib import metadata
+
+    from .._version import __version__
+
+    out = {"python": platform.python_version(), "flexarm": __version__}
+    for dist in ("numpy", "scipy", "matplotlib", "rich", "click", "control", "python-flint", "dask", "mpmath"):
+        try:
+            out[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            if dist in ("numpy", "scipy", "matplotlib"):
+                out[dist] = "unknown"
+    out["platform"] = platform.platform()
+    out["machine"] = platform.machine()
+    out["cpu_count"] = os.cpu_count()
+    return out
+
+
+@dataclass
+class Report:
+    """A finished run: options, arm, step records and the claims they produced."""
+
+    arm: Arm
+    records: list
+    options: dict
+    created: str
+    seconds: float
+    software: dict
+    command: str
+
+    def _all_claims(self) -> list:
+        out = []
+        for r in self.records:
+            if r.result is not None:
+                out.extend(r.result.claims)
+        return out
+
+    @property
+    def claims(self) -> list:
+        """The claims of the paper (with their verdicts), in report order; findings excluded."""
+        return [c for c in self._all_claims() if not c.is_finding]
+
+    @property
+    def findings(self) -> list:
+        """Results beyond the paper (kind ``"finding"``), in report order."""
+        return [c for c in self._all_claims() if c.is_finding]
+
+    @property
+    def failed(self) -> list:
+        return [r for r in self.records if r.status == "failed"]
+
+    def summary(self) -> dict:
+        claims = self.claims
+        verdicts = {v: sum(c.verdict == v for c in claims) for v in VERDICTS}
+        return {
+            "claims": len(claims),
+            "verdicts": verdicts,
+            "errata": sum(c.is_erratum for c in claims),
+            "findings": len(self.findings),
+            "steps": len(self.records),
+            "steps_ok": sum(r.status == "ok" for r in self.records),
+            "steps_failed": [r.name for r in self.failed],
+            "steps_skipped": [r.name for r in self.records if r.status == "skipped"],
+            "seconds": self.seconds,
+        }
+
+    def certified_info(self) -> dict:
+        avail = self.options.get("certified_steps", [])
+        info = {"requested": bool(self.options.get("certified")), "steps": avail}
+        if not avail:
+            info["note"] = "no certified (interval-arithmetic) step is available yet; all results are floating point"
+        return info
+
+    def robustness_info(self) -> dict:
+        """Whether the steps beyond the paper (``--robustness``) were requested, and which exist."""
+        return {"requested": bool(self.options.get("robustness")), "steps": self.options.get("robustness_steps", [])}
+
+    def to_json(self) -> dict:
+        return json_ready({
+            "schema": SCHEMA,
+            "title": "Reproduction and audit of Liu & Lin (2013), Trans. CSME 37(3)",
+            "created": self.created,
+            "command": self.command,
+            "options": {k: v for k, v in self.options.items() if k not in ("certified_steps", "robustness_steps")},
+            "arm": {**self.arm.to_dict(), "is_paper_arm": self.arm.is_paper_arm},
+            "software": self.software,
+            "summary": self.summary(),
+            "certified": self.certified_info(),
+            "robustness": self.robustness_info(),
+            "claims": [c.to_dict() for c in self.claims],
+            "findings": [c.to_dict() for c in self.findings],
+            "steps": {r.name: r.to_dict() for r in self.records},
+            "timings": [{"step": r.name, "status": r.status, "seconds": r.seconds} for r in self.records],
+            "total_seconds": self.seconds,
+        })
+
+
+def run_report(arm: Arm = PAPER_ARM, *, quick: bool = False, certified: bool = False, robustness: bool = False,
+               steps=None, progress: bool = True, command: str = "", params: str | None = None) -> Report:
+    """Run the study (default :data:`flexarm.report.steps.STEPS`) and return the :class:`Report`.
+
+    ``certified`` / ``robustness`` also run the steps registered with
+    ``certified=True`` / ``robustness=True`` (otherwise they are listed as
+    skipped). Nothing is written; see :func:`write_report`.
+    """
+    if steps is None:
+        from .steps import STEPS as steps
+    steps = list(steps)
+    ctx = Context(arm=arm, quick=quick, certified=certified, robustness=robustness)
+    created = _dt.datetime.now(_dt.UTC).replace(microsecond=0).isoformat().replace("+00:00", "Z")
+    t0 = time.perf_counter()
+    records = run_steps(ctx, steps, progress=progress)
+    seconds = time.perf_counter() - t0
+    options = {"quick": quick, "certified": certified, "robustness": robustness, "params": params,
+               "certified_steps": [s.name for s in steps if s.certified],
+               "robustness_steps": [s.name for s in steps if s.robustness]}
+    return Report(arm, records, options, created, seconds, software_versions(),
+                  command or "flexarm reproduce")
+
+
+# ---------------------------------------------------------------------------
+# writing: refuse foreign directories, stage, swap
+# ---------------------------------------------------------------------------
+
+
+def _marker_files(out: Path) -> list | None:
+    m = out / MARKER
+    if not m.is_file():
+        return None
+    try:
+        data = json.loads(m.read_text(encoding="utf-8"))
+        files = data["files"]
+        if data.get("generator") != "flexarm reproduce" or not isinstance(files, list):
+            return None
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    return [str(f) for f in files]
+
+
+def check_out_dir(out) -> Path:
+    """Check that ``out`` may be (re)written; raise :class:`InputError` otherwise.
+
+    Allowed: a path that does not exist, an empty directory, or a directory
+    written by a previous report (its :data:`MARKER` lists every file in it).
+    Refused: a file, a non-empty directory without the marker, a report
+    directory holding files the report did not write, the current directory
+    or one of its parents.
+    """
+    out = Path(out)
+    label = str(out)
+    if out.exists() or out.is_symlink():
+        if out.is_symlink():
+            raise InputError(f"--out {label!r} is a symbolic link; give the real directory")
+        if not out.is_dir():
+            raise InputError(f"--out {label!r} exists and is not a directory; choose a directory for the report")
+        cwd = Path.cwd().resolve()
+        res = out.resolve()
+        if res == cwd or res in cwd.parents:
+            raise InputError(f"--out {label!r} is the current directory or contains it; choose a subdirectory "
+                             "such as 'report'")
+        entries = list(out.iterdir())
+        if not entries:
+            return out
+        files = _marker_files(out)
+        if files is None:
+            raise InputError(f"--out {label!r} is an existing directory that is not a flexarm report (no valid "
+                             f"{MARKER} marker); refusing to overwrite it: choose a new or empty directory")
+        known = set(files) | {MARKER}
+        extra = sorted(str(p.relative_to(out)) for p in out.rglob("*")
+                       if not p.is_dir() and str(p.relative_to(out)) not in known)
+        if extra:
+            shown = ", ".join(extra[:5]) + (" ..." if len(extra) > 5 else "")
+            raise InputError(f"--out {label!r} holds files that the previous report did not write ({shown}); "
+                             "refusing to delete them: move them away or choose another directory")
+    return out
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Atomically exchange two directories (Linux renameat2 RENAME_EXCHANGE); False if unsupported."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+        fn = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    fn.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint]
+    at_fdcwd, rename_exchange = -100, 2
+    rc = fn(at_fdcwd, os.fsencode(str(a)), at_fdcwd, os.fsencode(str(b)), rename_exchange)
+    return rc == 0
+
+
+def write_report(report: Report, out) -> Path:
+    """Write the report into directory ``out``, replacing a previous report atomically.
+
+    Layout: ``index.html``, ``results.json``, ``tables/<step>-<name>.csv``,
+    ``figures/<step>-<name>.png|svg`` and the :data:`MARKER` file. Everything
+    is written into a temporary sibling directory first; only when it is
+    complete does it take the place of ``out`` (an atomic exchange on Linux,
+    two renames elsewhere), so an interrupted run leaves the previous report
+    untouched.
+    """
+    from .html import render_html
+
+    out = check_out_dir(out)
+    parent = out.parent if str(out.parent) else Path(".")
+    stage = parent / f".{out.name}.new-{os.getpid()}-{uuid.uuid4().hex[:8]}"
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        stage.mkdir()
+    except OSError as e:
+        raise InputError(f"cannot write the report in {str(parent)!r}: {e.strerror or e}") from None
+    try:
+        files = []
+
+        def put(rel: str, data) -> None:
+            p = stage / rel
+            p.parent.mkdir(parents=True, exist_ok=True)
+            if isinstance(data, bytes):
+                p.write_bytes(data)
+            else:
+                p.write_text(data, encoding="utf-8", newline="")
+            files.append(rel)
+
+        for rec in report.records:
+            if rec.result is None:
+                continue
+            for n, t in rec.result.tables.items():
+                put(f"tables/{rec.name}-{n}.csv", t.to_csv())
+            for n, im in rec.images.items():
+                put(f"figures/{rec.name}-{n}.png", im["png"])
+                put(f"figures/{rec.name}-{n}.svg", im["svg"])
+        put("results.json", json.dumps(report.to_json(), indent=2) + "\n")
+        put("index.html", render_html(report))
+        marker = {"generator": "flexarm reproduce", "schema": SCHEMA, "created": report.created,
+                  "files": sorted(files)}
+        (stage / MARKER).write_text(json.dumps(marker, indent=2) + "\n", encoding="utf-8")
+        _swap_into_place(stage, out)
+    except BaseException:
+        shutil.rmtree(stage, ignore_errors=True)
+        raise
+    return out
+
+
+def _swap_into_place(stage: Path, out: Path) -> None:
+    if not out.exists():
+        os.rename(stage, out)
+        return
+    if _exchange(stage, out):
+        shutil.rmtree(stage, ignore_errors=True)  # stage now holds the previous report
+        return
+    old = out.parent / f".{out.name}.old-{os.getpid()}-{uuid.uuid4().hex[:8]}"
+    os.rename(out, old)
+    try:
+        os.rename(stage, out)
+    except BaseException:
+        os.rename(old, out)
+        raise
+    shutil.rmtree(old, ignore_errors=True)

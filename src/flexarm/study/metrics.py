@@ -1,0 +1,245 @@
+r"""The metrics of one study point: the exact stability verdicts and, optionally, step-response metrics.
+
+:func:`evaluate_point` gives the exact metrics :data:`BASE_METRICS` of a point (``minimum_phase,
+passive, stability_degree, stable, ...``): without implementation errors from G_yu (Eq. 20), the
+numbers of ``flexarm closedloop``; otherwise from :class:`flexarm.control.robust.RobustPlant`. ``stable``
+means stability degree > 0 (exponentially stable). Extra metrics are :class:`Metric` objects in the
+registry :data:`METRICS` (:func:`register_metric`); the built-in ``response`` metric simulates the
+response to the reference of Eq. (31) with an engine of :mod:`flexarm.simulate` and reduces it with
+:func:`step_metrics` (overshoot, settling time, peak torque; not the report's
+:func:`flexarm.simulate.metrics.step_metrics`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.arm import Arm
+from ..validation import InputError, check_count, check_finite
+
+__all__ = ["BASE_METRICS", "METRICS", "Metric", "evaluate_point", "metric_columns", "register_metric", "step_metrics"]
+
+#: the exact metrics of every point, in the table's column order
+BASE_METRICS = ("minimum_phase", "passive", "stability_degree", "stability_degree_per_s", "stable", "attained",
+                "limited_by", "k_eff", "gain", "T")
+
+
+@dataclass(frozen=True)
+class Metric:
+    """A pluggable metric: ``compute(point, options) -> dict`` of the ``columns``; ``check(spec)`` before work."""
+
+    name: str
+    columns: tuple
+    compute: object
+    check: object = lambda spec: None
+    description: str = ""
+
+
+#: the extra metrics a study can ask for, by name (:func:`register_metric`)
+METRICS: dict[str, Metric] = {}
+
+
+def register_metric(metric: Metric) -> None:
+    """Make an extra metric available to studies (``metrics=(name,)``)."""
+    METRICS[metric.name] = metric
+
+
+def _arm_of(point: dict) -> Arm:
+    return Arm(point["rho"], point["length"], point["EI"], point["hub_inertia"], name="study point")
+
+
+def _is_nominal(point: dict) -> bool:
+    return (point["delta_inertia"] == 0 and point["g_lambda"] == 1 and point["g_shear"] == 1
+            and point["delay"] == 0 and point["damping"] == 0)
+
+
+def evaluate_point(point: dict, metrics=(), options: dict | None = None) -> dict:
+    """The metrics of one point ``{name: value}`` (all :data:`~flexarm.study.params.COLUMNS`).
+
+    Without implementation errors the plant is G_yu (Eq. 20) and the numbers
+    are those of :func:`flexarm.control.closed_loop_poles` (``flexarm
+    closedloop``); otherwise :class:`flexarm.control.robust.RobustPlant`.
+    """
+    from ..control.regime import k_regime
+    from ..control.robust import RobustPlant, robust_stability_degree
+    from ..control.stability import stability_degree
+
+    arm = _arm_of(point)
+    k, ki = float(point["k"]), float(point["ki"])
+    if _is_nominal(point):
+        mp, passive, _ = k_regime(k)
+        sd = stability_degree(k, ki, arm=arm)
+        ke, g = k, 1.0
+    else:
+        plant = RobustPlant(k, arm, point["delta_inertia"], point["g_lambda"], point["g_shear"], point["delay"],
+                            point["damping"])
+        mp, passive = plant.minimum_phase, plant.passive
+        sd = robust_stability_degree(plant, ki)
+        ke, g = plant.k_eff, plant.gain
+    out = {"minimum_phase": bool(mp), "passive": bool(passive), "stability_degree": float(sd.value),
+           "stability_degree_per_s": float(sd.per_second), "stable": bool(sd.value > 0),
+           "attained": bool(sd.attained), "limited_by": str(sd.limited_by), "k_eff": float(ke), "gain": float(g),
+           "T": float(arm.T)}
+    for m in metrics:
+        out.update(METRICS[m].compute(point, dict((options or {}).get(m, {}))))
+    return out
+
+
+# -- the response metric (simulation engines of flexarm.simulate) -------------
+
+
+def step_metrics(t, lam, tau, *, target: float = 1.0, band: float = 0.02) -> dict:
+    """Overshoot, settling time and peak torque of a step response.
+
+    Parameters
+    ----------
+    t : array_like
+        Times [s], increasing.
+    lam : array_like
+        Contact force lambda(t) [N] for a step of the reference to ``target`` N.
+    tau : array_like
+        Joint torque tau(t) [N m].
+    band : float
+        Settling band, fraction of the target (2 %).
+
+    Returns
+    -------
+    dict
+        ``overshoot`` (fraction of the target, >= 0), ``settling_time`` [s]
+        (last exit from the band; inf if the response is outside it at the
+        end), ``peak_torque`` [N m] (max |tau|).
+    """
+    t, lam, tau = (np.asarray(v, dtype=float) for v in (t, lam, tau))
+    if not (t.ndim == 1 and t.size >= 2 and lam.shape == t.shape and tau.shape == t.shape):
+        raise InputError("step_metrics needs 1-D t, lambda, tau of one length >= 2")
+    target = check_finite("target", target)
+    if target == 0:
+        raise InputError("step_metrics: the target must be nonzero")
+    e = np.abs(lam - target) > band * abs(target)
+    e |= ~np.isfinite(lam)
+    if e[-1]:
+        ts = math.inf
+    else:
+        out = np.flatnonzero(e)
+        ts = float(t[out[-1] + 1]) if out.size else float(t[0])
+    with np.errstate(invalid="ignore"):
+        os_ = float(max(0.0, np.nanmax((lam - target) / target))) if np.any(np.isfinite(lam)) else math.inf
+    pk = float(np.nanmax(np.abs(tau))) if np.any(np.isfinite(tau)) else math.inf
+    return {"overshoot": os_, "settling_time": ts, "peak_torque": pk}
+
+
+def _reference(opts):
+    """Output times and the reference samples: Eq. (31) ``step (1 - exp(-10 t))`` (default) or a step.
+
+    The step from rest excites every mode through the kink of u at t = 0: its peak torque (tau contains
+    I_h theta_ddot) depends on the resolution (64 vs 512 modes: 1.97 vs 5.83 N m); with Eq. (31) the
+    metrics converge (modal 64/512 modes and FE 32/64 elements agree to 1e-5).
+    """
+    t = np.linspace(0.0, float(opts.get("t_end", 2.0)), int(opts.get("samples", 2001)))
+    step = float(opts.get("step", 1.0))
+    if opts.get("reference", "eq31") == "step":
+        return t, np.full(t.size, step), step
+    return t, step * -np.expm1(-10.0 * t), step
+
+
+def _engine_fe(point, opts):
+    from ..simulate.fem import simulate_fem
+
+    t, yd, step = _reference(opts)
+    r = simulate_fem(_arm_of(point), float(point["k"]), float(point["ki"]), t, yd,
+                     elements=int(opts.get("elements", 16)), residual_inertia=float(point["delta_inertia"]),
+                     estimate_error=False)
+    return r["t"], r["lambda"], r["tau"], step
+
+
+def _engine_modal(point, opts):
+    """The modal engine (``flexarm.simulate.simulate(method="modal")``).
+
+    Sensor gain errors are exact through ``G = g G_yu(k')``: the loop ``u = (k_I l/s)(y_d - g y(k'))``
+    is the loop of ``(k', k_I g)`` with the reference ``y_d/g`` (so lambda settles at ``step/g``).
+    """
+    from .. import simulate as sim
+    from ..control.robust import effective_weight
+
+    ke, g = effective_weight(point["k"], point["g_lambda"], point["g_shear"])
+    t, yd, step = _reference(opts)
+    r = sim.simulate(ke, float(point["ki"]) * g, float(t[-1]), arm=_arm_of(point), reference=(t, yd / g),
+                     method="modal", modes=int(opts.get("modes", 128)), t=t, estimate_error=False)
+    return r.t, r.lam, r.tau, step / g
+
+
+def _response_engines() -> dict:
+    """Available engines: ``fe`` (flexarm.simulate.fem) and ``modal`` (flexarm.simulate.simulate)."""
+    out = {}
+    try:
+        import flexarm.simulate.fem  # noqa: F401
+
+        out["fe"] = _engine_fe
+    except ImportError:  # pragma: no cover
+        pass
+    try:
+        from .. import simulate as _sim
+    except ImportError:  # pragma: no cover
+        _sim = None
+    if _sim is not None and callable(getattr(_sim, "simulate", None)):
+        out["modal"] = _engine_modal
+    return out
+
+
+def _response_compute(point, opts):
+    engines = _response_engines()
+    name = opts.get("engine") or ("modal" if "modal" in engines else "fe")
+    t, lam, tau, step = engines[name](point, opts)
+    return step_metrics(t, lam, tau, target=step)
+
+
+def _response_check(spec):
+    """The options of the response metric and the engine's model, checked on the whole spec (a StudySpec)."""
+    engines = _response_engines()
+    if not engines:
+        raise InputError("the response metric needs flexarm.simulate (not importable)")
+    opts = dict(spec.response)
+    extra = set(opts) - {"engine", "t_end", "samples", "elements", "modes", "step", "reference"}
+    if extra:
+        raise InputError(f"[sweep.response]: unknown option(s) {', '.join(sorted(extra))} "
+                         "(allowed: engine, t_end, samples, elements, modes, step, reference)")
+    if opts.get("reference", "eq31") not in ("eq31", "step"):
+        raise InputError(f"[sweep.response] reference must be 'eq31' or 'step', got {opts['reference']!r}")
+    name = opts.get("engine") or ("modal" if "modal" in engines else "fe")
+    if name not in engines:
+        raise InputError(f"response engine {name!r} is not available (available: {', '.join(engines)})")
+    if "t_end" in opts and not check_finite("t_end", opts["t_end"]) > 0:
+        raise InputError(f"[sweep.response] t_end must be > 0 s, got {opts['t_end']!r}")
+    check_count("samples", opts.get("samples", 2001), maximum=100_000)
+    check_count("elements", opts.get("elements", 16), maximum=512)
+    check_count("modes", opts.get("modes", 128), maximum=10_000)
+    if name == "modal":
+        cols = spec.points()
+        for p in ("delta_inertia", "delay", "damping"):
+            if np.any(cols[p] != 0):
+                raise InputError(f"the modal response engine simulates the loop without {p} (sensor gains are "
+                                 "exact); use engine = 'fe' for delta_inertia")
+    if name == "fe":
+        cols = spec.points()
+        for p in ("g_lambda", "g_shear"):
+            if np.any(cols[p] != 1):
+                raise InputError(f"the fe response engine models k, ki, the arm and delta_inertia only, not {p}")
+        for p in ("delay", "damping"):
+            if np.any(cols[p] != 0):
+                raise InputError(f"the fe response engine models k, ki, the arm and delta_inertia only, not {p}")
+
+
+register_metric(Metric("response", ("overshoot", "settling_time", "peak_torque"), _response_compute, _response_check,
+                       "response to y_d = 1 - exp(-10 t) N (Eq. 31) from rest: overshoot (fraction), 2% settling "
+                       "time [s], peak |tau| [N m]"))
+
+
+def metric_columns(metrics) -> tuple:
+    """The metric columns of a result table: :data:`BASE_METRICS`, then those of each extra metric."""
+    cols = list(BASE_METRICS)
+    for m in metrics:
+        cols += list(METRICS[m].columns)
+    return tuple(cols)

@@ -1,0 +1,241 @@
+r"""Running a study: its chunks of points as Dask tasks (or serially), each written at once; :func:`run_study`.
+
+The points of a :class:`~flexarm.study.spec.StudySpec` are cut into chunks of ``chunk_size``; each
+chunk is one task (:func:`run_chunk`, which evaluates its points with
+:func:`flexarm.study.metrics.evaluate_point`) on a Dask cluster -- a local one sized to the machine
+(processes, :data:`DEFAULT_PROCESSES`) or an existing one (``scheduler=ADDRESS``) -- or in this
+process (``executor="serial"``). The driver writes each finished chunk into the output directory
+(:mod:`flexarm.study.store`), so ``resume=True`` computes only the missing ones. A failing point
+raises :class:`SweepPointError` naming it; the study then ends with :class:`SweepError`, keeping
+the other chunks.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+import uuid
+from pathlib import Path
+
+import numpy as np
+
+from ..fileio import write_atomic, write_json
+from ..validation import InputError, check_count
+from .metrics import evaluate_point, metric_columns
+from .params import COLUMNS
+from .result import SweepResult
+from .spec import StudySpec
+from .store import chunk_path, concat_tables, parquet_bytes, prepare_out, write_manifest
+
+__all__ = ["DEFAULT_PROCESSES", "SweepError", "SweepPointError", "run_chunk", "run_study"]
+
+
+class SweepPointError(RuntimeError):
+    """A point of a chunk failed; carries the chunk, the point index and its parameters."""
+
+    def __init__(self, message, chunk=None, index=None, point=None):
+        super().__init__(message)
+        self.chunk, self.index, self.point = chunk, index, dict(point or {})
+
+    def __reduce__(self):
+        return (SweepPointError, (str(self), self.chunk, self.index, self.point))
+
+
+class SweepError(RuntimeError):
+    """The study finished with failed chunks (their results are missing; the rest is kept)."""
+
+
+def _varied_repr(point: dict, names) -> str:
+    return "{" + ", ".join(f"{n}={point[n]:.6g}" for n in names) + "}"
+
+
+def run_chunk(chunk: int, start: int, columns: dict, metrics=(), options=None, varied=()) -> dict:
+    """Evaluate the points of one chunk (a Dask task): returns the result columns.
+
+    ``columns`` holds the parameter values of the chunk's points (indices
+    ``start ..``). A failing point raises :class:`SweepPointError` naming it.
+    """
+    n = len(next(iter(columns.values())))
+    rows = []
+    for i in range(n):
+        point = {name: float(columns[name][i]) for name in COLUMNS}
+        try:
+            rows.append(evaluate_point(point, metrics, options))
+        except Exception as e:  # reported with the point, never swallowed
+            names = tuple(varied) or ("k", "ki")
+            raise SweepPointError(f"chunk {chunk}, point {start + i} {_varied_repr(point, names)}: "
+                                  f"{type(e).__name__}: {e}", chunk, start + i, point) from e
+    out = {"point": np.arange(start, start + n, dtype=np.int64), "chunk": np.full(n, chunk, dtype=np.int32)}
+    for name in COLUMNS:
+        out[name] = np.asarray(columns[name], dtype=float)
+    for c in metric_columns(metrics):
+        vals = [r[c] for r in rows]
+        out[c] = np.array(vals, dtype=object if isinstance(vals[0] if vals else 0.0, str) else None)
+    return out
+
+
+def _progress(total_chunks, total_points, enabled):
+    if not enabled:
+        return None
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    prog = Progress(TextColumn("[bold]sweep[/]"), BarColumn(), MofNCompleteColumn(), TextColumn("chunks"),
+                    TextColumn("{task.fields[rate]}"), TimeElapsedColumn(), console=Console(stderr=True),
+                    transient=False)
+    return prog
+
+
+def _make_client(scheduler, workers, processes):
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        return Client(scheduler, set_as_default=False), None
+    nw = workers or (os.cpu_count() or 1)
+    if processes:
+        cluster = LocalCluster(n_workers=nw, threads_per_worker=1, processes=True, dashboard_address=None)
+    else:
+        cluster = LocalCluster(n_workers=1, threads_per_worker=nw, processes=False, dashboard_address=None)
+    return Client(cluster, set_as_default=False), cluster
+
+
+#: default of ``processes`` for the local cluster (chosen from benchmarks/bench_sweep.py; docs/robustness.md)
+DEFAULT_PROCESSES = True
+
+
+def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: str | None = None,
+              workers: int | None = None, processes: bool | None = None, resume: bool = False,
+              progress: bool = False, client=None, figures: bool = True) -> SweepResult:
+    """Run a study: chunks on Dask (or serially), each written at once; returns a SweepResult.
+
+    Parameters
+    ----------
+    spec : StudySpec
+    out : path, optional
+        Output directory (chunks, manifest, results.parquet, summary.json,
+        figures). Without it nothing is written (small studies).
+    executor : {"dask", "serial"}
+        ``serial`` runs the same chunks in this process without Dask.
+    scheduler : str, optional
+        Address of an existing Dask scheduler (used unchanged).
+    workers : int, optional
+        Size of the local cluster (default: the number of cores).
+    processes : bool, optional
+        Local cluster of processes (one thread each) or one in-process worker
+        with threads (default :data:`DEFAULT_PROCESSES`).
+    resume : bool
+        Continue the study in ``out`` (same spec hash), computing only missing chunks.
+    client : distributed.Client, optional
+        Use this client (not closed).
+
+    Raises
+    ------
+    SweepError
+        When chunks failed: the message names the first failing point; the
+        finished chunks are kept (``out``) and ``--resume`` retries the rest.
+    """
+    if not isinstance(spec, StudySpec):
+        raise InputError(f"spec must be a StudySpec, got {type(spec).__name__}")
+    if executor not in ("dask", "serial"):
+        raise InputError(f"executor must be 'dask' or 'serial', got {executor!r}")
+    if workers is not None:
+        workers = check_count("workers", workers, maximum=4096)
+    processes = DEFAULT_PROCESSES if processes is None else bool(processes)
+    cols = spec.points()
+    n, cs = spec.n_points, spec.chunk_size
+    outp = Path(out) if out is not None else None
+    done = {}
+    h = spec.hash()
+    if outp is not None:
+        done = prepare_out(outp, spec, cols, resume)
+    todo = [c for c in range(spec.n_chunks) if c not in done]
+    metrics, options = spec.metrics, {m: spec.response for m in spec.metrics}
+    t0 = time.perf_counter()
+    results, failures = dict(done), []
+    prog = _progress(spec.n_chunks, n, progress)
+    task = None
+    if prog is not None:
+        prog.start()
+        task = prog.add_task("sweep", total=spec.n_chunks, completed=len(done), rate="")
+    points_done = [0]
+
+    def finish(c, table):
+        results[c] = table
+        if outp is not None:
+            write_atomic(chunk_path(outp, c), parquet_bytes(table))
+        points_done[0] += len(table["point"])
+        if prog is not None:
+            el = time.perf_counter() - t0
+            prog.update(task, advance=1, rate=f"{points_done[0] / max(el, 1e-9):.1f} points/s")
+
+    def args(c):
+        a, b = c * cs, min(n, (c + 1) * cs)
+        return c, a, {name: cols[name][a:b] for name in COLUMNS}, metrics, options, spec.varied
+
+    info = {"executor": executor}
+    try:
+        if executor == "serial" or not todo:
+            for c in todo:
+                try:
+                    finish(c, run_chunk(*args(c)))
+                except SweepPointError as e:
+                    failures.append(e)
+        else:
+            own = client is None
+            cluster = None
+            if own:
+                ts = time.perf_counter()
+                client, cluster = _make_client(scheduler, workers, processes)
+                info["startup_s"] = time.perf_counter() - ts
+            t0 = time.perf_counter()  # points/s without the cluster start-up
+            try:
+                from distributed import as_completed
+
+                info.update(scheduler=scheduler or "local", processes=None if scheduler else processes,
+                            workers=len(client.scheduler_info().get("workers", {})))
+                run = uuid.uuid4().hex[:8]  # fresh keys: a resumed chunk must not pick up an old erred task
+                futs = {client.submit(run_chunk, *args(c), key=f"flexarm-sweep-{h}-{c}-{run}", pure=False): c
+                        for c in todo}
+                try:
+                    for fut in as_completed(list(futs), loop=client.loop):
+                        c = futs[fut]
+                        try:
+                            finish(c, fut.result())
+                        except SweepPointError as e:
+                            failures.append(e)
+                        except Exception as e:  # a worker died, a cancelled task, ...
+                            failures.append(SweepPointError(f"chunk {c}: {type(e).__name__}: {e}", c))
+                except BaseException:
+                    for fut in futs:
+                        fut.cancel()
+                    raise
+            finally:
+                if own:
+                    client.close()
+                    if cluster is not None:
+                        cluster.close()
+    finally:
+        if prog is not None:
+            prog.stop()
+    elapsed = time.perf_counter() - t0
+    computed = sum(len(results[c]["point"]) for c in results if c not in done)
+    info.update(elapsed_s=elapsed, points_computed=computed, chunks_resumed=len(done),
+                points_per_s=computed / elapsed if elapsed > 0 and computed else None)
+    table = concat_tables([results[c] for c in sorted(results)], metric_columns(metrics))
+    res = SweepResult(spec, table, [str(e) for e in failures], outp, info, h)
+    if outp is not None:
+        write_json(outp / "summary.json", res.summary())
+        if not failures:
+            write_atomic(outp / "results.parquet", parquet_bytes(table))
+            if figures:
+                res.save_figures(outp / "figures")
+        write_manifest(outp, spec, status="complete" if not failures else "incomplete")
+    if failures:
+        first = failures[0]
+        more = f" ({len(failures)} chunks failed)" if len(failures) > 1 else ""
+        keep = f"; {len(results)} of {spec.n_chunks} chunks done" + (f", kept in {outp}, rerun with --resume"
+                                                                         if outp is not None else "")
+        err = SweepError(f"{first}{more}{keep}")
+        err.result = res
+        raise err
+    return res

@@ -1,0 +1,327 @@
+r"""The specification of a study: :class:`StudySpec`, built and checked by :func:`make_spec` or :func:`load_spec`.
+
+A study is a **grid** (the Cartesian product of :class:`~flexarm.study.params.Axis` objects) or a
+**Monte-Carlo** sample (a :class:`~flexarm.study.params.Distribution` per parameter and a seed), with
+values held fixed, the arm, the chunk size and extra metrics. Everything is checked when the spec is
+built, before any work: the ranges, the whole point table (``dI <= I_h``, a positive effective
+sensor gain, no more delay than the exact solver verifies) and the options of the extra metrics.
+:meth:`StudySpec.points` gives the parameter table (all :data:`~flexarm.study.params.COLUMNS`),
+:meth:`StudySpec.hash` the study's identity (checked on resume).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..fileio import json_ready
+from ..model.arm import PAPER_ARM, Arm
+from ..validation import InputError, check_count, check_finite, read_toml
+from .metrics import METRICS
+from .params import (
+    ARM_PARAMS,
+    COLUMNS,
+    PARAMETERS,
+    Axis,
+    Distribution,
+    canonical_name,
+    check_axis,
+    parse_distribution,
+    parse_range,
+)
+
+__all__ = ["StudySpec", "load_spec", "make_spec"]
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """A validated study: grid axes or Monte-Carlo distributions, fixed values, arm, chunking, metrics.
+
+    Create with :func:`make_spec` or :func:`load_spec`; :meth:`points` gives
+    the parameter table (all :data:`~flexarm.study.params.COLUMNS`), :meth:`hash` its identity.
+    """
+
+    kind: str
+    axes: tuple = ()
+    distributions: tuple = ()
+    fixed: dict = field(default_factory=dict)
+    samples: int = 0
+    seed: int = 0
+    arm: Arm = PAPER_ARM
+    chunk_size: int = 0
+    metrics: tuple = ()
+    response: dict = field(default_factory=dict)
+
+    @property
+    def n_points(self) -> int:
+        if self.kind == "grid":
+            return int(np.prod([len(a.values) for a in self.axes])) if self.axes else 1
+        return self.samples
+
+    @property
+    def n_chunks(self) -> int:
+        return -(-self.n_points // self.chunk_size)
+
+    @property
+    def varied(self) -> tuple:
+        return tuple(a.name for a in self.axes) + tuple(d.name for d in self.distributions)
+
+    def points(self) -> dict:
+        """All points as columns ``{name: ndarray}`` (all of :data:`~flexarm.study.params.COLUMNS`), in point order."""
+        n = self.n_points
+        cols = {}
+        if self.kind == "grid":
+            mesh = np.meshgrid(*[np.asarray(a.values, float) for a in self.axes], indexing="ij") if self.axes else []
+            for a, m in zip(self.axes, mesh, strict=True):
+                cols[a.name] = m.ravel()
+        else:
+            rng = np.random.default_rng(self.seed)
+            for d in self.distributions:  # in the order given: part of the spec (and of its hash)
+                cols[d.name] = d.sample(rng, n)
+        return _complete_columns(cols, self.fixed, self.arm, n)
+
+    def to_dict(self) -> dict:
+        return {
+            "kind": self.kind, "axes": [a.to_dict() for a in self.axes],
+            "distributions": [d.to_dict() for d in self.distributions], "fixed": dict(self.fixed),
+            "samples": self.samples, "seed": self.seed,
+            "arm": {k: getattr(self.arm, k) for k in ARM_PARAMS}, "chunk_size": self.chunk_size,
+            "metrics": list(self.metrics), "response": dict(self.response),
+        }
+
+    def hash(self) -> str:
+        """sha256 of the canonical JSON of :meth:`to_dict` (16 hex digits)."""
+        txt = json.dumps(json_ready(self.to_dict()), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(txt.encode()).hexdigest()[:16]
+
+    def describe(self) -> str:
+        if self.kind == "grid":
+            ax = " x ".join(f"{a.name}[{len(a.values)}]" for a in self.axes) or "one point"
+            return f"grid {ax} = {self.n_points} points"
+        ds = ", ".join(f"{d.name}~{d.kind}" for d in self.distributions)
+        return f"Monte Carlo, {self.samples} samples (seed {self.seed}): {ds}"
+
+    @classmethod
+    def from_dict(cls, d: dict) -> StudySpec:
+        """The spec of :meth:`to_dict` (a study's ``manifest.json``); not re-validated."""
+        arm = Arm(**d["arm"], name="study arm")
+        axes = tuple(Axis.from_dict(a) for a in d["axes"])
+        dists = tuple(Distribution.from_dict(x) for x in d["distributions"])
+        return cls(d["kind"], axes, dists, dict(d["fixed"]), d["samples"], d["seed"], arm, d["chunk_size"],
+                   tuple(d["metrics"]), dict(d["response"]))
+
+
+def _complete_columns(cols: dict, fixed: dict, arm: Arm, n: int) -> dict:
+    out = {}
+    for name in COLUMNS:
+        if name in cols:
+            out[name] = np.asarray(cols[name], dtype=float)
+        elif name in fixed:
+            out[name] = np.full(n, float(fixed[name]))
+        elif name in ARM_PARAMS:
+            out[name] = np.full(n, float(getattr(arm, name)))
+        elif name not in ("delta_inertia", "inertia_error_ratio"):
+            out[name] = np.full(n, float(PARAMETERS[name].default))
+    # the inertia error: either column given, the other derived (dI = ratio I_h)
+    if "inertia_error_ratio" in cols or "inertia_error_ratio" in fixed:
+        r = np.asarray(cols.get("inertia_error_ratio", np.full(n, fixed.get("inertia_error_ratio", 0.0))), float)
+        out["inertia_error_ratio"] = r
+        out["delta_inertia"] = r * out["hub_inertia"]
+    else:
+        dI = np.asarray(cols.get("delta_inertia", np.full(n, fixed.get("delta_inertia", 0.0))), float)
+        out["delta_inertia"] = dI
+        out["inertia_error_ratio"] = dI / out["hub_inertia"]
+    return {name: out[name] for name in COLUMNS}
+
+
+def _default_chunk_size(n: int) -> int:
+    return int(min(256, max(4, math.ceil(n / 64))))
+
+
+def make_spec(*, kind: str = "grid", ranges: dict | None = None, fixed: dict | None = None,
+              distributions: dict | None = None, samples: int | None = None, seed: int = 0,
+              arm: Arm = PAPER_ARM, chunk_size: int | None = None, metrics=(), response: dict | None = None,
+              max_points: int = 10_000_000) -> StudySpec:
+    """Build and validate a :class:`StudySpec` (everything is checked here, before any work).
+
+    Parameters
+    ----------
+    kind : {"grid", "montecarlo"}
+    ranges : dict
+        ``{name: "start:stop:count[:log]" | "a,b,c" | number | [values] | Axis}`` (grid axes).
+    fixed : dict
+        ``{name: value}`` held constant (a one-value range is the same).
+    distributions : dict
+        ``{name: {"dist": ..., ...} | "normal:MEAN:STD" | Distribution}`` (Monte Carlo).
+    samples, seed : int
+        Monte-Carlo sample count (>= 1) and seed.
+    chunk_size : int, optional
+        Points per chunk (default ``min(256, max(4, ceil(n/64)))``).
+    metrics : sequence of str
+        Extra metrics (see :func:`flexarm.study.metrics.register_metric`), e.g. ``("response",)``.
+    """
+    if kind not in ("grid", "montecarlo"):
+        raise InputError(f"kind must be 'grid' or 'montecarlo', got {kind!r}")
+    if not isinstance(arm, Arm):
+        raise InputError(f"arm must be a flexarm.Arm, got {type(arm).__name__}")
+    axes, fx = [], {}
+    for name, v in (fixed or {}).items():
+        c = canonical_name(name)
+        fx[c] = float(check_axis(Axis(c, (check_finite(c, v),), "list")).values[0])
+    for name, v in (ranges or {}).items():
+        ax = v if isinstance(v, Axis) else parse_range(name, v)
+        if len(ax.values) == 1 and ax.spacing == "list":
+            fx[ax.name] = ax.values[0]
+        else:
+            axes.append(ax)
+    dists = []
+    for name, v in (distributions or {}).items():
+        dists.append(v if isinstance(v, Distribution) else parse_distribution(name, v))
+    names = [a.name for a in axes] + [d.name for d in dists]
+    dup = {n for n in names if names.count(n) > 1} | (set(names) & set(fx))
+    if dup:
+        raise InputError(f"parameter(s) {', '.join(sorted(dup))} given more than once")
+    allnames = set(names) | set(fx)
+    if {"delta_inertia", "inertia_error_ratio"} <= allnames:
+        raise InputError("give delta_inertia or inertia_error_ratio, not both")
+    if kind == "grid":
+        if dists:
+            raise InputError("distributions belong to a Monte-Carlo study: give samples (--samples N)")
+        if samples is not None:
+            raise InputError("samples belongs to a Monte-Carlo study (kind 'montecarlo')")
+        n = int(np.prod([len(a.values) for a in axes])) if axes else 1
+        samples_, seed_ = 0, 0
+    else:
+        if axes:
+            raise InputError(f"a Monte-Carlo study samples distributions; {', '.join(a.name for a in axes)} "
+                             "given as a range (fix it to one value or give a distribution)")
+        if not dists:
+            raise InputError("a Monte-Carlo study needs at least one distribution ([sweep.distributions] or --dist)")
+        if samples is None:
+            raise InputError("a Monte-Carlo study needs samples >= 1 (--samples N)")
+        samples_ = check_count("samples", samples, maximum=max_points)
+        if isinstance(seed, bool) or int(seed) != seed or int(seed) < 0:
+            raise InputError(f"seed must be an integer >= 0, got {seed!r}")
+        seed_ = int(seed)
+        n = samples_
+    if n > max_points:
+        raise InputError(f"the study has {n} points, more than the limit {max_points}")
+    cs = _default_chunk_size(n) if chunk_size is None else check_count("chunk_size", chunk_size, maximum=100_000)
+    mets = tuple(dict.fromkeys(str(m) for m in metrics))
+    for m in mets:
+        if m not in METRICS:
+            raise InputError(f"unknown metric {m!r} (available: {', '.join(METRICS) or 'none'})")
+    resp = dict(response or {})
+    spec = StudySpec(kind, tuple(axes), tuple(dists), fx, samples_, seed_, arm, cs, mets, resp)
+    _check_points(spec)
+    for m in mets:
+        METRICS[m].check(spec)
+    return spec
+
+
+def _check_points(spec: StudySpec) -> None:
+    """Whole-table checks before any work: the inertia bound dI <= I_h, the sign of the sensor gain g."""
+    cols = spec.points()
+    for name in spec.varied:
+        ok = PARAMETERS[name].contains(cols[name])
+        if not np.all(ok):
+            i = int(np.argmin(ok))
+            p = PARAMETERS[name]
+            raise InputError(f"{name} = {cols[name][i]:g} at {'sample' if spec.kind == 'montecarlo' else 'point'} "
+                             f"{i} ({int(np.sum(~ok))} of {ok.size}) is outside the allowed {p.allowed()}"
+                             + (" (truncate the distribution)" if spec.kind == "montecarlo" else ""))
+    dI, Ih = cols["delta_inertia"], cols["hub_inertia"]
+    bad = np.flatnonzero(~(dI <= Ih))
+    if bad.size:
+        i = int(bad[0])
+        raise InputError(f"delta_inertia = {dI[i]:g} kg m^2 exceeds I_h = {Ih[i]:g} at point {i} ({bad.size} "
+                         "point(s)): the estimate I_h_hat = I_h - delta_inertia must be >= 0")
+    k, gl, gs = cols["k"], cols["g_lambda"], cols["g_shear"]
+    g = (1.0 - k) * gs + k * gl
+    from ..control.robust import MAX_KI_DELAY
+
+    T = np.sqrt(cols["rho"] * cols["length"] ** 4 / cols["EI"])
+    kt = cols["ki"] * np.abs(g) * cols["delay"] / T
+    bad = np.flatnonzero(kt > MAX_KI_DELAY)
+    if bad.size:
+        i = int(bad[0])
+        raise InputError(f"k_I g delay/T = {kt[i]:.3g} > {MAX_KI_DELAY:g} at point {i} (delay = "
+                         f"{cols['delay'][i]:g} s, k_I = {cols['ki'][i]:g}): beyond the delays the exact solver "
+                         "verifies")
+    bad = np.flatnonzero(~(g > 0))
+    if bad.size:
+        i = int(bad[0])
+        raise InputError(f"the effective sensor gain (1-k) g_shear + k g_lambda = {g[i]:.4g} <= 0 at point {i} "
+                         f"(k = {k[i]:g}, g_lambda = {gl[i]:g}, g_shear = {gs[i]:g}): the loop feedback sign flips")
+
+
+def load_spec(path, *, arm: Arm | None = None, overrides: dict | None = None) -> StudySpec:
+    """Read a study from TOML and apply ``overrides`` (the CLI's options).
+
+    Layout::
+
+        [arm]                          # optional (also --params)
+        EI = 5.425
+        [sweep]
+        kind = "grid"                  # or "montecarlo"
+        samples = 10000                # Monte Carlo
+        seed = 1
+        chunk_size = 64                # optional
+        metrics = ["response"]         # optional
+        [sweep.fixed]
+        k = 0.4
+        [sweep.grid]
+        k = "0.3:0.6:31"               # or {start = 0.3, stop = 0.6, count = 31, spacing = "log"} or [..]
+        ki = "1:20:39"
+        [sweep.distributions]
+        inertia_error_ratio = {dist = "normal", mean = 0.0, std = 0.02}
+        EI = {dist = "lognormal", median = 5.425, sigma = 0.05}
+        [sweep.response]               # options of the response metric
+        engine = "fe"
+
+    ``overrides`` keys: ``kind, ranges, fixed, distributions, samples, seed,
+    chunk_size, metrics, response`` (CLI values replace the file's, per parameter).
+    """
+    data = {}
+    if path is not None:
+        p = Path(path)
+        data = read_toml(p, "spec file")
+        if arm is None and isinstance(data.get("arm"), dict):
+            from ..model.arm import load_arm
+
+            arm = load_arm(p)
+    sw = data.get("sweep", {})
+    if not isinstance(sw, dict):
+        raise InputError("[sweep] must be a table")
+    allowed = {"kind", "samples", "seed", "chunk_size", "metrics", "fixed", "grid", "distributions", "response"}
+    extra = set(sw) - allowed
+    if extra:
+        raise InputError(f"[sweep]: unknown key(s) {', '.join(sorted(extra))} (allowed: {', '.join(sorted(allowed))})")
+    o = dict(overrides or {})
+    ranges = {canonical_name(k): v for k, v in dict(sw.get("grid", {})).items()}
+    fixed = {canonical_name(k): v for k, v in dict(sw.get("fixed", {})).items()}
+    dists = {canonical_name(k): v for k, v in dict(sw.get("distributions", {})).items()}
+    for src, dst in ((o.get("ranges") or {}, ranges), (o.get("fixed") or {}, fixed), (o.get("distributions") or {},
+                                                                                       dists)):
+        for k, v in src.items():
+            c = canonical_name(k)
+            for d in (ranges, fixed, dists):
+                d.pop(c, None)
+            dst[c] = v
+    samples = o.get("samples", sw.get("samples"))
+    kind = o.get("kind") or sw.get("kind") or ("montecarlo" if samples is not None else "grid")
+    if kind == "montecarlo":  # one-value "ranges" are fixed values
+        for k in list(ranges):
+            v = ranges[k]
+            if not (isinstance(v, str) and (":" in v or "," in v)) and not isinstance(v, (list, dict)):
+                fixed[k] = ranges.pop(k)
+    return make_spec(kind=kind, ranges=ranges, fixed=fixed, distributions=dists, samples=samples,
+                     seed=o.get("seed", sw.get("seed", 0)), arm=arm or PAPER_ARM,
+                     chunk_size=o.get("chunk_size", sw.get("chunk_size")),
+                     metrics=o.get("metrics") or sw.get("metrics", ()), response=o.get("response") or
+                     sw.get("response", {}))
