@@ -25,6 +25,23 @@ def _command_line(out_dir, params, quick, certified, robustness=False) -> str:
     return " ".join(parts)
 
 
+def summary_lines(report, out) -> list:
+    """What ``flexarm reproduce`` prints at the end: the verdict counts, the errata, the steps, the page."""
+    s = report.summary()
+    v = ", ".join(f"{n} {k}" for k, n in s["verdicts"].items() if n)
+    lines = [f"{s['claims']} claims: {v}"]
+    if s["errata"]:
+        lines.append(f"{s['errata']} errata (claims that disagree or do not hold): listed in the page's Errata")
+    if s["findings"]:
+        lines.append(f"{s['findings']} findings beyond the paper")
+    failed, skipped = s["steps_failed"], s["steps_skipped"]
+    lines.append(f"{s['steps']} steps in {s['seconds']:.1f} s: {s['steps_ok']} ok"
+                 + (f", {len(skipped)} skipped" if skipped else "")
+                 + (f", {len(failed)} FAILED ({', '.join(failed)})" if failed else ""))
+    lines.append(f"report: {out / 'index.html'}")
+    return lines
+
+
 @click.command("reproduce")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default="report", show_default=True,
               help="Report directory (created; a previous report there is replaced, any other directory is refused).")
@@ -60,17 +77,7 @@ def reproduce_cmd(out_dir, quick, certified, robustness, arm, as_json):
         emit({"out": str(out), "index": str(out / "index.html"), "results": str(out / "results.json"),
               "summary": s, "certified": report.certified_info(), "robustness": report.robustness_info()})
     else:
-        v = ", ".join(f"{n} {k}" for k, n in s["verdicts"].items() if n)
-        click.echo(f"{s['claims']} claims: {v}")
-        for c in report.claims:
-            if c.is_erratum:
-                comp = c.computed_value if isinstance(c.computed_value, str) else format(c.computed_value, ".8g")
-                click.echo(f"  erratum  {c.id}: {c.statement} (printed {c.paper_value!r}, computed {comp})")
-        if s["findings"]:
-            click.echo(f"{s['findings']} findings beyond the paper (robustness): "
-                       + ", ".join(c.id for c in report.findings))
-        failed = s["steps_failed"]
-        click.echo(f"{s['steps']} steps in {s['seconds']:.2f} s" + (f", FAILED: {', '.join(failed)}" if failed else ""))
-        click.echo(f"report: {out / 'index.html'}")
+        for line in summary_lines(report, out):
+            click.echo(line)
     if report.failed:
         raise click.exceptions.Exit(1)

@@ -17,7 +17,10 @@ from .. import paper
 from ..model.special import terms_real
 
 __all__ = [
+    "NYQUIST_SIGMA",
     "baseline_figure",
+    "bode_figure",
+    "bode_frequencies",
     "breakaway_figure",
     "closed_loop_figure",
     "damping_threshold_figure",
@@ -29,7 +32,10 @@ __all__ = [
     "fig6_input_step_runs",
     "eq27_convergence_figure",
     "inertia_mismatch_figure",
+    "loop_figure",
     "montecarlo_figure",
+    "nyquist_contour",
+    "nyquist_figure",
     "output_zero_locus",
     "residues_figure",
     "robustness_heatmap_figure",
@@ -786,4 +792,261 @@ def montecarlo_figure(result, by: str = "inertia_error_ratio"):
         bx.set_title(f"(b) P(unstable) = {f['probability']:.3g} ({f['failures']}/{f['n']}), "
                      f"{100 * f['confidence']:.0f} % CI [{f['ci_low']:.3g}, {f['ci_high']:.3g}]", fontsize=10)
     bx.legend(fontsize=8)
+    return fig
+
+
+# ---------------------------------------------------------------------------
+# the frequency domain (Sec. 2.3): Bode and Nyquist plots of the exact G_yu, the loop gain and its margins
+# ---------------------------------------------------------------------------
+
+#: the contour s_hat = sigma + j w of the Nyquist plots passes every pole on the imaginary axis at this distance
+NYQUIST_SIGMA = 0.05
+
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079")
+
+
+def _plain_log_ticks(ax, *axes: str) -> None:
+    """Label log axes with plain text (10\u00b2, 0.1, 1, 10): matplotlib's default mathtext labels are slow to draw."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullLocator
+
+    def label(v, _pos):
+        if v <= 0:
+            return ""
+        e = int(round(math.log10(v)))
+        if abs(v / 10.0**e - 1.0) > 1e-9:
+            return ""
+        return f"{v:g}" if -1 <= e <= 2 else "10" + str(e).translate(_SUPERSCRIPT)
+
+    for name in axes:
+        axis = ax.xaxis if name == "x" else ax.yaxis
+        axis.set_major_locator(LogLocator(numticks=12))
+        axis.set_major_formatter(FuncFormatter(label))
+        axis.set_minor_locator(NullLocator())
+
+
+def _plain_symlog_ticks(axis, values) -> None:
+    """Fixed ticks with plain-text labels on a symlog axis (no mathtext)."""
+    from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
+
+    axis.set_major_locator(FixedLocator(values))
+    axis.set_major_formatter(FuncFormatter(lambda v, _p: "0" if v == 0 else f"{v:g}".replace("-", "\u2212")))
+    axis.set_minor_locator(NullLocator())
+
+
+def _compress(z):
+    """The plane into the unit disc, keeping the argument (and so the sign of Re): z / (1 + |z|)."""
+    z = np.asarray(z, dtype=complex)
+    return z / (1.0 + np.abs(z))
+
+
+def nyquist_contour(w_max: float, sigma: float = NYQUIST_SIGMA, points: int = 900) -> np.ndarray:
+    """``s_hat = sigma + j w``, ``0 <= w <= w_max``, dense where it passes the poles ``j n^2 pi^2`` (and 0)."""
+    poles = (np.arange(0, int(math.sqrt(w_max) / math.pi) + 2) * np.pi) ** 2
+    theta = np.linspace(-1.5, 1.5, 49)
+    near = (poles[:, None] + sigma * np.tan(theta)[None, :]).ravel()  # a circle's worth of points at each pole
+    w = np.unique(np.concatenate([np.linspace(0.0, w_max, points), near]))
+    return sigma + 1j * w[(w >= 0.0) & (w <= w_max)]
+
+
+def bode_frequencies(w_min: float = 0.3, w_max: float = 1500.0, points: int = 1500, k_values=()) -> np.ndarray:
+    """A log grid of w (``s_hat = j w``) with extra points next to every pole and zero (and the zeros themselves)."""
+    from ..model.roots import output_zero_roots
+
+    n = int(math.sqrt(w_max) / math.pi) + 2
+    crit = [(np.arange(1, n + 1) * np.pi) ** 2]
+    for k in k_values:
+        om = output_zero_roots(n, k=k).omega
+        crit.append(om[np.isfinite(om)])
+    crit = np.concatenate(crit)
+    t = np.geomspace(1e-5, 2e-2, 8)
+    near = (crit[:, None] * (1.0 + np.concatenate([-t, t]))[None, :]).ravel()
+    w = np.unique(np.concatenate([np.geomspace(w_min, w_max, points), near]))
+    return w[(w >= w_min) & (w <= w_max)]
+
+
+def bode_figure(k_values, *, arm=None, k_design=None, pairs=(2, 6), w_max: float = 1500.0):
+    """Bode plot of the exact G_yu(j w) for several k, with N-pair truncations (Eq. 25) at ``k_design``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        (a) ``|G_yu(j w)|`` in dB (re 1 1/m), infinite at the poles ``w = n^2 pi^2`` and zero at the zeros
+        ``w_an(k)`` (which leave the axis in pairs for k > 2 - sqrt 2); (b) the phase, 0 or -180 deg:
+        G_yu(j w) is real (drawn a few degrees apart per k to stay visible). Top axis: rad/s for ``arm``.
+    """
+    from ..model.arm import PAPER_ARM
+    from ..model.transfer import G_yu
+
+    arm = arm or PAPER_ARM
+    w = bode_frequencies(w_max=w_max, k_values=k_values)
+    fig, (ax, bx) = _new_figure(2, figsize=(12.0, 4.3))
+    for j, k in enumerate(k_values):
+        g = G_yu(k, arm)(1j * w).real
+        with np.errstate(divide="ignore"):
+            db = 20.0 * np.log10(np.abs(g))
+        color = f"C{j}"
+        ax.semilogx(w, db, color=color, lw=1.0, label=f"k = {k:g}")
+        ph = np.where(g < 0, -180.0, 0.0)
+        keep = np.concatenate([[True], ph[1:] != ph[:-1]])
+        keep[-1] = True
+        bx.semilogx(w[keep], ph[keep] - 4.0 * j, color=color, lw=1.2, drawstyle="steps-post", label=f"k = {k:g}")
+    if k_design is not None:
+        G = G_yu(k_design, arm)
+        for i, n in enumerate(pairs):
+            gn = G.product(1j * w, n).real
+            with np.errstate(divide="ignore"):
+                ax.semilogx(w, 20.0 * np.log10(np.abs(gn)), ls=(0, (4, 2)) if i == 0 else ":", color="0.25",
+                            lw=1.0, label=f"k = {k_design:g}, {n}-pair model")
+    for n in range(1, int(math.sqrt(w_max) / math.pi) + 1):
+        for a in (ax, bx):
+            a.axvline((n * math.pi) ** 2, color="0.85", lw=0.6, zorder=0)
+    ax.set_ylim(-50.0, 50.0)
+    ax.set_xlabel(r"$\omega$  ($\hat s = j\omega$; grey: poles $\omega = n^2\pi^2$)")
+    ax.set_ylabel(r"$|G_{yu}(j\omega)|$ [dB re 1/m]")
+    ax.set_title(r"(a) magnitude of the exact $G_{yu}$ and of truncations", fontsize=10)
+    ax.legend(fontsize=7, loc="lower left", ncol=2)
+    bx.set_ylim(-200.0, 20.0)
+    bx.set_yticks([-180, -90, 0])
+    bx.set_xlabel(r"$\omega$")
+    bx.set_ylabel("phase [deg]")
+    bx.set_title(r"(b) phase: $0$ or $-180°$ ($G_{yu}(j\omega)$ is real)", fontsize=10)
+    bx.legend(fontsize=7, loc="center left")
+    top = ax.secondary_xaxis("top", functions=(lambda x: x / arm.T, lambda x: x * arm.T))
+    top.set_xlabel("rad/s", fontsize=8)
+    for a in (ax, bx, top):
+        _plain_log_ticks(a, "x")
+    return fig
+
+
+def nyquist_figure(k_values, *, arm=None, sigma: float = NYQUIST_SIGMA, w_max: float = 360.0):
+    """Nyquist plot of the exact G_yu/s_hat for several k: where it stays in the closed right half-plane.
+
+    On the imaginary axis G_yu/s_hat is purely imaginary (lossless), so the curve is drawn on the
+    contour ``s_hat = sigma + j w`` that passes each pole ``j n^2 pi^2`` on its right, as the Nyquist
+    contour's indentations do: there G_yu/s_hat makes a circle of diameter ``A_n/(2 sigma)`` on the side of
+    the sign of its residue A_n -- in Re > 0 for every pole when k <= 1/2 (positive real), in Re < 0 at the
+    odd poles when k > 1/2.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        (a) the curves in the compressed plane ``z/(1 + |z|)`` (the unit disc; the argument, so the side
+        of the imaginary axis, is kept), w >= 0 solid and its mirror dotted; (b) ``Re G_yu/s_hat`` along the
+        contour (symlog).
+    """
+    from ..model.arm import PAPER_ARM
+    from ..model.transfer import G_yu
+
+    arm = arm or PAPER_ARM
+    s = nyquist_contour(w_max, sigma)
+    fig, (ax, bx) = _new_figure(2, figsize=(12.0, 5.0))
+    th = np.linspace(0, 2 * np.pi, 400)
+    ax.plot(np.cos(th), np.sin(th), color="0.7", lw=0.6)
+    ax.fill_between([0, 1.05], -1.05, 1.05, color="tab:green", alpha=0.06, lw=0)
+    for j, k in enumerate(k_values):
+        f = G_yu(k, arm)(s) / s
+        c = _compress(f)
+        color = f"C{j}"
+        ax.plot(c.real, c.imag, color=color, lw=1.0 if k != 0.5 else 1.4, ls="-" if k != 0.5 else (0, (3, 2)),
+                label=f"k = {k:g}", zorder=3 if k == 0.5 else 2)
+        ax.plot(c.real, -c.imag, color=color, lw=0.6, ls=":")
+        bx.plot(s.imag, f.real, color=color, lw=1.0, label=f"k = {k:g}: min {np.min(f.real):.3g}")
+    ax.axvline(0, color="k", lw=0.6)
+    ax.axhline(0, color="k", lw=0.4)
+    ax.set_xlim(-1.05, 1.05)
+    ax.set_ylim(-1.05, 1.05)
+    ax.set_aspect("equal")
+    ax.set_xlabel(r"$\mathrm{Re}\,z/(1+|z|)$,  $z = G_{yu}(\hat s)/\hat s$")
+    ax.set_ylabel(r"$\mathrm{Im}\,z/(1+|z|)$")
+    ax.set_title(rf"(a) $G_{{yu}}/\hat s$ on $\hat s = {sigma:g} + j\omega$ (shaded: $\mathrm{{Re}} > 0$)", fontsize=10)
+    ax.legend(fontsize=7, loc="lower left")
+    bx.set_yscale("symlog", linthresh=1e-2)
+    _plain_symlog_ticks(bx.yaxis, [-10, -1, -0.1, -0.01, 0, 0.01, 0.1, 1, 10, 100])
+    bx.axhline(0, color="k", lw=0.6)
+    for n in range(1, int(math.sqrt(w_max) / math.pi) + 1):
+        bx.axvline((n * math.pi) ** 2, color="0.85", lw=0.6, zorder=0)
+    bx.set_xlabel(r"$\omega$  (grey: poles $n^2\pi^2$)")
+    bx.set_ylabel(r"$\mathrm{Re}\,G_{yu}(\hat s)/\hat s$ (symlog)")
+    bx.set_title(r"(b) the real part along the contour: $\geq 0$ iff $k \leq 1/2$", fontsize=10)
+    bx.legend(fontsize=7, loc="lower right")
+    return fig
+
+
+def loop_figure(exact, truncated=(), *, sigma: float = NYQUIST_SIGMA, delays=(), arm=None):
+    """The loop gain ``L = k_I l G_yu/s_hat`` at one design point: Nyquist plot, |L| and its crossovers, delay limits.
+
+    Parameters
+    ----------
+    exact : LoopMargins
+        :func:`flexarm.control.margins.loop_margins` of the exact loop.
+    truncated : sequence of LoopMargins
+        The same for N-pair models (drawn dashed).
+    delays : sequence of float
+        Loop delays [s] to mark in panel (c).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        (a) L on ``s_hat = sigma + j w`` in the compressed plane ``z/(1 + |z|)`` with the point -1 (at -1/2);
+        (b) ``|L(j w)|``: the gain crossovers ``|L| = 1`` (dots: exact, found by root finding); (c) the delay
+        that moves each crossover onto -1, ``(phase + 180 deg)/w_c``: it falls like ``pi/(2 w_c)`` for the
+        exact loop (delay margin 0), while an N-pair model stops at its last crossover.
+    """
+    from ..control.margins import frequency_grid, loop_gain
+    from ..model.arm import PAPER_ARM
+
+    arm = arm or PAPER_ARM
+    fig, (ax, bx, cx) = _new_figure(3, figsize=(13.0, 4.4))
+    k, ki = exact.k, exact.ki
+    s = nyquist_contour(360.0, sigma)
+    th = np.linspace(0, 2 * np.pi, 400)
+    ax.plot(np.cos(th), np.sin(th), color="0.7", lw=0.6)
+    models = [exact, *truncated]
+    styles = ["-", (0, (4, 2)), ":", "-."]
+    for j, m in enumerate(models):
+        c = _compress(loop_gain(k, ki, arm=arm, pairs=m.pairs)(s))
+        ax.plot(c.real, c.imag, color="k" if j == 0 else f"C{j}", ls=styles[j % 4], lw=1.0, label=m.label)
+        ax.plot(c.real, -c.imag, color="k" if j == 0 else f"C{j}", ls=":", lw=0.4)
+    ax.plot([-0.5], [0.0], "+", color="tab:red", ms=10, mew=2, label="\u22121")
+    ax.axvline(0, color="0.3", lw=0.5)
+    ax.axhline(0, color="0.3", lw=0.5)
+    ax.set_aspect("equal")
+    ax.set_xlim(-1.05, 1.05)
+    ax.set_ylim(-1.05, 1.05)
+    ax.set_xlabel(r"$\mathrm{Re}\,L/(1+|L|)$")
+    ax.set_ylabel(r"$\mathrm{Im}\,L/(1+|L|)$")
+    ax.set_title(rf"(a) Nyquist, $\hat s = {sigma:g} + j\omega$", fontsize=10)
+    ax.legend(fontsize=7, loc="lower left")
+    w = frequency_grid(k, float(exact.crossover[-1]) * 1.1, points=1200, per_interval=16)
+    for j, m in enumerate(models):
+        L = loop_gain(k, ki, arm=arm, pairs=m.pairs)(1j * w)
+        bx.loglog(w, np.abs(L), color="k" if j == 0 else f"C{j}", ls=styles[j % 4], lw=0.9, label=m.label)
+    bx.loglog(exact.crossover, np.ones_like(exact.crossover), "o", color="tab:red", ms=3.5,
+              label=f"crossovers |L| = 1 (exact, {len(exact.crossover)} shown)")
+    bx.set_ylim(1e-3, 1e3)
+    bx.set_xlabel(r"$\omega$  ($\hat s = j\omega$)")
+    bx.set_ylabel(r"$|L(j\omega)|$")
+    bx.set_title(rf"(b) $|L|$, $k = {k:g}$, $k_I = {ki:g}$; phase $\pm 90°$ at every crossover", fontsize=10)
+    bx.legend(fontsize=7, loc="lower left")
+    T = exact.T
+    for ph, mk in ((-90.0, "o"), (90.0, "s")):
+        sel = exact.phase_deg == ph
+        cx.loglog(exact.crossover[sel], 1e3 * T * exact.delay_limit[sel], mk, color="k", ms=3.5, mfc="none",
+                  label=f"exact, phase {ph:+.0f}\u00b0")
+    cx.loglog(exact.crossover, 1e3 * T * (np.pi / 2) / exact.crossover, color="0.5", lw=0.7,
+              label="\u03c0/(2\u03c9c)")
+    for j, m in enumerate(truncated, start=1):
+        i = int(np.argmin(m.delay_limit))
+        cx.loglog([m.crossover[i]], [1e3 * m.delay_margin_s], "D", color=f"C{j}", ms=6,
+                  label=f"{m.label}: delay margin {1e3 * m.delay_margin_s:.3g} ms")
+    for d in delays:
+        cx.axhline(1e3 * d, color="tab:red", ls=":", lw=0.8)
+        cx.text(exact.crossover[0], 1e3 * d * 1.08, f"{1e3 * d:g} ms", fontsize=7, color="tab:red")
+    cx.set_xlabel(r"crossover $\omega_c$")
+    cx.set_ylabel("delay that reaches $-1$ [ms]")
+    cx.set_title("(c) delay limits: the exact loop has no delay margin", fontsize=10)
+    cx.legend(fontsize=7, loc="lower left")
+    _plain_log_ticks(bx, "x", "y")
+    _plain_log_ticks(cx, "x", "y")
     return fig

@@ -46,7 +46,7 @@ from ..model.arm import PAPER_ARM, Arm
 from .claims import FINDING, VERDICTS, Claim
 from ..fileio import json_ready
 from ..validation import InputError
-from .step import Context, Plot, Step, StepRecord, StepResult, Table, _check_name
+from .step import ClaimGrid, Context, Plot, Step, StepRecord, StepResult, Table, _check_name
 
 __all__ = [
     "MARKER",
@@ -191,6 +191,13 @@ def _validate(step: Step, res, seen_claims: dict, records: dict) -> None:
                 raise ValueError(f"claim {c.id!r} refers to figure {fig!r}, which does not exist")
             c.evidence["figure"] = f"{owner}/{fname}"
         c.step = step.name
+    for n, grid in res.grids.items():
+        _check_name("grid", n)
+        if not isinstance(grid, ClaimGrid):
+            raise TypeError(f"grid {n!r} must be a ClaimGrid, got {type(grid).__name__}")
+        unknown = sorted(set(grid.cells.values()) - ids)
+        if unknown:
+            raise ValueError(f"grid {n!r} shows claims that this step does not return: {unknown[:3]}")
 
 
 def run_steps(ctx: Context, steps, *, progress: bool = True) -> list:
@@ -207,7 +214,7 @@ def run_steps(ctx: Context, steps, *, progress: bool = True) -> list:
     display = _Progress(len(steps)) if progress else None
     try:
         for st in steps:
-            rec = StepRecord(st.name, st.title, section=st.section)
+            rec = StepRecord(st.name, st.title, section=st.section, group=st.group)
             if display:
                 display.start(st)
             _run_one(st, rec, ctx, seen_claims, renderer)
@@ -291,11 +298,19 @@ class _Progress:
         self.progress.update(self.task, description=f"{st.name}: {st.title}")
 
     def done(self, rec: StepRecord) -> None:
-        mark = {"ok": "[green]ok[/]", "failed": "[bold red]FAILED[/]", "skipped": "[yellow]skipped[/]"}[rec.status]
-        extra = f" -- {rec.error}" if rec.error else (f" -- {rec.note}" if rec.note else "")
         from rich.markup import escape
 
-        self.progress.console.print(f"  {mark} {rec.name} ({rec.seconds:.2f} s){escape(extra)}")
+        mark = {"ok": "[green]ok[/]     ", "failed": "[bold red]FAILED[/] ", "skipped": "[yellow]skipped[/]"}[rec.status]
+        if rec.status == "ok":
+            claims = [c for c in rec.result.claims if not c.is_finding]
+            bad = sum(c.is_erratum for c in claims)
+            found = len(rec.result.claims) - len(claims)
+            what = ", ".join(p for p in (f"{len(claims)} claim{'s' if len(claims) != 1 else ''}" if claims else "",
+                                         f"[red]{bad} errat{'a' if bad != 1 else 'um'}[/]" if bad else "",
+                                         f"{found} finding{'s' if found != 1 else ''}" if found else "") if p)
+        else:
+            what = escape(rec.error or rec.note or "")
+        self.progress.console.print(f"  {mark} {rec.name:<18} {rec.seconds:6.2f} s  {what}")
         self.progress.advance(self.task)
 
     def stop(self) -> None:

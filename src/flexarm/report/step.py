@@ -9,6 +9,7 @@ Steps are registered in order in a :class:`StepList` (the study is :data:`flexar
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import re
@@ -18,8 +19,11 @@ from ..fileio import json_ready
 from ..model.arm import PAPER_ARM, Arm
 
 __all__ = [
+    "GROUP_BEYOND",
+    "GROUP_PAPER",
     "SECTION_BEYOND",
     "SECTION_PAPER",
+    "ClaimGrid",
     "Context",
     "Plot",
     "Step",
@@ -33,6 +37,9 @@ __all__ = [
 #: ``section`` of a step in results.json: a step of the paper, or one beyond it (``robustness=True``)
 SECTION_PAPER = "paper"
 SECTION_BEYOND = "beyond the paper"
+#: the group (a heading of the page) of a step registered without one, by its section
+GROUP_PAPER = "Results"
+GROUP_BEYOND = "Beyond the paper"
 
 _NAME = re.compile(r"^[a-z][a-z0-9_]*$")
 
@@ -112,6 +119,33 @@ class Plot:
 
 
 @dataclass
+class ClaimGrid:
+    """A step's claims shown as one grid of cells (rows x columns) instead of one row each: e.g. Table 1.
+
+    The page draws each cell as the printed value over the computed one, coloured by the claim's verdict;
+    the claims themselves are unchanged (results.json lists them as usual).
+
+    Parameters
+    ----------
+    caption : str
+        One line above the grid.
+    row_label, col_label : str
+        What the rows and the columns are (``"k"``, ``"n"``).
+    rows, cols : list of str
+        Row and column labels, in order.
+    cells : dict
+        ``(row label, column label) -> claim id`` (a claim of the same step); missing cells are empty.
+    """
+
+    caption: str
+    row_label: str
+    col_label: str
+    rows: list
+    cols: list
+    cells: dict
+
+
+@dataclass
 class StepResult:
     """What a step returns.
 
@@ -128,6 +162,9 @@ class StepResult:
         (``"name"``) or of an earlier one (``"step/name"``). Findings beyond
         the paper (:func:`flexarm.claims.finding`, kind ``"finding"``) go here
         too; the report lists them apart from the paper's claims.
+    grids : dict of ClaimGrid
+        Optional: claims of this step that the page shows as a grid (Table 1)
+        instead of one row each. Presentation only: not in results.json.
     """
 
     summary: str = ""
@@ -135,6 +172,7 @@ class StepResult:
     tables: dict = field(default_factory=dict)
     figures: dict = field(default_factory=dict)
     claims: list = field(default_factory=list)
+    grids: dict = field(default_factory=dict)
 
 
 # ---------------------------------------------------------------------------
@@ -167,7 +205,12 @@ class Step:
         where possible).
     robustness : bool
         Runs only with ``--robustness``: a step beyond the paper, shown in the
-        page's "Beyond the paper: robustness" section.
+        page's part "Beyond the paper".
+    group : str
+        The heading under which the page shows the step, with the other steps
+        of the same group and their claims (``"Passivity (Sec. 2.3)"``); groups
+        appear in the order of their first step. Default: :data:`GROUP_PAPER`,
+        or :data:`GROUP_BEYOND` ``+ ": robustness"`` for a robustness step.
     """
 
     name: str
@@ -177,6 +220,11 @@ class Step:
     certified: bool = False
     skip_quick: bool = False
     robustness: bool = False
+    group: str = ""
+
+    def __post_init__(self):
+        if not self.group:
+            self.group = f"{GROUP_BEYOND}: robustness" if self.robustness else GROUP_PAPER
 
     @property
     def section(self) -> str:
@@ -197,8 +245,12 @@ class StepList(list):
     """
 
     def add(self, name: str, title: str, *, needs=(), certified: bool = False, skip_quick: bool = False,
-            robustness: bool = False):
-        """Decorator: append ``func`` as step ``name`` (order of registration = order in the report)."""
+            robustness: bool = False, group: str | None = None):
+        """Decorator: append ``func`` as step ``name`` (order of registration = order in the report).
+
+        ``group`` is the page heading the step is shown under (see :class:`Step`); without it the
+        group of the enclosing :meth:`group` block, else the default of its section.
+        """
         _check_name("step", name)
         if name in self.names():
             raise ValueError(f"step {name!r} is already registered")
@@ -206,11 +258,23 @@ class StepList(list):
             if n not in self.names():
                 raise ValueError(f"step {name!r} needs {n!r}, which is not registered before it")
 
+        group = group or getattr(self, "_group", "") or ""
+
         def deco(func):
-            self.append(Step(name, title, func, tuple(needs), certified, skip_quick, robustness))
+            self.append(Step(name, title, func, tuple(needs), certified, skip_quick, robustness, group))
             return func
 
         return deco
+
+    @contextlib.contextmanager
+    def group(self, title: str):
+        """``with steps.group("Sec. 3: the simulations"): ...``: steps registered inside get this group."""
+        before = getattr(self, "_group", "")
+        self._group = str(title)
+        try:
+            yield self
+        finally:
+            self._group = before
 
     def names(self) -> list:
         return [s.name for s in self]
@@ -294,9 +358,11 @@ class StepRecord:
     warnings: list = field(default_factory=list)
     images: dict = field(default_factory=dict)  # figure name -> {"png": bytes, "svg": bytes, "caption": str}
     section: str = SECTION_PAPER
+    group: str = GROUP_PAPER
 
     def to_dict(self) -> dict:
-        d = {"title": self.title, "section": self.section, "status": self.status, "seconds": self.seconds,
+        d = {"title": self.title, "section": self.section, "group": self.group, "status": self.status,
+             "seconds": self.seconds,
              "error": self.error, "traceback": self.traceback, "note": self.note, "warnings": self.warnings}
         r = self.result
         if r is not None:

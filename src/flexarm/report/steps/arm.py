@@ -18,11 +18,12 @@ def arm_step(ctx):
     rows.append(["epsilon = I_h/(rho l^3)", "-", a.epsilon, None])
     rows.append(["T = sqrt(rho l^4/EI)", "s", a.T, None])
     same = ctx.is_paper_arm
-    summary = (f"{a}. " + ("These are the parameters of the paper's simulation (Sec. 3): every printed value "
-                           "applies." if same else
-                           "This is not the paper's arm: printed values that depend on the arm are marked "
-                           "'not applicable' and not compared; dimensionless results (Table 1, the breakaways) "
-                           "do not depend on the arm and are still compared."))
+    summary = (f"{a.name}: rho = {a.rho:g} kg/m, l = {a.length:g} m, EI = {a.EI:g} N m^2, I_h = {a.hub_inertia:g} "
+               f"kg m^2; epsilon = I_h/(rho l^3) = {a.epsilon:.6g}, T = sqrt(rho l^4/EI) = {a.T:.6g} s. ")
+    summary += ("These are the parameters of the paper's simulation (Sec. 3): every printed value applies." if same else
+                "This is not the paper's arm: printed values that depend on the arm are marked 'not applicable' and "
+                "not compared; dimensionless results (Table 1, the breakaways) do not depend on the arm and are still "
+                "compared.")
     return StepResult(
         summary=summary,
         numbers={**a.to_dict(), "is_paper_arm": same},

@@ -10,7 +10,7 @@ from ... import paper
 from ...model.tables import table1
 from .. import figures
 from ..claims import numeric_claim
-from ..step import Plot, StepResult, Table
+from ..step import ClaimGrid, Plot, StepResult, Table
 
 __all__ = ["table1_step"]
 
@@ -60,6 +60,11 @@ def table1_step(ctx):
         if agrees != (cmp["verdict"] == "agrees"):
             raise AssertionError(f"verdicts differ for {c.id}: claims {c.verdict!r}, table1 {cmp['verdict']!r}")
         claims.append(c)
+    cols = [f"{n}" for n in range(1, max(len(v) for v in paper.TABLE1.values()) + 1)]
+    cells = {(_kstr(kk), str(n)): f"table1.k={_kstr(kk)}.n={n}" for kk, betas in paper.TABLE1.items()
+             for n in range(1, len(betas) + 1)}
+    grid = ClaimGrid("Table 1: beta_n(k), printed and computed (exact roots of Eq. 22)", "k", "n",
+                     [_kstr(kk) for kk in paper.TABLE1], cols, cells)
     roots = []
     for r in t.rows:
         for i in range(len(r)):
@@ -104,4 +109,5 @@ def table1_step(ctx):
                                     "roots c_j (diamonds). (b), (c): at k = 0.592 roots 1, 2 are two simple roots, "
                                     "not a double one, and roots 3, 4 have merged and left the axis.")},
         claims=claims,
+        grids={"table1": grid},
     )

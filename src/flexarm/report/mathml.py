@@ -1,0 +1,186 @@
+r"""The ASCII mathematics of flexarm's texts as MathML, for the report page (no TeX engine, no script).
+
+flexarm writes its statements, summaries and captions in plain text with a small, fixed notation:
+``s_hat``, ``beta_n``, ``omega_alpha1``, ``k_I``, ``G_yu(s_hat)``, ``I_h_hat``, ``theta_ddot``,
+``k_j*``, ``3.927^2``, ``(-1)^i``, ``sqrt 2``, ``+-``, ``<=``, ``-inf``. :func:`to_html` escapes a
+text and turns each such token into an inline ``<math>`` element (MathML Core, rendered natively by
+Chromium and Firefox), and the operators between them into their symbols (``<=`` as ≤, ``+-`` as
+±, ``-inf`` as −∞). Everything else stays text: words are never taken for symbols unless they are
+a Greek letter's name standing alone (``lambda``, ``tau``; not ``fig5.final.lambda``), and an
+identifier is a symbol only if its base is one letter or a Greek name (``k_I``, ``theta_ss``; not
+``robust_damping``).
+
+>>> to_html("k_I <= 2")
+'<math><msub><mi>k</mi><mi>I</mi></msub></math> ≤ 2'
+>>> to_html("s_hat = +-15.449j")
+'<math><mi>ŝ</mi></math> = ±15.449j'
+>>> to_html("a < b & c")
+'a &lt; b &amp; c'
+"""
+
+from __future__ import annotations
+
+import html
+import re
+import unicodedata
+
+__all__ = ["GREEK", "column_html", "identifier", "to_html", "to_text"]
+
+#: Greek letters by their names in flexarm's texts
+GREEK = {
+    "alpha": "α", "beta": "β", "gamma": "γ", "delta": "δ", "epsilon": "ε", "eps": "ε", "zeta": "ζ", "eta": "η",
+    "theta": "θ", "kappa": "κ", "lambda": "λ", "mu": "μ", "nu": "ν", "xi": "ξ", "pi": "π", "rho": "ρ",
+    "sigma": "σ", "tau": "τ", "phi": "φ", "chi": "χ", "psi": "ψ", "omega": "ω",
+    "Gamma": "Γ", "Delta": "Δ", "Theta": "Θ", "Lambda": "Λ", "Phi": "Φ", "Psi": "Ψ", "Omega": "Ω",
+}
+#: accents as combining characters (NFC makes s + hat the single letter ŝ, rendered in italic)
+_ACCENTS = {"hat": "\u0302", "dot": "\u0307", "ddot": "\u0308", "bar": "\u0304", "tilde": "\u0303"}
+_GREEK_ALT = "|".join(sorted(GREEK, key=len, reverse=True))
+
+# an identifier: a one-letter or Greek base, then _parts (letters/digits/Greek names, an accent), maybe a star
+_PART = r"[A-Za-z0-9]+\*?"
+_IDENT = rf"(?:{_GREEK_ALT}|[A-Za-z])(?:_{_PART})+|(?:{_GREEK_ALT})(?![A-Za-z0-9_])"
+_NUMBER = r"\d+(?:\.\d+)?"
+_EXP = rf"-?\d+|-?[A-Za-z]|\((?:[^()]{{1,12}})\)|(?:{_GREEK_ALT})"
+_TOKEN = re.compile(
+    rf"""(?P<signpow>\((?P<sb>-?\d+)\)\^(?P<se>[A-Za-z0-9]+))               # (-1)^i
+      | (?P<sqrt>\bsqrt\s*(?P<sa>\d+|[A-Za-z]\b))                           # sqrt 2, sqrt(2) stays text
+      | (?P<pow>(?<![\w.])(?P<pb>{_IDENT}|{_NUMBER}|[A-Za-z])\^(?P<pe>{_EXP}))  # x^2, 3.927^2, beta_n^4
+      | (?P<ident>(?<![\w.])(?<![A-Za-z]-)(?:{_IDENT})(?![\w(]*\.\w))       # k_I, s_hat, lambda
+      | (?P<minf>(?<![\w.])-inf\b) | (?P<inf>(?<![\w.])inf\b)
+      | (?P<op><=|>=|!=|\+-|->|\bsqrt\(|(?<=\s)--(?=\s)|(?<=\s)-(?=\s)          # operators, dashes, minus signs
+             |(?:(?<=[\s(=,\[])|^)-(?=\d)|(?<=[(=])-(?=[A-Za-z(]))
+    """,
+    re.VERBOSE,
+)
+_OPS = {"<=": "≤", ">=": "≥", "!=": "≠", "+-": "±", "->": "→", "sqrt(": "√(", "--": "—", "-": "−"}
+
+
+def column_html(name) -> str:
+    """A table column name as :func:`to_html`, with the underscores of a snake_case key as spaces
+    (``paper_beta`` -> "paper β"; ``s_hat/j`` and ``k_I`` stay symbols)."""
+    words = []
+    for w in str(name).split(" "):
+        if re.fullmatch(r"[a-z]{2,}(?:_[a-z0-9]+)+", w) and w.split("_")[0] not in GREEK:
+            w = " ".join(w.split("_"))
+        words.append(w)
+    return to_html(" ".join(words))
+
+
+def _e(text: str) -> str:
+    return html.escape(text, quote=False)
+
+
+def _mrow(items: list) -> str:
+    return items[0] if len(items) == 1 else "<mrow>" + "".join(items) + "</mrow>"
+
+
+def _atoms(text: str) -> list:
+    """A subscript or exponent: Greek names become letters, digits numbers, runs of 1-3 letters italic letters."""
+    out = []
+    for m in re.finditer(rf"({_GREEK_ALT})|(\d+)|([A-Za-z]+)|(\*)|(-)|(.)", text):
+        greek, digits, letters, star, minus, other = m.groups()
+        if greek and (m.end() == len(text) or not text[m.end()].isalpha() or text[m.end()].isdigit()):
+            out.append(f"<mi>{GREEK[greek]}</mi>")
+        elif digits:
+            out.append(f"<mn>{digits}</mn>")
+        elif greek or letters:
+            word = m.group(0)
+            out.extend(f"<mi>{_e(c)}</mi>" for c in word) if len(word) <= 3 else out.append(f"<mi>{_e(word)}</mi>")
+        elif star:
+            out.append("<mo>*</mo>")
+        elif minus:
+            out.append("<mo>−</mo>")
+        else:
+            out.append(f"<mo>{_e(other)}</mo>")
+    return out
+
+
+def identifier(name: str) -> str:
+    """The MathML (inner, without ``<math>``) of one identifier: ``omega_alpha1``, ``I_h_hat``, ``k_j*``."""
+    parts = name.split("_")
+    base, rest = parts[0], parts[1:]
+    accents = [a for a in rest if a in _ACCENTS]
+    subs = [a for a in rest if a not in _ACCENTS]
+    star = bool(subs) and subs[-1].endswith("*")
+    if star:
+        subs[-1] = subs[-1][:-1]
+    letter = GREEK.get(base, base) + "".join(_ACCENTS[a] for a in accents)
+    core = f"<mi>{_e(unicodedata.normalize('NFC', letter))}</mi>"
+    sub = _mrow(sum((_atoms(s) for s in subs if s), [])) if any(subs) else ""
+    if sub and star:
+        return f"<msubsup>{core}{sub}<mo>*</mo></msubsup>"
+    if sub:
+        return f"<msub>{core}{sub}</msub>"
+    if star:
+        return f"<msup>{core}<mo>*</mo></msup>"
+    return core
+
+
+def _base(text: str) -> str:
+    if re.fullmatch(_NUMBER, text):
+        return f"<mn>{text}</mn>"
+    return identifier(text)
+
+
+def _exponent(text: str) -> str:
+    if text.startswith("(") and text.endswith(")"):
+        text = text[1:-1]
+    return _mrow(_atoms(text))
+
+
+def _math(inner: str) -> str:
+    return f"<math>{inner}</math>"
+
+
+def to_html(text) -> str:
+    """``text`` escaped for HTML, with its mathematics as MathML (see the module docstring)."""
+    text = "" if text is None else str(text)
+    out, pos = [], 0
+    for m in _TOKEN.finditer(text):
+        out.append(_e(text[pos:m.start()]))
+        pos = m.end()
+        if m.group("signpow"):
+            base = m.group("sb").replace("-", "−")
+            out.append(_math(f"<msup><mrow><mo>(</mo><mn>{base}</mn><mo>)</mo></mrow>"
+                             f"{_exponent(m.group('se'))}</msup>"))
+        elif m.group("sqrt"):
+            out.append(_math(f"<msqrt>{_mrow(_atoms(m.group('sa')))}</msqrt>"))
+        elif m.group("pow"):
+            out.append(_math(f"<msup>{_base(m.group('pb'))}{_exponent(m.group('pe'))}</msup>"))
+        elif m.group("ident"):
+            out.append(_math(identifier(m.group("ident"))))
+        elif m.group("minf"):
+            out.append("−∞")
+        elif m.group("inf"):
+            out.append("∞")
+        else:
+            out.append(_OPS[m.group("op")])
+    out.append(_e(text[pos:]))
+    return "".join(out)
+
+
+_SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
+_TEXT_TOKEN = re.compile(rf"(?<![\w./-])({_GREEK_ALT})(?![A-Za-z])|_hat\b|\^(-?\d+)\b|<=|>=|!=|\+-|->|(?<![\w.])-inf\b")
+
+
+def to_text(text) -> str:
+    """Plain text with the same notation in Unicode (Greek letters, ŝ, superscript digits, ≤): for tooltips.
+
+    >>> to_text("omega_alpha1(k = 0.592) = 3.927^2, s_hat <= 2")
+    'ω_α1(k = 0.592) = 3.927², ŝ ≤ 2'
+    """
+    text = "" if text is None else str(text)
+    text = re.sub(rf"(?<=_)({_GREEK_ALT})(?=\d|\b|_)", lambda m: GREEK[m.group(1)], text)
+
+    def sub(m):
+        t = m.group(0)
+        if m.group(1):
+            return GREEK[m.group(1)]
+        if t == "_hat":
+            return "\u0302"
+        if m.group(2):
+            return m.group(2).translate(_SUPERSCRIPT)
+        return {"<=": "≤", ">=": "≥", "!=": "≠", "+-": "±", "->": "→"}.get(t, "−∞")
+
+    return unicodedata.normalize("NFC", _TEXT_TOKEN.sub(sub, text))
