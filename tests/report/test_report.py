@@ -6,7 +6,7 @@ import io
 import json
 import math
 import re
-from html import escape as html_escape
+from html import unescape as html_unescape
 from html.parser import HTMLParser
 
 import pytest
@@ -27,6 +27,7 @@ from flexarm.report.claims import (
     printed_decimals,
     qualitative_claim,
 )
+from flexarm.report.mathml import to_text
 from flexarm.report.runner import MARKER, run_report, write_report
 from flexarm.report.step import Context, Plot, StepList, StepResult, Table
 
@@ -38,25 +39,31 @@ def _run(*args):
 
 
 class _Page(HTMLParser):
-    """Collects ids, internal links, images, claim rows, scripts and external references."""
+    """Collects ids, internal links, images, claim rows (and Table 1 cells), scripts, external references, math."""
 
     def __init__(self):
         super().__init__()
         self.ids, self.links, self.imgs, self.claim_rows, self.scripts, self.external = set(), [], [], [], 0, []
-        self.finding_rows = []
+        self.finding_rows, self.errata_rows, self.math, self.duplicate_ids = [], [], 0, []
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
         if "id" in a:
+            if a["id"] in self.ids:
+                self.duplicate_ids.append(a["id"])
             self.ids.add(a["id"])
         if tag == "a" and a.get("href", "").startswith("#"):
             self.links.append(a["href"][1:])
         if tag == "img":
             self.imgs.append(a.get("src", ""))
-        if tag == "tr" and "claim" in a.get("class", "").split():
-            self.claim_rows.append(a.get("data-claim-id"))
-        if tag == "tr" and "finding" in a.get("class", "").split():
-            self.finding_rows.append(a.get("data-finding-id"))
+        if "data-claim-id" in a:
+            self.claim_rows.append(a["data-claim-id"])
+        if "data-finding-id" in a:
+            self.finding_rows.append(a["data-finding-id"])
+        if "data-erratum-id" in a:
+            self.errata_rows.append(a["data-erratum-id"])
+        if tag == "math":
+            self.math += 1
         if tag == "script":
             self.scripts += 1
         for key in ("src", "href"):
@@ -68,13 +75,6 @@ def _parse(path):
     p = _Page()
     p.feed(path.read_text(encoding="utf-8"))
     return p
-
-
-@pytest.fixture(scope="module")
-def quick_report(tmp_path_factory):
-    out = tmp_path_factory.mktemp("rep") / "report"
-    code = _run("--out", out, "--quick")
-    return code, out, json.loads((out / "results.json").read_text())
 
 
 # ---------------------------------------------------------------------------
@@ -320,7 +320,7 @@ def test_results_json_numbers_tables_timings(quick_report):
     assert res["steps"]["breakaway"]["numbers"]["k_1"] == pytest.approx(0.5927228, abs=1e-7)
     assert res["steps"]["table1"]["numbers"] == {"entries": 72, "agree": 66, "disagree": 6, "truncation_pairs": 6,
                                                  "truncation_agree": 15}
-    assert list(res["steps"]) == ["arm", "table1", "fig2", "breakaway", "minphase", "passivity", "certified",
+    assert list(res["steps"]) == ["arm", "table1", "fig2", "breakaway", "minphase", "passivity", "frequency", "certified",
                                   "closedloop", "fig4", "design", "baseline", "fig5", "fig6", "final_values",
                                   *ROBUSTNESS_STEPS]
     # the closed loop: poles in |s_hat| <= 2000 to 1e-10, modes 1..500 with --quick
@@ -360,10 +360,16 @@ def test_html_figures_claims_errata(quick_report):
         assert png[:8] == b"\x89PNG\r\n\x1a\n"
         assert (out / f["svg"]).read_text().lstrip().startswith(("<?xml", "<svg"))
         assert f"data:image/png;base64,{base64.b64encode(png).decode()}" in page.imgs, f["png"]
-        assert html_escape(f["caption"]) in html
+        assert "fig-" + f["png"][len("figures/"):-len(".png")] in page.ids
+        assert to_text(f["caption"])[:40] in html_unescape(html)  # in the alt text; the caption itself has MathML
     assert all(src.startswith("data:image/png;base64,") for src in page.imgs)
-    assert page.claim_rows == [c["id"] for c in res["claims"]]
+    assert len(page.imgs) == len(figs)  # each figure once: the errata link to it
+    assert sorted(page.claim_rows) == sorted(c["id"] for c in res["claims"]) and not page.duplicate_ids
+    assert page.errata_rows == [c["id"] for c in res["claims"] if c["verdict"] in (DISAGREES, DOES_NOT_HOLD)]
     assert page.scripts == 0 and page.external == []
+    assert page.math > 100  # the notation as MathML
+    for junk in ("is_paper_arm", "Arm(", "truncation_pairs</td", "certified steps: certified", "omega_alpha1("):
+        assert junk not in html.split("<details class=\"table\"><summary>The step's numbers")[0], junk
     missing = [link for link in page.links if link not in page.ids]
     assert not missing, f"internal links without a target: {missing[:5]}"
     errata = [i for i in page.ids if i.startswith("erratum-")]
@@ -373,8 +379,16 @@ def test_html_figures_claims_errata(quick_report):
                       ("fig4", "root_locus"), ("design", "stability_degree"), ("baseline", "poles"),
                       ("fig5", "panels"), ("fig6", "panels"), ("fig6", "input_step")):
         assert fig in res["steps"][step]["figures"], (step, fig)
-    for section in ("summary", "claims", "results", "beyond", "errata", "environment", "timings"):
+    for section in ("summary", "results", "beyond", "errata", "glossary", "environment", "timings"):
         assert section in page.ids
+    # Table 1 is one grid of its 72 cells, coloured by verdict, not 72 rows
+    cells = re.findall(r'<td class="(ok|bad)" id="claim-table1[^"]*" data-claim-id="(table1\.[^"]+)"', html)
+    assert len(cells) == 72 and sum(c == "bad" for c, _ in cells) == 6
+    # the groups by paper section, in order; every step in one of them
+    groups = [g for g in re.findall(r'<section class="group" id="(group-[^"]+)"', html)]
+    assert len(groups) == len({s["group"] for s in res["steps"].values()}) >= 6
+    assert all(f'id="step-{n}"' in html for n, s in res["steps"].items() if s["status"] != "skipped"
+               or s["section"] == "paper")
     assert "flexarm roots output-zeros --k 0.592 --count 6" in html  # the command to rerun an erratum
 
 
@@ -406,7 +420,7 @@ def test_robustness_steps_skipped_without_the_flag(quick_report):
                    json.loads((out / MARKER).read_text())["files"])
     html = (out / "index.html").read_text()
     assert "Beyond the paper: robustness" in html
-    assert "run only with <code>flexarm reproduce --robustness</code>" in html
+    assert "runs only with --robustness" in html and "<code>flexarm reproduce --robustness</code>" in html
 
 
 def test_robustness_section(quick_robustness_report):
@@ -472,15 +486,15 @@ def test_robustness_section(quick_robustness_report):
     # the page: a separate section with its own findings table; the claims table has the paper's claims only
     page = _parse(out / "index.html")
     html = (out / "index.html").read_text()
-    assert page.finding_rows == fids and page.claim_rows == [c["id"] for c in res["claims"]]
-    assert html.index("id='results'") < html.index("id='beyond'") < html.index("id='errata'")
-    beyond = html[html.index("id='beyond'"):html.index("id='errata'")]
+    assert page.finding_rows == fids and sorted(page.claim_rows) == sorted(c["id"] for c in res["claims"])
+    assert html.index('id="results"') < html.index('id="beyond"') < html.index('id="errata"')
+    beyond = html[html.index('id="beyond"'):html.index('id="errata"')]
     for n in ROBUSTNESS_STEPS:
-        assert f"id='step-{n}'" in beyond
+        assert f'id="step-{n}"' in beyond
         for f in res["steps"][n]["figures"].values():
-            assert html_escape(f["caption"]) in beyond
+            assert f'id="fig-{n}-' in beyond
     assert "findings, not claims of the paper" in beyond
-    assert "id='erratum-robust_damping_globally_stable'" in html
+    assert "erratum-robust_damping_globally_stable" in page.ids
     missing = [link for link in page.links if link not in page.ids]
     assert not missing, missing[:5]
 
@@ -622,8 +636,8 @@ def test_long_series_preview_and_wide_tables():
                 "short": Table(["a"], [[i] for i in range(30)], "thirty rows")}))
     html = render_html(run_report(steps=steps, progress=False))
     assert f"First {MAX_SERIES_ROWS} of 100 rows" in html and "First 40 of 30" not in html
-    assert html.count("<div class='wide'><table>") == 2
-    assert "<td class='struct'>" in html and "<td class='num'>1.5" in html
+    assert html.count('<div class="scroll"><table class="data">') == 4  # two tables, the numbers, the timings
+    assert '<td class="text"><code>{&#34;a&#34;: [1, 2, 3]}</code>' in html and '<td class="num"><code>1.5</code>' in html
 
 
 def test_runner_isolates_and_validates():

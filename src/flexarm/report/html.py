@@ -96,6 +96,19 @@ def _cell(v) -> dict:
     return {"text": format_value(v), "num": False}
 
 
+#: the longest text of one number in the page (a nested list or dict); results.json has all of it
+MAX_NUMBER_CHARS = 300
+
+
+def _number(v) -> dict:
+    """One entry of a step's numbers: a scalar as text, a structure as JSON (cut at MAX_NUMBER_CHARS)."""
+    if _is_number(v) or isinstance(v, (str, bool)) or v is None:
+        return {"text": format_value(v, 12), "num": _is_number(v), "cut": False}
+    text = json.dumps(json_ready(v))
+    return {"text": text[:MAX_NUMBER_CHARS] + (" ..." if len(text) > MAX_NUMBER_CHARS else ""), "num": False,
+            "cut": len(text) > MAX_NUMBER_CHARS}
+
+
 class _Page:
     """Collects the page's data: anchors, figure numbers in page order, the claims by id."""
 
@@ -141,7 +154,7 @@ class _Page:
     def figure_ref(self, key) -> dict | None:
         if key not in self.fig_no:
             return None
-        return {"anchor": "fig-" + slug(key.replace("/", "-")), "number": self.fig_no[key]}
+        return {"anchor": "fig-" + key.replace("/", "-"), "number": self.fig_no[key]}
 
     def claim(self, c) -> dict:
         ev = c.evidence
@@ -194,7 +207,7 @@ class _Page:
         im = self.images[key]
         step, name = key.split("/")
         w, h = _png_size(im["png"])
-        return {"anchor": "fig-" + slug(f"{step}-{name}"), "number": self.fig_no[key], "caption": im["caption"],
+        return {"anchor": f"fig-{step}-{name}", "number": self.fig_no[key], "caption": im["caption"],
                 "data": base64.b64encode(im["png"]).decode("ascii"), "width": w, "height": h,
                 "wide": w >= WIDE_FIGURE_PX, "png": f"figures/{step}-{name}.png", "svg": f"figures/{step}-{name}.svg"}
 
@@ -202,13 +215,16 @@ class _Page:
         res = rec.result
         out = {"name": rec.name, "anchor": "step-" + slug(rec.name), "number": number, "title": rec.title,
                "status": rec.status, "seconds": rec.seconds, "error": rec.error, "note": rec.note,
-               "warnings": list(rec.warnings), "summary": "", "figures": [], "tables": [], "numbers": 0}
+               "warnings": list(rec.warnings), "summary": "", "figures": [], "tables": [], "numbers": [],
+               "side": False}
         if res is None:
             return out
         out["summary"] = res.summary
         out["figures"] = [self.figure(f"{rec.name}/{n}") for n in rec.images]
+        # a step with one figure of half the page's width shows it beside its text
+        out["side"] = len(out["figures"]) == 1 and not out["figures"][0]["wide"]
         out["tables"] = [self.table(rec, n, t) for n, t in res.tables.items()]
-        out["numbers"] = len(res.numbers)
+        out["numbers"] = [{"key": k, **_number(v)} for k, v in res.numbers.items()]
         return out
 
     def group(self, g, number: int, part: str) -> dict:
@@ -225,7 +241,7 @@ class _Page:
                 elif c.id not in self.in_grid:
                     claims.append(self.claim(c))
         ran = [r for r in recs if r.status != "skipped"]
-        return {"title": g["title"], "anchor": f"group-{slug(g['title'].lower().replace(' ', '_'))}",
+        return {"title": g["title"], "anchor": "group-" + re.sub(r"[^a-z0-9]+", "-", g["title"].lower()).strip("-"),
                 "number": number, "part": part, "claims": claims, "findings": findings, "grids": grids,
                 "steps": [self.step(rec, f"{number}.{i}") for i, rec in enumerate(recs, 1)],
                 "skipped": [{"name": r.name, "anchor": "step-" + slug(r.name), "note": r.note} for r in recs
