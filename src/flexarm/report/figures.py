@@ -15,6 +15,7 @@ import numpy as np
 
 from .. import paper
 from ..model.special import terms_real
+from .mathml import typeset
 
 __all__ = [
     "NYQUIST_SIGMA",
@@ -42,11 +43,23 @@ __all__ = [
     "sensor_gain_figure",
     "static_shape_figure",
     "table1_figure",
+    "typeset",
     "zero_count_figure",
 ]
 
 #: where the k = -inf column of Table 1 is drawn on the symlog k axis
 _K_MINUS_INF_AT = -1.0e4
+
+
+def _typeset(func):
+    """Decorator: the figure a function returns, :func:`typeset`."""
+    import functools
+
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs):
+        return typeset(func(*args, **kwargs))
+
+    return wrapper
 
 
 def _new_figure(ncols=1, figsize=(7.0, 4.2)):
@@ -72,6 +85,7 @@ def output_zero_locus(beta):
     return np.where(k < 1.0, k, np.nan)
 
 
+@_typeset
 def table1_figure(table=None, *, beta_max: float = 20.0, points: int = 20_000):
     """Table 1: the exact roots beta_n(k) of Eq. (22) against k, with the printed entries overlaid.
 
@@ -140,6 +154,7 @@ def table1_figure(table=None, *, beta_max: float = 20.0, points: int = 20_000):
     return fig
 
 
+@_typeset
 def breakaway_figure(count: int = 15):
     """The first breakaway (Sec. 2.2): the exact double root at c_1 and the sequence k_j*.
 
@@ -184,6 +199,7 @@ def breakaway_figure(count: int = 15):
     return fig
 
 
+@_typeset
 def static_shape_figure(solution):
     """The final (static) state of the link for a contact force lambda (Sec. 3, after Eq. 31).
 
@@ -211,6 +227,7 @@ def static_shape_figure(solution):
     return fig
 
 
+@_typeset
 def zero_count_figure(counts, located):
     """The argument-principle check of the exact minimum-phase set (Sec. 2.2).
 
@@ -262,6 +279,7 @@ def zero_count_figure(counts, located):
     return fig
 
 
+@_typeset
 def residues_figure(results, eq27_k=None):
     """Residues of G_yu/s_hat (Eq. 26), scaled by l, for several k (Sec. 2.3).
 
@@ -299,6 +317,7 @@ def residues_figure(results, eq27_k=None):
     return fig
 
 
+@_typeset
 def eq27_convergence_figure(convergences):
     """The truncated residues of Eq. (27) against the exact ones, as the number of pairs N grows.
 
@@ -339,6 +358,7 @@ def eq27_convergence_figure(convergences):
 # ---------------------------------------------------------------------------
 
 
+@_typeset
 def closed_loop_figure(studies):
     """The high modes of the exact closed loop of Eq. (29): decay rates against the mode number.
 
@@ -394,6 +414,7 @@ def closed_loop_figure(studies):
     return fig
 
 
+@_typeset
 def design_figure(design, zoom_ki, zoom):
     """The gain design at one k: the stability degree near its optimum, exact and truncated.
 
@@ -432,6 +453,7 @@ def design_figure(design, zoom_ki, zoom):
     return fig
 
 
+@_typeset
 def baseline_figure(study, zeros):
     """Integral control of the contact force through the joint torque (Eq. 16): unstable for every gain.
 
@@ -496,6 +518,7 @@ def _panels_figure():
     return Figure(figsize=(7.0, 8.0))
 
 
+@_typeset
 def fig5_figure(exact, products=None, *, label: str | None = None):
     """Fig. 5: (a) lambda and y_d, (b) tau and EI v_xx(0,t), (c) theta, with the paper's products overlaid.
 
@@ -529,6 +552,7 @@ def fig5_figure(exact, products=None, *, label: str | None = None):
     return fig
 
 
+@_typeset
 def fig5_convergence_figure(product_rel, product_step_rel, *, threshold: float, claimed_n: int):
     """How far the paper's N-pair products are from the exact Fig. 5 response ("hardly discernible since N >= 4").
 
@@ -574,6 +598,7 @@ def fig5_convergence_figure(product_rel, product_step_rel, *, threshold: float, 
     return fig
 
 
+@_typeset
 def fig6_figure(result, reading: str, delta_theta: float, *, others=None, label: str | None = None):
     """Fig. 6: (a) lambda, (b) tau and EI v_xx(0,t), (c) theta after the joint-angle offset.
 
@@ -605,6 +630,7 @@ def fig6_figure(result, reading: str, delta_theta: float, *, others=None, label:
     return fig
 
 
+@_typeset
 def fig6_input_step_figure(runs=None, *, arm=None, modes=(16, 64, 256), t_end: float = 0.2, dt: float = 2e-4):
     """lambda(t) of the input-step reading of Fig. 6 for several N: it has no limit as N grows.
 
@@ -651,6 +677,7 @@ def fig6_input_step_runs(*, arm=None, modes=(16, 64, 256), t_end: float = 0.2, d
 # ---------------------------------------------------------------------------
 
 
+@_typeset
 def robustness_heatmap_figure(result, x: str = "ki", y: str = "k", *, mark=None, title: str | None = None):
     """Heat map of the exact stability degree of a grid study, with its zero contour; a Figure without pyplot.
 
@@ -679,6 +706,7 @@ def robustness_heatmap_figure(result, x: str = "ki", y: str = "k", *, mark=None,
     return fig
 
 
+@_typeset
 def inertia_mismatch_figure(study):
     """Growth rate (and frequency) of the rightmost closed-loop pole against the residual hub inertia |dI|.
 
@@ -689,6 +717,7 @@ def inertia_mismatch_figure(study):
     return fig
 
 
+@_typeset
 def damping_threshold_figure(thresholds, hub_inertia: float):
     """The smallest Kelvin-Voigt damping zeta_1 that makes the loop stable, against dI/I_h and the delay.
 
@@ -734,6 +763,7 @@ def damping_threshold_figure(thresholds, hub_inertia: float):
     return fig
 
 
+@_typeset
 def sensor_gain_figure(curves, k: float):
     """The exact stability degree against the sensor-gain ratio g_lambda/g_shear, with the bounds in k'.
 
@@ -763,6 +793,7 @@ def sensor_gain_figure(curves, k: float):
     return fig
 
 
+@_typeset
 def montecarlo_figure(result, by: str = "inertia_error_ratio"):
     """A Monte-Carlo robustness study: (a) the stability degree of each sample against ``by``, (b) where they fail.
 
@@ -865,6 +896,7 @@ def bode_frequencies(w_min: float = 0.3, w_max: float = 1500.0, points: int = 15
     return w[(w >= w_min) & (w <= w_max)]
 
 
+@_typeset
 def bode_figure(k_values, *, arm=None, k_design=None, pairs=(2, 6), w_max: float = 1500.0):
     """Bode plot of the exact G_yu(j w) for several k, with N-pair truncations (Eq. 25) at ``k_design``.
 
@@ -919,6 +951,7 @@ def bode_figure(k_values, *, arm=None, k_design=None, pairs=(2, 6), w_max: float
     return fig
 
 
+@_typeset
 def nyquist_figure(k_values, *, arm=None, sigma: float = NYQUIST_SIGMA, w_max: float = 360.0):
     """Nyquist plot of the exact G_yu/s_hat for several k: where it stays in the closed right half-plane.
 
@@ -973,6 +1006,7 @@ def nyquist_figure(k_values, *, arm=None, sigma: float = NYQUIST_SIGMA, w_max: f
     return fig
 
 
+@_typeset
 def loop_figure(exact, truncated=(), *, sigma: float = NYQUIST_SIGMA, delays=(), arm=None):
     """The loop gain ``L = k_I l G_yu/s_hat`` at one design point: Nyquist plot, |L| and its crossovers, delay limits.
 

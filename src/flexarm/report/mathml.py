@@ -24,7 +24,7 @@ import html
 import re
 import unicodedata
 
-__all__ = ["GREEK", "column_html", "identifier", "to_html", "to_text"]
+__all__ = ["GREEK", "column_html", "identifier", "to_html", "to_mathtext", "to_text", "typeset"]
 
 #: Greek letters by their names in flexarm's texts
 GREEK = {
@@ -161,7 +161,9 @@ def to_html(text) -> str:
 
 
 _SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
-_TEXT_TOKEN = re.compile(rf"(?<![\w./-])({_GREEK_ALT})(?![A-Za-z])|_hat\b|\^(-?\d+)\b|<=|>=|!=|\+-|->|(?<![\w.])-inf\b")
+_SUBSCRIPT = dict(zip("0123456789aehijklmnoprstuvx", "₀₁₂₃₄₅₆₇₈₉ₐₑₕᵢⱼₖₗₘₙₒₚᵣₛₜᵤᵥₓ", strict=True))
+_TEXT_TOKEN = re.compile(rf"(?<![\w./-])({_GREEK_ALT})(?![A-Za-z])|_hat\b|\^(-?\d+)\b|<=|>=|!=|\+-|->|(?<![\w.])-inf\b"
+                         r"|(?<=[A-Za-z\u0370-\u03ff])_([0-9aehijklmnoprstuvx])(?![A-Za-z0-9_])|\bsqrt ?(?=\d)|(?<=\s)-(?=\s)")
 
 
 def to_text(text) -> str:
@@ -181,6 +183,105 @@ def to_text(text) -> str:
             return "\u0302"
         if m.group(2):
             return m.group(2).translate(_SUPERSCRIPT)
+        if m.group(3):
+            return _SUBSCRIPT[m.group(3)]
+        if t.startswith("sqrt"):
+            return "√"
+        if t == "-":
+            return "−"
         return {"<=": "≤", ">=": "≥", "!=": "≠", "+-": "±", "->": "→"}.get(t, "−∞")
 
     return unicodedata.normalize("NFC", _TEXT_TOKEN.sub(sub, text))
+
+
+_TEX_GREEK = {"eps": "epsilon"}
+_TEX_ACCENTS = {"hat": r"\hat", "dot": r"\dot", "ddot": r"\ddot", "bar": r"\bar", "tilde": r"\tilde"}
+
+
+def _tex_atoms(text: str) -> str:
+    out = []
+    for m in re.finditer(rf"({_GREEK_ALT})|(\d+)|([A-Za-z]+)|(\*)|(.)", text):
+        greek, digits, letters, star, other = m.groups()
+        if greek and (m.end() == len(text) or not text[m.end()].isalpha()):
+            out.append("\\" + _TEX_GREEK.get(greek, greek) + " ")
+        elif digits:
+            out.append(digits)
+        elif greek or letters:
+            word = m.group(0)
+            out.append(word if len(word) <= 3 else rf"\mathrm{{{word}}}")
+        elif star:
+            out.append("*")
+        else:
+            out.append("-" if other == "-" else "\\" + other if other in "{}_^$%#&" else other)
+    return "".join(out).strip()
+
+
+def _tex_identifier(name: str) -> str:
+    parts = name.split("_")
+    base, rest = parts[0], parts[1:]
+    accents = [a for a in rest if a in _TEX_ACCENTS]
+    subs = [a for a in rest if a not in _TEX_ACCENTS]
+    star = bool(subs) and subs[-1].endswith("*")
+    if star:
+        subs[-1] = subs[-1][:-1]
+    core = "\\" + _TEX_GREEK.get(base, base) if base in GREEK else base
+    for a in accents:
+        core = f"{_TEX_ACCENTS[a]}{{{core}}}"
+    sub = "".join(_tex_atoms(s) for s in subs if s)
+    return core + (f"_{{{sub}}}" if sub else "") + ("^*" if star else "")
+
+
+def to_mathtext(text) -> str:
+    """``text`` for a matplotlib label: each symbol of the notation as ``$...$`` mathtext, operators in Unicode.
+
+    >>> to_mathtext("beta_n  (zeros at s_hat = +-j beta_n^2)")
+    '$\\\\beta_{n}$  (zeros at $\\\\hat{s}$ = ±j ${\\\\beta_{n}}^{2}$)'
+    """
+    text = "" if text is None else str(text)
+    if "$" in text:
+        return text  # already mathtext
+    out, pos = [], 0
+    for m in _TOKEN.finditer(text):
+        out.append(text[pos:m.start()])
+        pos = m.end()
+        if m.group("signpow"):
+            out.append(f"$({m.group('sb')})^{{{_tex_atoms(m.group('se'))}}}$")
+        elif m.group("sqrt"):
+            out.append(rf"$\sqrt{{{_tex_atoms(m.group('sa'))}}}$")
+        elif m.group("pow"):
+            b, e = m.group("pb"), m.group("pe")
+            base = b if re.fullmatch(_NUMBER, b) else _tex_identifier(b)
+            e = e[1:-1] if e.startswith("(") and e.endswith(")") else e
+            out.append(f"${{{base}}}^{{{_tex_atoms(e)}}}$")
+        elif m.group("ident"):
+            out.append(f"${_tex_identifier(m.group('ident'))}$")
+        elif m.group("minf"):
+            out.append(r"$-\infty$")
+        elif m.group("inf"):
+            out.append(r"$\infty$")
+        else:
+            out.append(_OPS[m.group("op")])
+    out.append(text[pos:])
+    return "".join(out)
+
+
+def typeset(fig):
+    """Write flexarm's ASCII notation in ``fig``'s texts as matplotlib mathtext (titles, axis labels, notes)
+    and as Unicode in its legends (faster to draw): ``s_hat`` as $\\hat{s}$, ``beta_n^2`` as $\\beta_n^2$.
+
+    Texts that already hold ``$`` are left alone; returns ``fig``.
+    """
+    texts = ([fig._suptitle] if getattr(fig, "_suptitle", None) is not None else []) + list(getattr(fig, "texts", []))
+    axes = list(fig.axes)
+    axes += [c for ax in fig.axes for c in getattr(ax, "child_axes", [])]
+    for ax in axes:
+        texts += [ax.title, getattr(ax, "_left_title", None), getattr(ax, "_right_title", None), ax.xaxis.label,
+                  ax.yaxis.label, *ax.texts]
+        leg = ax.get_legend()
+        if leg is not None:
+            for t in leg.get_texts():
+                t.set_text(to_text(t.get_text()))
+    for t in texts:
+        if t is not None and t.get_text():
+            t.set_text(to_mathtext(t.get_text()))
+    return fig

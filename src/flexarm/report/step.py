@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 from ..fileio import json_ready
 from ..model.arm import PAPER_ARM, Arm
+from .mathml import typeset
 
 __all__ = [
     "GROUP_BEYOND",
@@ -111,11 +112,17 @@ class Plot:
 
     Written as ``figures/<step>-<name>.png`` and ``.svg``; the PNG is embedded
     in ``index.html``. Create the figure with :meth:`Context.figure` (or any
-    ``matplotlib.figure.Figure``; pyplot is not needed).
+    ``matplotlib.figure.Figure``; pyplot is not needed). Its labels may use
+    flexarm's ASCII notation (``s_hat``, ``beta_n^2``, ``k_I``): they are
+    typeset as mathtext (:func:`flexarm.report.mathml.typeset`).
     """
 
     figure: object
     caption: str
+
+    def __post_init__(self):
+        if self.figure is not None and hasattr(self.figure, "axes"):
+            typeset(self.figure)  # the notation of its labels as mathtext (flexarm.report.mathml)
 
 
 @dataclass
