@@ -205,8 +205,8 @@ def test_inertia_study_object():
     assert "every dI != 0 is unstable" in str(s)
     import matplotlib.pyplot as plt
 
-    ax = s.plot()
-    assert ax.get_xscale() == "log"
+    fig = s.plot()
+    assert fig.axes[0].get_xscale() == "log"
     plt.close("all")
 
 

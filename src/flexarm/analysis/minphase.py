@@ -49,6 +49,7 @@ from fractions import Fraction
 import numpy as np
 
 from .. import paper
+from ..display import TableDisplay, new_axes
 from ..model.roots import clamped_pinned_roots, force_zero_roots, output_zero_roots
 from ..model.special import output_zero_coefficient, terms, terms_real
 from ..validation import check_count, check_k
@@ -446,7 +447,7 @@ def table1_revisited(pairs: int = 6) -> list[dict]:
 
 
 @dataclass(frozen=True)
-class MinimumPhaseResult:
+class MinimumPhaseResult(TableDisplay):
     """Breakaways, the exact minimum-phase set and the paper's claims (Sec. 2.2).
 
     Create with :func:`minimum_phase_analysis`. ``to_dict()`` is the JSON of
@@ -460,6 +461,12 @@ class MinimumPhaseResult:
     certified: dict | None = None
 
     paper_claim_k_max: float = paper.MINIMUM_PHASE_K_MAX
+
+    def _display_table(self):
+        rows = [[b.n, b.j, b.beta, b.shat, b.k, b.k - self.k_limit] for b in self.breakaways]
+        return (f"Breakaways of the zeros of G_yu: minimum phase iff k <= {self.k_limit:.10f} = 2 - sqrt 2 "
+                f"(paper: k <= {self.paper_claim_k_max})", ["n", "j", "beta = c_j", "s_hat/j", "k_j*",
+                                                           "k_j* - (2 - sqrt 2)"], rows)
 
     @property
     def minimum_phase_k_max(self) -> float:
@@ -553,11 +560,8 @@ class MinimumPhaseResult:
         return "\n".join(lines)
 
     def plot(self, ax=None):
-        """k_j* - (2 - sqrt 2) against c_j (log scale) with the asymptote; returns the Axes."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
+        """k_j* - (2 - sqrt 2) against c_j (log scale) with the asymptote; returns the matplotlib Figure."""
+        fig, ax = new_axes(ax)
         c = np.array([b.beta for b in self.breakaways])
         dk = np.array([b.k for b in self.breakaways]) - self.k_limit
         ok = dk > 0
@@ -568,7 +572,7 @@ class MinimumPhaseResult:
         ax.set_ylabel("k_j* - (2 - sqrt 2)")
         ax.set_title("Breakaway k decreases to 2 - sqrt 2")
         ax.legend()
-        return ax
+        return fig
 
 
 def minimum_phase_analysis(count: int = 10, *, certified: bool = False) -> MinimumPhaseResult:
@@ -610,7 +614,7 @@ def locus_k_grid(points: int = 240) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class ZerosRootLocus:
+class ZerosRootLocus(TableDisplay):
     """Zeros of G_yu as k runs over (-inf, 1): the N-pair truncation and the exact equation.
 
     Attributes
@@ -635,6 +639,13 @@ class ZerosRootLocus:
     six_pair: list
     breakaways: list
     break_ins: list
+
+    def _display_table(self):
+        rows = [["exact", b.n, b.shat, b.k] for b in self.breakaways]
+        rows += [[f"{self.pairs}-pair", i + 1, d["shat"], d["k"]] for i, d in enumerate(self.six_pair)
+                 if d.get("in_range", True)]
+        return (f"Root locus of the zeros of G_yu (Fig. 2): breakaways, exact and {self.pairs}-pair",
+                ["model", "n", "s_hat/j", "k"], rows)
 
     @staticmethod
     def shat_of_z(z):
@@ -661,13 +672,10 @@ class ZerosRootLocus:
         return d
 
     def plot(self, ax=None):
-        """Draw the locus (see :func:`fig2_figure`); returns the Axes."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots(figsize=(7, 6))
+        """Draw the locus (see :func:`fig2_figure`); returns the matplotlib Figure."""
+        fig, ax = new_axes(ax, figsize=(7, 6))
         _draw_locus(self, ax, window=(-700, 700, -420, 420))
-        return ax
+        return fig
 
 
 def _draw_locus(loc: ZerosRootLocus, ax, window):

@@ -42,6 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..display import TableDisplay, new_axes
 from ..model.arm import PAPER_ARM, Arm
 from ..model.roots import output_zero_roots
 from ..model.special import terms_real
@@ -199,7 +200,7 @@ def positive_real_test(k, arm: Arm = PAPER_ARM, *, modes: int = 8, sigmas=(1e-2,
 
 
 @dataclass(frozen=True)
-class PassivityResult:
+class PassivityResult(TableDisplay):
     """Passivity verdict of G_yu/s_hat at one k (see the module docstring).
 
     ``passive`` is the exact verdict (k <= 1/2, from the exact residues);
@@ -219,6 +220,14 @@ class PassivityResult:
     residues_eq27: np.ndarray
     positive_real_grid: dict
     reason: str
+
+    def _display_table(self):
+        rows = [[0, self.A0, None]] + [[i + 1, float(a), float(b) if i < len(self.residues_eq27) else None]
+                                       for i, (a, b) in enumerate(zip(self.residues, list(self.residues_eq27)
+                                                                      + [np.nan] * len(self.residues), strict=False))]
+        rows = [[r[0], r[1], None if r[2] is None or not np.isfinite(r[2]) else r[2]] for r in rows]
+        return (f"G_yu/s_hat at k = {self.k:g}: passive = {self.passive}, minimum phase = {self.minimum_phase}; "
+                f"{self.reason}", ["i", "A_i (exact)", "A_i (Eq. 27, 6 pairs)"], rows)
 
     def to_dict(self) -> dict:
         return {
@@ -245,21 +254,18 @@ class PassivityResult:
         ])
 
     def plot(self, ax=None):
-        """Stem plot of the exact residues A_i (and Eq. 27 with 6 pairs); returns the Axes."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
+        """Stem plot of the exact residues A_i (and Eq. 27 with 6 pairs); returns the matplotlib Figure."""
+        fig, ax = new_axes(ax)
         i = np.arange(1, len(self.residues) + 1)
         ax.axhline(0, color="k", lw=0.5)
         ax.stem(i, self.residues, label="exact A_i")
-        m = len(self.residues_eq27)
-        ax.plot(i[:m], self.residues_eq27, "x", label="Eq. 27, 6 pairs")
+        m = min(len(self.residues_eq27), len(i))
+        ax.plot(i[:m], self.residues_eq27[:m], "x", label="Eq. 27, 6 pairs")
         ax.set_xlabel("i")
         ax.set_ylabel("A_i")
         ax.set_title(f"Residues of G_yu/s_hat, k = {self.k:g} ({'passive' if self.passive else 'not passive'})")
         ax.legend()
-        return ax
+        return fig
 
 
 def _reason(k: float, mp: bool) -> str:

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..display import TableDisplay, new_axes
 from ..model.arm import PAPER_ARM, Arm
 from ..model.roots import force_pole_roots, force_zero_roots
 from ..model.transfer import G_lambda_tau
@@ -85,7 +86,7 @@ def baseline_poles(ki: float, *, radius: float = 2000.0, arm: Arm = PAPER_ARM) -
 
 
 @dataclass(frozen=True)
-class BaselineStudy:
+class BaselineStudy(TableDisplay):
     """Closed-loop poles of the direct force loop for a range of gains.
 
     Attributes
@@ -118,6 +119,11 @@ class BaselineStudy:
     T: float
     notes: list = field(default_factory=list)
 
+    def _display_table(self):
+        rows = [[float(k), float(m), int(u)] for k, m, u in zip(self.ki, self.max_re, self.unstable, strict=True)]
+        return (f"Direct force feedback through G_lambda_tau (Eq. 16), eps = {self.epsilon:.6g}: critical gain "
+                f"{self.critical_gain:g}", ["k_I", "max Re p [1/T]", "poles in Re s > 0"], rows)
+
     def to_dict(self) -> dict:
         return {
             "plant": "G_lambda_tau (Eq. 16)", "epsilon": self.epsilon, "radius": self.radius,
@@ -143,11 +149,10 @@ class BaselineStudy:
         return "\n".join(lines)
 
     def plot(self, ax=None):
-        """Closed-loop poles for each gain in the s_hat plane (upper half); returns the Axes."""
+        """Closed-loop poles for each gain in the s_hat plane (upper half); returns the matplotlib Figure."""
         import matplotlib.pyplot as plt
 
-        if ax is None:
-            _, ax = plt.subplots()
+        fig, ax = new_axes(ax)
         cmap = plt.get_cmap("viridis")
         for i, r in enumerate(self.results):
             c = cmap(i / max(len(self.results) - 1, 1))
@@ -160,7 +165,7 @@ class BaselineStudy:
         ax.set_ylabel("Im s_hat")
         ax.set_title("Direct force feedback (Eq. 16): poles vs k_I")
         ax.legend(fontsize="small")
-        return ax
+        return fig
 
 
 def baseline_study(ki_values=None, *, radius: float = 500.0, arm: Arm = PAPER_ARM) -> BaselineStudy:

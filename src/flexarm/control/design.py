@@ -19,6 +19,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from .. import paper
+from ..display import TableDisplay, new_axes
 from ..model.arm import PAPER_ARM, Arm
 from ..validation import InputError, check_count, check_k
 from .plant import truncated_plant
@@ -42,7 +43,7 @@ def _optimise(fun, lo, hi, n_scan=41):
 
 
 @dataclass(frozen=True)
-class GainDesign:
+class GainDesign(TableDisplay):
     """Result of :func:`design_ki`.
 
     Attributes
@@ -68,6 +69,15 @@ class GainDesign:
     T: float
     warnings: list = field(default_factory=list)
 
+    def _display_table(self):
+        e = self.exact
+        rows = [["exact", e["ki"], e["stability_degree"], e["stability_degree"]]]
+        rows += [[f"{t['pairs']}-{'pair' if t['kind'] == 'pairs' else 'mode'} model", t["ki"], t["stability_degree"],
+                  t["exact_stability_degree_at_ki"]] for t in self.truncated]
+        paper_ki = f"; paper k_I = {self.paper['ki']}: {self.paper['verdict']}" if self.paper else ""
+        return (f"Integral-gain design at k = {self.k:g}{paper_ki}",
+                ["model", "k_I*", "stability degree of the model", "exact stability degree at k_I*"], rows)
+
     def to_dict(self) -> dict:
         return {"k": self.k, "exact": self.exact, "truncated": self.truncated, "paper": self.paper,
                 "units": "k_I dimensionless (u(t) = (k_I l/T) int (y_d - y) dt); stability degree in 1/T",
@@ -89,10 +99,7 @@ class GainDesign:
         return "\n".join(lines)
 
     def plot(self, ax=None):
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
+        fig, ax = new_axes(ax)
         ax.plot(self.curve["ki"], self.curve["exact"], "-", color="k", label="exact")
         for name, ys in self.curve.get("truncated", {}).items():
             ax.plot(self.curve["ki"], ys, "--", lw=0.9, label=name)
@@ -104,7 +111,7 @@ class GainDesign:
         ax.set_ylabel("stability degree (1/T)")
         ax.set_title(f"k = {self.k:g}")
         ax.legend(fontsize="small")
-        return ax
+        return fig
 
 
 def sd_curve(k, ki_values, *, pairs=None, kind="pairs", arm: Arm = PAPER_ARM) -> np.ndarray:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..display import TableDisplay, new_axes
 from ..model.arm import PAPER_ARM, Arm
 from ..model.roots import output_zero_roots
 from ..validation import InputError, check_count, check_k, check_positive
@@ -25,7 +26,7 @@ __all__ = ["GainRootLocus", "gain_root_locus", "output_zero_omega"]
 
 
 @dataclass(frozen=True)
-class GainRootLocus:
+class GainRootLocus(TableDisplay):
     """Closed-loop poles against k_I (Fig. 4), exact and for N-pair truncations.
 
     Attributes
@@ -54,6 +55,13 @@ class GainRootLocus:
     zeros: np.ndarray
     radius: float
     kind: str = "pairs"
+
+    def _display_table(self):
+        cols = ["k_I", "stability degree (exact)"] + [f"{n}-pair model" for n in self.truncated]
+        rows = [[float(x), float(self.stability_degree[i]),
+                 *(float(self.truncated_stability_degree[n][i]) for n in self.truncated)]
+                for i, x in enumerate(self.ki)]
+        return f"Root locus in k_I (Fig. 4), k = {self.k:g}: {self.verdict()}", cols, rows
 
     @property
     def stable_for_all(self) -> bool:
@@ -92,10 +100,7 @@ class GainRootLocus:
 
     def plot(self, ax=None, *, ylim=None):
         """Fig. 4: branches of the exact loop (lines) and of the truncations (dashed), upper half-plane."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots(figsize=(6, 6))
+        fig, ax = new_axes(ax, figsize=(6, 6))
         modes = sorted({int(m) for r in self.exact for m in r.mode})
         for m in modes:
             pts = [r.s_hat[r.mode == m][0] for r in self.exact if np.any(r.mode == m)]
@@ -120,7 +125,7 @@ class GainRootLocus:
             ax.set_ylim(*ylim)
         ax.set_title(f"Fig. 4: closed-loop poles, k = {self.k:g}, k_I = {self.ki[0]:g} .. {self.ki[-1]:g}")
         ax.legend(fontsize="small", loc="upper left")
-        return ax
+        return fig
 
     def figure(self):
         """Fig. 4 as a two-panel ``matplotlib.figure.Figure``: root locus and stability degree vs k_I.

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..analysis.contour import ContourError, circle, rectangle, winding_number
+from ..display import TableDisplay, new_axes
 from ..model.arm import PAPER_ARM, Arm
 from ..validation import check_count, check_positive
 from .continuation import PoleCountError, characteristic, mode_poles, newton, relative_residual
@@ -107,7 +108,7 @@ def search_missing(plant, ki, known, radius, depth=0, box=None, out=None):
 
 
 @dataclass(frozen=True)
-class ClosedLoopPoles:
+class ClosedLoopPoles(TableDisplay):
     """Closed-loop poles in ``|s_hat| <= radius`` (Im >= 0, sorted by |Im|) and the stability degree.
 
     Attributes
@@ -139,6 +140,14 @@ class ClosedLoopPoles:
     k: float | None = None
     warnings: list = field(default_factory=list)
     info: dict = field(default_factory=dict)
+
+    def _display_table(self):
+        sd = self.stability_degree
+        rows = [["integrator" if m == 0 else int(m), complex(p), float(p.imag / self.T), float(-p.real / self.T),
+                 float(r)] for p, m, r in zip(self.s_hat, self.mode, self.residual, strict=True)]
+        return (f"{self.plant}, k_I = {self.ki:g}: {len(self)} poles in |s_hat| <= {self.radius:g} (Im >= 0); "
+                f"stability degree {sd.value:.6g} (1/T) = {sd.per_second:.5g} 1/s, limited by {sd.limited_by}",
+                ["mode", "s_hat", "frequency [rad/s]", "decay [1/s]", "residual"], rows)
 
     @property
     def decay_rate(self) -> np.ndarray:
@@ -199,11 +208,8 @@ class ClosedLoopPoles:
         return "\n".join(lines)
 
     def plot(self, ax=None):
-        """Pole map in the s_hat plane (both halves); returns the Axes."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
+        """Pole map in the s_hat plane (both halves); returns the matplotlib Figure."""
+        fig, ax = new_axes(ax)
         p = np.concatenate([self.s_hat, np.conj(self.s_hat[self.s_hat.imag > 0])])
         ax.plot(p.real, p.imag, "x", color="C3", label=f"closed loop, k_I = {self.ki:g}")
         ax.axvline(-self.stability_degree.value, color="0.5", ls=":", lw=1, label="-stability degree")
@@ -212,7 +218,7 @@ class ClosedLoopPoles:
         ax.set_ylabel("Im s_hat")
         ax.set_title(self.plant)
         ax.legend(fontsize="small")
-        return ax
+        return fig
 
 
 def _plant_warnings(plant) -> list:
@@ -317,7 +323,7 @@ def closed_loop_poles(plant_or_k, ki: float, *, radius: float = 2000.0, arm: Arm
 
 
 @dataclass(frozen=True)
-class HighModeStudy:
+class HighModeStudy(TableDisplay):
     """Exact decay rates of modes 1..N against the asymptotic formula.
 
     Attributes
@@ -341,6 +347,12 @@ class HighModeStudy:
     asymptotic: np.ndarray
     k: float
     ki: float
+
+    def _display_table(self):
+        idx = sorted(set(range(min(6, len(self.n)))) | set(range(max(len(self.n) - 4, 0), len(self.n))))
+        rows = [[int(self.n[i]), float(self.decay[i]), float(self.limit[i]), float(self.asymptotic[i])] for i in idx]
+        return (f"High modes at k = {self.k:g}, k_I = {self.ki:g} (first and last of {len(self.n)}); approach "
+                f"{self.approach}", ["n", "decay -Re s_hat", "limit", "asymptotic"], rows)
 
     @property
     def approach(self) -> dict:
@@ -369,10 +381,7 @@ class HighModeStudy:
         return "\n".join(lines)
 
     def plot(self, ax=None):
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
+        fig, ax = new_axes(ax)
         for name, m, c in (("odd", self.n % 2 == 1, "C0"), ("even", self.n % 2 == 0, "C1")):
             ax.plot(self.n[m], self.decay[m], ".", color=c, ms=3, label=f"{name} modes, exact")
             ax.plot(self.n[m], self.limit[m], "-", color=c, lw=0.8)
@@ -381,7 +390,7 @@ class HighModeStudy:
         ax.set_ylabel("decay rate -Re s_hat")
         ax.set_title(f"k = {self.k:g}, k_I = {self.ki:g}: decay -> k_I(1-2k) (odd), k_I (even)")
         ax.legend(fontsize="small")
-        return ax
+        return fig
 
 
 def high_mode_study(k: float, ki: float, count: int = 500, *, arm: Arm = PAPER_ARM) -> HighModeStudy:

@@ -54,6 +54,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..analysis.contour import ContourError, rectangle
+from ..display import TableDisplay, new_axes
 from ..model.arm import PAPER_ARM, Arm
 from ..model.roots import clamped_pinned_values, newton_bracketed
 from ..model.special import beta_from_shat, force_pole_function, terms
@@ -794,7 +795,7 @@ def mismatch_asymptotics(k: float) -> dict:
 
 
 @dataclass(frozen=True)
-class InertiaStudy:
+class InertiaStudy(TableDisplay):
     """Closed loop under a residual hub inertia dI (either sign), exact, for several dI.
 
     Attributes
@@ -834,6 +835,13 @@ class InertiaStudy:
     asymptotics: dict
     T: float
 
+    def _display_table(self):
+        rows = [[float(d), float(s), float(-s / self.T), complex(p), lab]
+                for d, s, p, lab in zip(self.delta_inertia, self.stability_degree, self.rightmost, self.limited_by,
+                                        strict=True)]
+        return (f"Residual hub inertia dI = I_h - I_h_hat, k = {self.k:g}, k_I = {self.ki:g} (undamped)",
+                ["dI [kg m^2]", "stability degree [1/T]", "growth [1/s]", "rightmost pole s_hat", "limited by"], rows)
+
     def to_dict(self) -> dict:
         return {"k": self.k, "ki": self.ki, "delta_inertia": self.delta_inertia,
                 "stability_degree": self.stability_degree, "stability_degree_per_s": self.stability_degree / self.T,
@@ -858,11 +866,8 @@ class InertiaStudy:
         return "\n".join(lines)
 
     def plot(self, ax=None):
-        """Growth rate and frequency of the rightmost pole against |dI| (log-log); returns the Axes."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots(figsize=(7, 4.5))
+        """Growth rate and frequency of the rightmost pole against |dI| (log-log); returns the matplotlib Figure."""
+        fig, ax = new_axes(ax, figsize=(7, 4.5))
         d = self.delta_inertia
         for sgn, mk, lab in ((1, "o", "dI > 0"), (-1, "s", "dI < 0")):
             m = np.sign(d) == sgn
@@ -877,7 +882,7 @@ class InertiaStudy:
         ax.set_ylabel("1/s")
         ax.set_title(f"residual hub inertia, k = {self.k:g}, k_I = {self.ki:g} (undamped)")
         ax.legend(fontsize="small")
-        return ax
+        return fig
 
 
 def inertia_mismatch_study(k: float = 0.4, ki: float = 7.533, delta_values=None, *, arm: Arm = PAPER_ARM,

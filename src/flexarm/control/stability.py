@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..display import TableDisplay
 from ..model.arm import PAPER_ARM, Arm
 from ..validation import check_k
 from .continuation import classify_modes, continuation, mode_guesses, mode_poles, newton, solve_modes
@@ -26,7 +27,7 @@ __all__ = ["StabilityDegree", "stability_degree", "stability_degree_grid"]
 
 
 @dataclass(frozen=True)
-class StabilityDegree:
+class StabilityDegree(TableDisplay):
     """``-sup Re`` over all (infinitely many) closed-loop poles.
 
     Attributes
@@ -51,6 +52,10 @@ class StabilityDegree:
     limited_by: str
     modes_computed: int
     tail: TailBound | None = None
+
+    def _display_table(self):
+        return ("Stability degree -sup Re p over all closed-loop poles", ["1/T", "1/s", "limited by", "attained"],
+                [[self.value, self.per_second, self.limited_by, self.attained]])
 
     def to_dict(self) -> dict:
         d = {"value": self.value, "per_second": self.per_second, "attained": self.attained,

@@ -17,6 +17,7 @@ import math
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from ..display import TableDisplay
 from ..validation import InputError, check_positive, read_toml
 
 __all__ = ["Arm", "PAPER_ARM", "load_arm"]
@@ -31,7 +32,7 @@ _ALIASES = {"l": "length", "ei": "EI", "I_h": "hub_inertia", "Ih": "hub_inertia"
 
 
 @dataclass(frozen=True)
-class Arm:
+class Arm(TableDisplay):
     """Physical parameters of the constrained single-link flexible arm (SI units).
 
     Parameters
@@ -59,6 +60,12 @@ class Arm:
     EI: float = 5.425
     hub_inertia: float = 0.01
     name: str = field(default="paper arm (Liu & Lin 2013, Sec. 3)", compare=False)
+
+    def _display_table(self):
+        rows = [["rho", self.rho, "kg/m"], ["length l", self.length, "m"], ["EI", self.EI, "N m^2"],
+                ["hub inertia I_h", self.hub_inertia, "kg m^2"], ["epsilon = I_h/(rho l^3)", self.epsilon, ""],
+                ["T = sqrt(rho l^4/EI)", self.T, "s"]]
+        return f"Arm: {self.name}", ["parameter", "value", "unit"], rows
 
     def __post_init__(self):
         for key in ("rho", "length", "EI", "hub_inertia"):

@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..display import TableDisplay, new_axes
 from ..validation import InputError, check_count, check_k, check_positive
 from .special import force_pole_function, output_zero_coefficient, output_zero_function, terms, terms_real
 
@@ -56,7 +57,7 @@ _EPS = np.finfo(float).eps
 
 
 @dataclass(frozen=True)
-class RootSet:
+class RootSet(TableDisplay):
     """The first ``count`` roots of one family.
 
     Attributes
@@ -99,6 +100,13 @@ class RootSet:
     residual: np.ndarray
     bracket: tuple
     parameter: dict = field(default_factory=dict)
+
+    def _display_table(self):
+        rows = [[int(self.n[i]), float(self.beta[i]) if np.isfinite(self.beta[i]) else complex(self.complex_beta[i]),
+                 float(self.omega[i]) if np.isfinite(self.omega[i]) else None, str(self.status[i])]
+                for i in range(len(self))]
+        par = "".join(f", {k} = {v:g}" for k, v in self.parameter.items())
+        return f"RootSet {self.family}{par}: {len(self)} roots", ["n", "beta", "omega = beta^2", "status"], rows
 
     @property
     def all_real(self) -> bool:
@@ -160,11 +168,8 @@ class RootSet:
         return "\n".join(lines)
 
     def plot(self, ax=None):
-        """Plot omega_n against n (complex roots marked); returns the Axes."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
+        """Plot omega_n against n (complex roots marked); returns the matplotlib Figure."""
+        fig, ax = new_axes(ax)
         real = self.status != "complex"
         ax.semilogy(self.n[real], np.where(self.omega[real] > 0, self.omega[real], np.nan), "o", ms=3, label="real")
         if np.any(~real):
@@ -173,7 +178,7 @@ class RootSet:
         ax.set_ylabel("omega_n (dimensionless)")
         ax.set_title(self.family + "".join(f", {k} = {v:g}" for k, v in self.parameter.items()))
         ax.legend()
-        return ax
+        return fig
 
 
 def _json_num(v):

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..display import TableDisplay
 from ..validation import check_finite
 from .arm import PAPER_ARM, Arm
 
@@ -27,11 +28,17 @@ __all__ = ["StaticSolution", "static_solution"]
 
 
 @dataclass(frozen=True)
-class StaticSolution:
+class StaticSolution(TableDisplay):
     """Steady state for a contact force ``lam`` [N] on ``arm``."""
 
     arm: Arm
     lam: float
+
+    def _display_table(self):
+        rows = [["contact force lambda", self.lam, "N"], ["joint angle theta", self.theta, "rad"],
+                ["root curvature v_xx(0)", self.vxx0, "1/m"], ["joint torque tau = EI v_xx(0)", self.tau, "N m"],
+                ["root shear EI v_xxx(0)", self.shear, "N"]]
+        return f"Static solution at lambda = {self.lam:g} N ({self.arm.name})", ["quantity", "value", "unit"], rows
 
     @property
     def u(self) -> float:

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import paper
+from ..display import TableDisplay
 from ..validation import check_count, check_k
 from .roots import RootSet, output_zero_roots
 
@@ -31,7 +32,7 @@ def _kstr(k: float):
 
 
 @dataclass(frozen=True)
-class Table1:
+class Table1(TableDisplay):
     """Computed Table 1 with the comparison to the printed one.
 
     Attributes
@@ -45,6 +46,25 @@ class Table1:
 
     rows: list
     comparisons: list
+
+    def _display_table(self):
+        count = max(len(r) for r in self.rows)
+        cmp = {(c["k"], c["n"]): c for c in self.comparisons}
+        rows = []
+        for r in self.rows:
+            k = _kstr(r.parameter["k"])
+            cells = []
+            for i in range(count):
+                if i >= len(r):
+                    cells.append(None)
+                    continue
+                c = cmp.get((k, i + 1))
+                b = f"{r.beta[i]:.4f}" if np.isfinite(r.beta[i]) else "complex"
+                cells.append(b + ("" if c is None or c["verdict"] == "agrees" else f" (printed {c['paper_beta']:.3f})"))
+            rows.append([k, *cells])
+        return (f"Table 1: exact beta_n(k) of Eq. (22); {self.n_agree} of {len(self.comparisons)} printed entries "
+                "agree",
+                ["k", *(f"beta_{n}" for n in range(1, count + 1))], rows)
 
     @property
     def n_agree(self) -> int:

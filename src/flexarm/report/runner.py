@@ -42,6 +42,7 @@ from concurrent.futures import Future, ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..display import TableDisplay
 from ..model.arm import PAPER_ARM, Arm
 from .claims import FINDING, VERDICTS, Claim
 from ..fileio import json_ready
@@ -342,8 +343,16 @@ def software_versions() -> dict:
 
 
 @dataclass
-class Report:
+class Report(TableDisplay):
     """A finished run: options, arm, step records and the claims they produced."""
+
+    def _display_table(self):
+        s = self.summary()
+        rows = [[v, n] for v, n in s["verdicts"].items() if n] + [["errata", s["errata"]],
+                                                                  ["findings beyond the paper", s["findings"]]]
+        return (f"{s['claims']} claims checked in {s['steps']} steps ({s['steps_ok']} ok, "
+                f"{len(s['steps_failed'])} failed) in {s['seconds']:.1f} s; write_report() writes the page",
+                ["verdict", "claims"], rows)
 
     arm: Arm
     records: list

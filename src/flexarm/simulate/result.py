@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..display import TableDisplay
 from ..model.arm import Arm
 
 __all__ = ["CSV_COLUMNS", "SIGNALS", "SimulationResult"]
@@ -30,7 +31,7 @@ _UNITS = {k: u for k, u, _ in SIGNALS} | {"t": "s"}
 
 
 @dataclass(eq=False)
-class SimulationResult:
+class SimulationResult(TableDisplay):
     """Closed-loop time response (SI units) with its metrics and the engine's error estimate.
 
     Attributes
@@ -85,6 +86,18 @@ class SimulationResult:
     info: dict = field(default_factory=dict)
 
     # -- access ---------------------------------------------------------------------------------
+    def _display_table(self):
+        est = self.error_estimate or {}
+        rows = []
+        for key, unit, _ in SIGNALS:
+            if key == "y_d":
+                continue
+            s = self[key]
+            e = est.get(key, {}).get("max_abs_change") if key in est else None
+            rows.append([key, unit, float(s[-1]), (self.static or {}).get(key), float(s.min()), float(s.max()), e])
+        head = self.summary(warnings=False).splitlines()[0]
+        return head, ["signal", "unit", "final", "static", "min", "max", "est. error"], rows
+
     def __getitem__(self, key: str) -> np.ndarray:
         """Signals by their CSV name (``res["lambda"]``)."""
         if key == "lambda":

@@ -13,7 +13,7 @@ import numpy as np
 from ..validation import InputError
 from .params import canonical_name
 
-__all__ = ["curve_figure", "heatmap_figure", "histogram_figure", "stable_region_figure"]
+__all__ = ["curve_figure", "heatmap_figure", "histogram_figure", "histogram_limits", "stable_region_figure"]
 
 
 def _grid_matrix(axes, table: dict, x: str, y: str, metric: str, reduce: str = "min"):
@@ -169,8 +169,38 @@ def curve_figure(res, metric: str = "stability_degree", ax=None):
     return fig
 
 
+def histogram_limits(values, *, tail: float = 0.005, bins: int = 40):
+    """Robust bins for a histogram of ``values``: ``(edges, symlog_threshold or None, below, above)``.
+
+    The range is the central ``1 - 2 tail`` of the values (a few extreme samples do not stretch it),
+    widened to take in 0; ``below``/``above`` count the samples outside it (drawn in the end bars). When
+    the values have both signs and span more than two decades, the bins are even on a symmetric-log
+    axis whose linear part is the 10 % quantile of |value| (returned as the threshold).
+    """
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return np.linspace(-1.0, 1.0, bins + 1), None, 0, 0
+    lo, hi = (float(x) for x in np.quantile(v, [tail, 1.0 - tail]))
+    lo, hi = min(lo, 0.0) if np.min(v) < 0 <= hi else lo, max(hi, 0.0) if lo <= 0 < np.max(v) else hi
+    if hi <= lo:
+        lo, hi = lo - 0.5 * max(abs(lo), 1.0), hi + 0.5 * max(abs(hi), 1.0)
+    below, above = int(np.sum(v < lo)), int(np.sum(v > hi))
+    nonzero = np.abs(v[v != 0])
+    thr = float(np.quantile(nonzero, 0.1)) if nonzero.size else 1.0
+    if lo < 0 < hi and max(-lo, hi) / max(thr, 1e-300) > 100:
+        f = np.linspace(np.arcsinh(lo / thr), np.arcsinh(hi / thr), bins + 1)
+        return thr * np.sinh(f), thr, below, above
+    return np.linspace(lo, hi, bins + 1), None, below, above
+
+
 def histogram_figure(res, metric: str = "stability_degree", ax=None, bins: int = 40):
-    """Histogram of ``metric`` with the failure probability and its confidence interval; a Figure."""
+    """Histogram of ``metric``, stable and unstable samples stacked, with the failure probability; a Figure.
+
+    The axis covers the central 99 % of the samples (:func:`histogram_limits`; symmetric-log when they span
+    decades, as the stability degree of unstable samples does), so one extreme sample cannot squeeze the
+    others into a single bar; the samples beyond it are drawn in the end bars and counted in a note.
+    """
     import matplotlib.pyplot as plt
 
     if ax is None:
@@ -178,14 +208,30 @@ def histogram_figure(res, metric: str = "stability_degree", ax=None, bins: int =
     else:
         fig = ax.figure
     v = np.asarray(res.table[metric], dtype=float)
-    v = v[np.isfinite(v)]
-    ax.hist(v, bins=bins, color="C0", alpha=0.8)
-    ax.axvline(0.0, color="C3", lw=1.2, label="0: stability boundary")
+    ok = np.isfinite(v)
+    stable = np.asarray(res.table["stable"], dtype=bool)[ok]
+    v = v[ok]
+    edges, thr, below, above = histogram_limits(v, bins=bins)
+    clipped = np.clip(v, edges[0], edges[-1])
+    ax.hist([clipped[stable], clipped[~stable]], bins=edges, stacked=True, color=["C0", "C3"],
+            label=[f"stable ({int(stable.sum())}, {100 * stable.mean():.1f} %)" if v.size else "stable",
+                   f"not stable ({int((~stable).sum())}, {100 * (~stable).mean():.1f} %)" if v.size else "not stable"])
+    if thr is not None:
+        ax.set_xscale("symlog", linthresh=thr)
+    ax.axvline(0.0, color="k", lw=1.0, label="0: stability boundary")
+    notes = []
+    if below:
+        notes.append(f"{below} below {edges[0]:.3g} (min {np.min(v):.3g}) in the first bar")
+    if above:
+        notes.append(f"{above} above {edges[-1]:.3g} (max {np.max(v):.3g}) in the last bar")
+    if notes:
+        ax.text(0.01, 0.98, "; ".join(notes), transform=ax.transAxes, va="top", fontsize="x-small", color="0.25")
     f = res.failure_probability()
-    ax.set_xlabel(f"{metric} (1/T)" if metric == "stability_degree" else metric)
+    unit = " (1/T)" if metric == "stability_degree" else ""
+    ax.set_xlabel(f"{metric}{unit}" + (f", symmetric log (linear within {thr:.2g})" if thr is not None else ""))
     ax.set_ylabel("samples")
     if f.get("n"):
         ax.set_title(f"{res.spec.describe()}\nP(unstable) = {f['probability']:.3g}, {100 * f['confidence']:.0f} % CI "
                      f"[{f['ci_low']:.3g}, {f['ci_high']:.3g}] (n = {f['n']})", fontsize="small")
-    ax.legend(fontsize="small")
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(0.0, 0.93) if notes else None)
     return fig

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..display import TableDisplay
 from ..fileio import save_figure
 from ..validation import InputError, check_count
 from .figures import curve_figure, heatmap_figure, histogram_figure, stable_region_figure
@@ -43,7 +44,7 @@ def wilson_interval(failures: int, n: int, confidence: float = 0.95) -> tuple[fl
 
 
 @dataclass
-class SweepResult:
+class SweepResult(TableDisplay):
     """A finished (or partial) study.
 
     Attributes
@@ -66,6 +67,11 @@ class SweepResult:
     out: Path | None
     info: dict
     spec_hash: str
+
+    def _display_table(self):
+        pts = self.points(limit=30)
+        cols = list(pts[0]) if pts else ["point"]
+        return str(self).splitlines()[0], cols, [[p[c] for c in cols] for p in pts]
 
     def __len__(self) -> int:
         return len(self.table["point"])
@@ -105,6 +111,17 @@ class SweepResult:
             out.append(row)
         return out
 
+    def _not_passive(self) -> dict:
+        """Why points are not passive: G/s_hat is positive real only for k' <= 1/2 with no inertia error or delay."""
+        t = self.table
+        notp = ~np.asarray(t["passive"], dtype=bool)
+
+        def count(col, test):
+            return int(np.sum(notp & test(np.asarray(t[col], dtype=float)))) if col in t else 0
+
+        return {"points": int(np.sum(notp)), "inertia_error": count("delta_inertia", lambda x: x != 0),
+                "delay": count("delay", lambda x: x != 0), "k_eff_above_half": count("k_eff", lambda x: x > 0.5)}
+
     def summary(self, points_limit: int = 200) -> dict:
         sd = np.asarray(self.table["stability_degree"], dtype=float)
         d = {"study": self.spec.describe(), "spec_hash": self.spec_hash, "kind": self.spec.kind,
@@ -120,6 +137,7 @@ class SweepResult:
                 "stable_fraction": float(np.mean(stable)),
                 "minimum_phase_fraction": float(np.mean(self.table["minimum_phase"].astype(bool))),
                 "passive_fraction": float(np.mean(self.table["passive"].astype(bool))),
+                "not_passive": self._not_passive(),
                 "stability_degree": {"min": float(np.min(sd)), "max": float(np.max(sd)), "mean": float(np.mean(sd)),
                                      "quantiles": {q: float(np.quantile(sd, float(q))) for q in
                                                    ("0.01", "0.05", "0.5", "0.95", "0.99")}},
@@ -151,6 +169,14 @@ class SweepResult:
             sd = m["stability_degree"]
             lines.append(f"  stable {100 * m['stable_fraction']:.1f} %, minimum phase "
                          f"{100 * m['minimum_phase_fraction']:.1f} %, passive {100 * m['passive_fraction']:.1f} %")
+            npv = m["not_passive"]
+            if npv["points"]:
+                why = ", ".join(f"{n} {what}" for n, what in ((npv["inertia_error"], "with a hub-inertia error"),
+                                                              (npv["delay"], "with a delay"),
+                                                              (npv["k_eff_above_half"], "with k' > 1/2")) if n)
+                lines.append(f"  not passive: {npv['points']} points ({why}): G/s_hat is positive real only for "
+                             "k' = k g_lambda/g <= 1/2 with no hub-inertia error and no delay; damping keeps "
+                             "passivity")
             lines.append(f"  stability degree (1/T): min {sd['min']:.6g}, median {sd['quantiles']['0.5']:.6g}, "
                          f"max {sd['max']:.6g}")
             b = s["best"]

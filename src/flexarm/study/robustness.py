@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..display import TableDisplay
 from ..model.arm import PAPER_ARM, Arm
 from .figures import heatmap_figure, histogram_figure
 from .result import SweepResult
@@ -20,7 +21,7 @@ __all__ = ["RobustnessStudy", "robustness_study"]
 
 
 @dataclass
-class RobustnessStudy:
+class RobustnessStudy(TableDisplay):
     """The default robustness study: nominal (k, k_I) map, inertia mismatch, damping needed, Monte Carlo.
 
     Attributes
@@ -44,6 +45,15 @@ class RobustnessStudy:
     thresholds: dict
     k: float
     ki: float
+
+    def _display_table(self):
+        rows = [["hub-inertia error dI", f"{r['delta_inertia']:.3g} kg m^2", r["zeta_1"]]
+                for r in self.thresholds["inertia"]]
+        rows += [["loop delay", f"{r['delay']:.3g} s", r["zeta_1"]] for r in self.thresholds["delay"]]
+        f = self.montecarlo.failure_probability()
+        return (f"Robustness at k = {self.k:g}, k_I = {self.ki:g}: Monte-Carlo P(unstable) = {f['probability']:.3g}, "
+                f"95 % CI [{f['ci_low']:.3g}, {f['ci_high']:.3g}]; the damping zeta_1 that makes the loop stable",
+                ["implementation error", "size", "zeta_1 needed (None: no zeta_1 <= 0.05)"], rows)
 
     def to_dict(self) -> dict:
         return {"k": self.k, "ki": self.ki, "nominal": self.nominal.summary(points_limit=0),
