@@ -45,7 +45,7 @@ def test_html_table_escapes_formats_and_cuts():
 def results():
     """One of each result class, cheaply."""
     from flexarm import PAPER_ARM, minimum_phase_analysis, output_zero_roots, passivity, static_solution, table1
-    from flexarm.control import (baseline_study, closed_loop_poles, design_ki, gain_root_locus, high_mode_study)
+    from flexarm.control import baseline_study, closed_loop_poles, design_ki, gain_root_locus, high_mode_study
     from flexarm.control.margins import loop_margins
     from flexarm.control.robust import inertia_mismatch_study
     from flexarm.report.runner import run_report

@@ -17,6 +17,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 CHROMIUM = Path("/usr/bin/chromium")
@@ -66,8 +67,9 @@ const out = {height: doc.scrollHeight, width: doc.scrollWidth, client: doc.clien
 out.images = Array.from(document.images).map(i => [i.complete, i.naturalWidth, i.naturalHeight, i.alt.slice(0, 60)]);
 const clipped = e => { for (let p = e.parentElement; p; p = p.parentElement) {
     if (getComputedStyle(p).overflowX !== 'visible') return true; } return false; };
-out.wide = Array.from(document.querySelectorAll('body *')).filter(e => e.getBoundingClientRect().right > doc.clientWidth + 1
-    && !clipped(e)).map(e => e.tagName + '.' + e.className + '#' + e.id).slice(0, 5);
+out.wide = Array.from(document.querySelectorAll('body *'))
+    .filter(e => e.getBoundingClientRect().right > doc.clientWidth + 1 && !clipped(e))
+    .map(e => e.tagName + '.' + e.className + '#' + e.id).slice(0, 5);
 const m = document.querySelector('main math');
 out.math = document.querySelectorAll('math').length;
 out.mathml = m !== null && m instanceof MathMLElement && m.getBoundingClientRect().width > 0;
@@ -135,19 +137,17 @@ def test_quick_report_in_chromium(browser, quick_report, tmp_path):
     browser.execute_script("window.scrollTo(0, 0)")
     shot = browser.get_screenshot_as_png()
     (tmp_path / "top.png").write_bytes(shot)
-    img = Image.open(io.BytesIO(shot)).convert("RGB")
-    assert img.width >= WIDTH - 20
-    pixels = list(img.getdata())
+    img = np.asarray(Image.open(io.BytesIO(shot)).convert("RGB"), dtype=int)
+    assert img.shape[1] >= WIDTH - 20
     ok_bg, bad_bg = (0xE6, 0xF4, 0xEA), (0xFD, 0xEC, 0xEA)
 
     def share(color, tol=6):
-        return sum(all(abs(p[i] - color[i]) <= tol for i in range(3)) for p in pixels) / len(pixels)
+        return float(np.mean(np.all(np.abs(img - np.array(color)) <= tol, axis=2)))
 
     assert share(ok_bg) > 0.003 and share(bad_bg) > 0.003, (share(ok_bg), share(bad_bg))  # the tiles
-    dark = sum(sum(p) < 150 for p in pixels) / len(pixels)
+    dark = float(np.mean(img.sum(axis=2) < 150))
     assert 0.002 < dark < 0.3, dark  # text on a white page, not a blank or a black screen
-    title = img.crop((0, 0, img.width, 70))
-    assert sum(sum(p) < 150 for p in title.getdata()) > 500  # the title is drawn
+    assert int(np.sum(img[:70].sum(axis=2) < 150)) > 500  # the title is drawn
 
 
 def test_robustness_report_in_chromium(browser, quick_robustness_report):
@@ -155,7 +155,8 @@ def test_robustness_report_in_chromium(browser, quick_robustness_report):
     assert code == 0
     m = _check_page(browser, out, res)
     assert len(m["findings"]) == 8
-    beyond = browser.execute_script("return Array.from(document.querySelectorAll('#beyond img')).map(i => i.naturalWidth)")
+    beyond = browser.execute_script(
+        "return Array.from(document.querySelectorAll('#beyond img')).map(i => i.naturalWidth)")
     n_beyond = sum(len(s.get("figures", {})) for s in res["steps"].values() if s["section"] == "beyond the paper")
     assert len(beyond) == n_beyond >= 5 and all(w > 0 for w in beyond)
     assert json.loads((out / "results.json").read_text())["summary"]["findings"] == 8

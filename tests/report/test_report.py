@@ -318,11 +318,11 @@ def test_results_json_numbers_tables_timings(quick_report):
             assert rows[0] == tab["columns"] and len(rows) - 1 == tab["shape"][0] > 0
             assert len(tab["rows"]) == tab["shape"][0] if "rows" in tab else tab["shape"][0] > 0  # CSV-only
     assert res["steps"]["breakaway"]["numbers"]["k_1"] == pytest.approx(0.5927228, abs=1e-7)
-    assert res["steps"]["table1"]["numbers"] == {"entries": 72, "agree": 66, "disagree": 6, "truncation_pairs": 6,
-                                                 "truncation_agree": 15}
-    assert list(res["steps"]) == ["arm", "table1", "fig2", "breakaway", "minphase", "passivity", "frequency", "certified",
-                                  "closedloop", "fig4", "design", "baseline", "fig5", "fig6", "final_values",
-                                  *ROBUSTNESS_STEPS]
+    assert res["steps"]["table1"]["numbers"] == {"entries": 72, "agree": 66, "disagree": 6,
+                                                 "truncation_pairs": 6, "truncation_agree": 15}
+    assert list(res["steps"]) == ["arm", "table1", "fig2", "breakaway", "minphase", "passivity", "frequency",
+                                  "certified", "closedloop", "fig4", "design", "baseline", "fig5", "fig6",
+                                  "final_values", *ROBUSTNESS_STEPS]
     # the closed loop: poles in |s_hat| <= 2000 to 1e-10, modes 1..500 with --quick
     cl = res["steps"]["closedloop"]
     poles = cl["tables"]["poles"]
@@ -491,8 +491,8 @@ def test_robustness_section(quick_robustness_report):
     beyond = html[html.index('id="beyond"'):html.index('id="errata"')]
     for n in ROBUSTNESS_STEPS:
         assert f'id="step-{n}"' in beyond
-        for f in res["steps"][n]["figures"].values():
-            assert f'id="fig-{n}-' in beyond
+        for name in res["steps"][n]["figures"]:
+            assert f'id="fig-{n}-{name}"' in beyond
     assert "findings, not claims of the paper" in beyond
     assert "erratum-robust_damping_globally_stable" in page.ids
     missing = [link for link in page.links if link not in page.ids]
@@ -637,7 +637,8 @@ def test_long_series_preview_and_wide_tables():
     html = render_html(run_report(steps=steps, progress=False))
     assert f"First {MAX_SERIES_ROWS} of 100 rows" in html and "First 40 of 30" not in html
     assert html.count('<div class="scroll"><table class="data">') == 4  # two tables, the numbers, the timings
-    assert '<td class="text"><code>{&#34;a&#34;: [1, 2, 3]}</code>' in html and '<td class="num"><code>1.5</code>' in html
+    assert '<td class="text"><code>{&#34;a&#34;: [1, 2, 3]}</code>' in html
+    assert '<td class="num"><code>1.5</code>' in html
 
 
 def test_runner_isolates_and_validates():

@@ -15,7 +15,7 @@ in ``(0, w_a1)``, and for an N-pair model one after its last pole). :func:`loop_
 brackets every crossover that way and solves ``k_I l |G_yu(j w)| = w`` with Brent's method on
 the exact curve -- no crossover is missed or found twice.
 
-What follows (docs/closedloop.md Sec. 8):
+What follows (docs/closedloop.md Sec. 10):
 
 * the phase of L at a crossover is -90 deg where ``X < 0`` (below a zero) and +90 deg where
   ``X > 0`` (above it): every crossover is 90 deg from -180 deg, a phase margin of 90 deg;

@@ -663,7 +663,10 @@ def fig6_input_step_figure(runs=None, *, arm=None, modes=(16, 64, 256), t_end: f
 
 
 def fig6_input_step_runs(*, arm=None, modes=(16, 64, 256), t_end: float = 0.2, dt: float = 2e-4) -> dict:
-    """The input-step reading of Fig. 6 simulated with each of ``modes`` (no error estimate): ``{N: SimulationResult}``."""
+    """The input-step reading of Fig. 6 simulated with each of ``modes`` (no error estimate).
+
+    Returns ``{N: SimulationResult}``.
+    """
     from ..model.arm import PAPER_ARM
     from ..simulate import simulate
     from ..simulate.scenarios import fig6

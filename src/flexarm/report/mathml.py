@@ -96,8 +96,8 @@ def _atoms(text: str) -> list:
     return out
 
 
-def identifier(name: str) -> str:
-    """The MathML (inner, without ``<math>``) of one identifier: ``omega_alpha1``, ``I_h_hat``, ``k_j*``."""
+def _parts(name: str) -> tuple:
+    """``omega_alpha1`` -> base, accents, subscripts, star: ``("omega", [], ["alpha1"], False)``."""
     parts = name.split("_")
     base, rest = parts[0], parts[1:]
     accents = [a for a in rest if a in _ACCENTS]
@@ -105,6 +105,12 @@ def identifier(name: str) -> str:
     star = bool(subs) and subs[-1].endswith("*")
     if star:
         subs[-1] = subs[-1][:-1]
+    return base, accents, subs, star
+
+
+def identifier(name: str) -> str:
+    """The MathML (inner, without ``<math>``) of one identifier: ``omega_alpha1``, ``I_h_hat``, ``k_j*``."""
+    base, accents, subs, star = _parts(name)
     letter = GREEK.get(base, base) + "".join(_ACCENTS[a] for a in accents)
     core = f"<mi>{_e(unicodedata.normalize('NFC', letter))}</mi>"
     sub = _mrow(sum((_atoms(s) for s in subs if s), [])) if any(subs) else ""
@@ -162,8 +168,9 @@ def to_html(text) -> str:
 
 _SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
 _SUBSCRIPT = dict(zip("0123456789aehijklmnoprstuvx", "₀₁₂₃₄₅₆₇₈₉ₐₑₕᵢⱼₖₗₘₙₒₚᵣₛₜᵤᵥₓ", strict=True))
-_TEXT_TOKEN = re.compile(rf"(?<![\w./-])({_GREEK_ALT})(?![A-Za-z])|_hat\b|\^(-?\d+)\b|<=|>=|!=|\+-|->|(?<![\w.])-inf\b"
-                         r"|(?<=[A-Za-z\u0370-\u03ff])_([0-9aehijklmnoprstuvx])(?![A-Za-z0-9_])|\bsqrt ?(?=\d)|(?<=\s)-(?=\s)")
+_TEXT_TOKEN = re.compile(rf"(?<![\w./-])({_GREEK_ALT})(?![A-Za-z])|_hat\b|\^(-?\d+)\b|<=|>=|!=|\+-|->"
+                         r"|(?<![\w.])-inf\b|(?<=[A-Za-z\u0370-\u03ff])_([0-9aehijklmnoprstuvx])(?![A-Za-z0-9_])"
+                         r"|\bsqrt ?(?=\d)|(?<=\s)-(?=\s)")
 
 
 def to_text(text) -> str:
@@ -217,13 +224,7 @@ def _tex_atoms(text: str) -> str:
 
 
 def _tex_identifier(name: str) -> str:
-    parts = name.split("_")
-    base, rest = parts[0], parts[1:]
-    accents = [a for a in rest if a in _TEX_ACCENTS]
-    subs = [a for a in rest if a not in _TEX_ACCENTS]
-    star = bool(subs) and subs[-1].endswith("*")
-    if star:
-        subs[-1] = subs[-1][:-1]
+    base, accents, subs, star = _parts(name)
     core = "\\" + _TEX_GREEK.get(base, base) if base in GREEK else base
     for a in accents:
         core = f"{_TEX_ACCENTS[a]}{{{core}}}"

@@ -20,7 +20,6 @@ previous report did not write) is refused, never overwritten.
 
 from __future__ import annotations
 
-import csv
 import ctypes
 import ctypes.util
 import datetime as _dt
@@ -31,7 +30,6 @@ import multiprocessing
 import os
 import pickle
 import platform
-import re
 import shutil
 import sys
 import time
@@ -39,14 +37,14 @@ import traceback
 import uuid
 import warnings
 from concurrent.futures import Future, ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..display import TableDisplay
-from ..model.arm import PAPER_ARM, Arm
-from .claims import FINDING, VERDICTS, Claim
 from ..fileio import json_ready
+from ..model.arm import PAPER_ARM, Arm
 from ..validation import InputError
+from .claims import FINDING, VERDICTS, Claim
 from .step import ClaimGrid, Context, Plot, Step, StepRecord, StepResult, Table, _check_name
 
 __all__ = [
@@ -301,7 +299,8 @@ class _Progress:
     def done(self, rec: StepRecord) -> None:
         from rich.markup import escape
 
-        mark = {"ok": "[green]ok[/]     ", "failed": "[bold red]FAILED[/] ", "skipped": "[yellow]skipped[/]"}[rec.status]
+        mark = {"ok": "[green]ok[/]     ", "failed": "[bold red]FAILED[/] ",
+                "skipped": "[yellow]skipped[/]"}[rec.status]
         if rec.status == "ok":
             claims = [c for c in rec.result.claims if not c.is_finding]
             bad = sum(c.is_erratum for c in claims)

@@ -75,8 +75,8 @@ def frequency_step(ctx):
     summary = (
         f"G_yu(j omega) is real for every omega (largest |Im|/|G| on the grid of {len(w)} frequencies and "
         f"{len(BODE_K)} values of k: {imag:.1e}): the Nyquist curve of G_yu/s_hat lies on the imaginary axis, the "
-        f"edge of the closed right half-plane. On the contour s_hat = {sigma:g} + j omega, which passes each pole j n^2 pi^2 on "
-        "its right, it stays in Re >= 0 for k <= 1/2 (min Re G/s_hat "
+        f"edge of the closed right half-plane. On the contour s_hat = {sigma:g} + j omega, which passes each pole "
+        "j n^2 pi^2 on its right, it stays in Re >= 0 for k <= 1/2 (min Re G/s_hat "
         + ", ".join(f"{v:.3g} at k = {kk:g}" for kk, v in min_re.items())
         + "): positive real exactly when k <= 1/2, the frequency-domain evidence for the passivity claim of "
         f"Sec. 2.3. The loop gain k_I l G_yu/s_hat at the design point k = {k:g}, k_I = {ki:g} crosses |L| = 1 "
@@ -104,8 +104,8 @@ def frequency_step(ctx):
             "bode": Plot(figures.bode_figure(BODE_K, arm=arm, k_design=k),
                          f"Bode plot of the exact G_yu(j omega) for k = {', '.join(f'{kk:g}' for kk in BODE_K)}, with "
                          f"the 2- and 6-pair models at k = {k:g}: poles at omega = n^2 pi^2, zeros at omega_an(k) "
-                         "(for k = 0.7 > 2 - sqrt 2 the higher zeros have left the axis: no notches); the phase is 0 or "
-                         "-180 deg since G_yu(j omega) is real."),
+                         "(for k = 0.7 > 2 - sqrt 2 the higher zeros have left the axis: no notches); the phase "
+                         "is 0 or -180 deg since G_yu(j omega) is real."),
             "nyquist": Plot(figures.nyquist_figure(NYQUIST_K, arm=arm, sigma=sigma),
                             f"Nyquist plot of the exact G_yu/s_hat on s_hat = {sigma:g} + j omega (passing each pole "
                             "on its right), compressed to the unit disc: for k <= 1/2 every loop is in Re > 0 "
