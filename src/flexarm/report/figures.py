@@ -9,6 +9,7 @@ functions, so every figure of the report can be regenerated on its own.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -53,8 +54,6 @@ _K_MINUS_INF_AT = -1.0e4
 
 def _typeset(func):
     """Decorator: the figure a function returns, :func:`typeset`."""
-    import functools
-
     @functools.wraps(func)
     def wrapper(*args, **kwargs):
         return typeset(func(*args, **kwargs))
@@ -512,6 +511,10 @@ def baseline_figure(study, zeros):
 # Sec. 3: the simulations (Figs. 5 and 6); the results come from flexarm.simulate
 
 
+def _exp_label(v, _pos=None) -> str:
+    return f"{v:.0e}"
+
+
 def _panels_figure():
     from matplotlib.figure import Figure
 
@@ -589,7 +592,7 @@ def fig5_convergence_figure(product_rel, product_step_rel, *, threshold: float, 
                label=f"N >= {claimed_n} (the paper: hardly discernible)")
     ax.yaxis.set_major_locator(LogLocator(numticks=8))
     ax.yaxis.set_minor_locator(NullLocator())
-    ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.0e}"))  # plain text: mathtext is slow
+    ax.yaxis.set_major_formatter(FuncFormatter(_exp_label))  # plain text: mathtext is slow
     ax.set_xlabel("pole-zero pairs N (Eq. 25)")
     ax.set_ylabel("max over t, relative to full scale")
     ax.set_title("The paper's N-pair products against the exact Fig. 5 response", fontsize=10)
@@ -840,22 +843,32 @@ NYQUIST_SIGMA = 0.05
 _SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079")
 
 
-def _plain_log_ticks(ax, *axes: str) -> None:
-    """Label log axes with plain text (10\u00b2, 0.1, 1, 10): matplotlib's default mathtext labels are slow to draw."""
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullLocator
+def _log_label(v, _pos=None) -> str:
+    """A log-axis tick label in plain text: 0.1, 1, 10, 100, then 10\u00b3 (module level: figures pickle)."""
+    if v <= 0:
+        return ""
+    e = int(round(math.log10(v)))
+    if abs(v / 10.0**e - 1.0) > 1e-9:
+        return ""
+    return f"{v:g}" if -1 <= e <= 2 else "10" + str(e).translate(_SUPERSCRIPT)
 
-    def label(v, _pos):
-        if v <= 0:
-            return ""
-        e = int(round(math.log10(v)))
-        if abs(v / 10.0**e - 1.0) > 1e-9:
-            return ""
-        return f"{v:g}" if -1 <= e <= 2 else "10" + str(e).translate(_SUPERSCRIPT)
+
+def _plain_label(v, _pos=None) -> str:
+    return "0" if v == 0 else f"{v:g}".replace("-", "\u2212")
+
+
+def _times(factor, x):
+    return np.asarray(x) * factor
+
+
+def _plain_log_ticks(ax, *axes: str) -> None:
+    """Label log axes with plain text (10\u00b3, 0.1, 1, 10): matplotlib's default mathtext labels are slow to draw."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullLocator
 
     for name in axes:
         axis = ax.xaxis if name == "x" else ax.yaxis
         axis.set_major_locator(LogLocator(numticks=12))
-        axis.set_major_formatter(FuncFormatter(label))
+        axis.set_major_formatter(FuncFormatter(_log_label))
         axis.set_minor_locator(NullLocator())
 
 
@@ -864,7 +877,7 @@ def _plain_symlog_ticks(axis, values) -> None:
     from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
 
     axis.set_major_locator(FixedLocator(values))
-    axis.set_major_formatter(FuncFormatter(lambda v, _p: "0" if v == 0 else f"{v:g}".replace("-", "\u2212")))
+    axis.set_major_formatter(FuncFormatter(_plain_label))
     axis.set_minor_locator(NullLocator())
 
 
@@ -947,7 +960,8 @@ def bode_figure(k_values, *, arm=None, k_design=None, pairs=(2, 6), w_max: float
     bx.set_ylabel("phase [deg]")
     bx.set_title(r"(b) phase: $0$ or $-180°$ ($G_{yu}(j\omega)$ is real)", fontsize=10)
     bx.legend(fontsize=7, loc="center left")
-    top = ax.secondary_xaxis("top", functions=(lambda x: x / arm.T, lambda x: x * arm.T))
+    top = ax.secondary_xaxis("top", functions=(functools.partial(_times, 1.0 / arm.T),
+                                              functools.partial(_times, arm.T)))
     top.set_xlabel("rad/s", fontsize=8)
     for a in (ax, bx, top):
         _plain_log_ticks(a, "x")

@@ -46,6 +46,7 @@ _TOKEN = re.compile(
     rf"""(?P<signpow>\((?P<sb>-?\d+)\)\^(?P<se>[A-Za-z0-9]+))               # (-1)^i
       | (?P<sqrt>\bsqrt\s*(?P<sa>\d+|[A-Za-z]\b))                           # sqrt 2, sqrt(2) stays text
       | (?P<pow>(?<![\w.])(?P<pb>{_IDENT}|{_NUMBER}|[A-Za-z])\^(?P<pe>{_EXP}))  # x^2, 3.927^2, beta_n^4
+      | (?P<postpow>(?<=\))\^(?P<qe>-?\d+|[A-Za-z]\b))                      # beta_n(k)^2
       | (?P<ident>(?<![\w.])(?<![A-Za-z]-)(?:{_IDENT})(?![\w(]*\.\w))       # k_I, s_hat, lambda
       | (?P<minf>(?<![\w.])-inf\b) | (?P<inf>(?<![\w.])inf\b)
       | (?P<op><=|>=|!=|\+-|->|\bsqrt\(|(?<=\s)--(?=\s)|(?<=\s)-(?=\s)          # operators, dashes, minus signs
@@ -154,6 +155,8 @@ def to_html(text) -> str:
             out.append(_math(f"<msqrt>{_mrow(_atoms(m.group('sa')))}</msqrt>"))
         elif m.group("pow"):
             out.append(_math(f"<msup>{_base(m.group('pb'))}{_exponent(m.group('pe'))}</msup>"))
+        elif m.group("postpow"):
+            out.append(_math(f"<msup><mrow></mrow>{_exponent(m.group('qe'))}</msup>"))
         elif m.group("ident"):
             out.append(_math(identifier(m.group("ident"))))
         elif m.group("minf"):
@@ -249,6 +252,8 @@ def to_mathtext(text) -> str:
             out.append(f"$({m.group('sb')})^{{{_tex_atoms(m.group('se'))}}}$")
         elif m.group("sqrt"):
             out.append(rf"$\sqrt{{{_tex_atoms(m.group('sa'))}}}$")
+        elif m.group("postpow"):
+            out.append(f"$^{{{_tex_atoms(m.group('qe'))}}}$")
         elif m.group("pow"):
             b, e = m.group("pb"), m.group("pe")
             base = b if re.fullmatch(_NUMBER, b) else _tex_identifier(b)
