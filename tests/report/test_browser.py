@@ -23,7 +23,10 @@ import pytest
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMEDRIVER = Path("/usr/bin/chromedriver")
 WIDTH = 1400
+#: the page of the paper's study, at most this tall at WIDTH (measured: 15,641 px with --quick, 15,831 px for
+#: `make reproduce`); with --robustness it has a part more (measured 19,412 px), with room for more such parts
 MAX_HEIGHT = 20_000
+MAX_HEIGHT_ROBUSTNESS = 25_000
 
 pytestmark = pytest.mark.browser
 
@@ -86,12 +89,12 @@ def _load(browser, report_dir):
     return browser.execute_script(_MEASURE)
 
 
-def _check_page(browser, report_dir, res) -> dict:
+def _check_page(browser, report_dir, res, max_height=MAX_HEIGHT) -> dict:
     m = _load(browser, report_dir)
     assert m["inner"] == WIDTH and m["client"] <= WIDTH
     print(f"\n{report_dir.parent.name}: {m['height']} px tall at {WIDTH} px, "
           f"{(report_dir / 'index.html').stat().st_size / 1e6:.2f} MB")
-    assert m["height"] <= MAX_HEIGHT, f"the page is {m['height']} px tall at {WIDTH} px (at most {MAX_HEIGHT})"
+    assert m["height"] <= max_height, f"the page is {m['height']} px tall at {WIDTH} px (at most {max_height})"
     assert m["width"] <= m["client"] and m["wide"] == [], m["wide"]  # no horizontal overflow
     errors = [e for e in browser.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
     assert errors == [], errors
@@ -153,7 +156,7 @@ def test_quick_report_in_chromium(browser, quick_report, tmp_path):
 def test_robustness_report_in_chromium(browser, quick_robustness_report):
     code, out, res = quick_robustness_report
     assert code == 0
-    m = _check_page(browser, out, res)
+    m = _check_page(browser, out, res, MAX_HEIGHT_ROBUSTNESS)
     assert len(m["findings"]) == 8
     beyond = browser.execute_script(
         "return Array.from(document.querySelectorAll('#beyond img')).map(i => i.naturalWidth)")

@@ -50,7 +50,8 @@ def summary_lines(report, out) -> list:
               help="Also run the certified (interval-arithmetic) steps, where available (results.json says which).")
 @click.option("--robustness", is_flag=True,
               help="Also run the steps beyond the paper: the robustness study (hub-inertia mismatch, delay, damping, "
-                   "sensor gains, Monte Carlo), in its own section of the report (about 5 s more).")
+                   "sensor gains, Monte Carlo), in its own section of the report: about 15 s more on a 2-core "
+                   "machine, up to 45 s when it is busy.")
 @arm_options
 def reproduce_cmd(out_dir, quick, certified, robustness, arm, as_json):
     """Reproduce and audit the paper: every table, figure and claim, as DIR/index.html.

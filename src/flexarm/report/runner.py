@@ -305,9 +305,11 @@ class _Progress:
             claims = [c for c in rec.result.claims if not c.is_finding]
             bad = sum(c.is_erratum for c in claims)
             found = len(rec.result.claims) - len(claims)
+            figs = len(rec.result.figures)
             what = ", ".join(p for p in (f"{len(claims)} claim{'s' if len(claims) != 1 else ''}" if claims else "",
                                          f"[red]{bad} errat{'a' if bad != 1 else 'um'}[/]" if bad else "",
                                          f"{found} finding{'s' if found != 1 else ''}" if found else "") if p)
+            what = what or (f"{figs} figure{'s' if figs != 1 else ''}, no claim of the paper" if figs else "")
         else:
             what = escape(rec.error or rec.note or "")
         self.progress.console.print(f"  {mark} {rec.name:<18} {rec.seconds:6.2f} s  {what}")

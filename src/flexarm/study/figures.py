@@ -217,7 +217,13 @@ def histogram_figure(res, metric: str = "stability_degree", ax=None, bins: int =
             label=[f"stable ({int(stable.sum())}, {100 * stable.mean():.1f} %)" if v.size else "stable",
                    f"not stable ({int((~stable).sum())}, {100 * (~stable).mean():.1f} %)" if v.size else "not stable"])
     if thr is not None:
+        from matplotlib.ticker import FixedLocator
+
         ax.set_xscale("symlog", linthresh=thr)
+        top = int(np.ceil(np.log10(max(abs(edges[0]), abs(edges[-1])))))
+        decades = [10.0**e for e in range(int(np.ceil(np.log10(thr))), top + 1)]
+        ticks = [-d for d in decades if -d >= edges[0]][::-1] + [0.0] + [d for d in decades if d <= edges[-1]]
+        ax.xaxis.set_major_locator(FixedLocator(ticks))
     ax.axvline(0.0, color="k", lw=1.0, label="0: stability boundary")
     notes = []
     if below:
