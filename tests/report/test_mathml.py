@@ -45,6 +45,7 @@ def _check(html: str) -> _Check:
 CASES = {
     "omega_alpha1(k = 0.592) = 3.927^2": "ωα1(k = 0.592) = 3.9272",
     "k_j* - (2 - sqrt 2)": "kj* − (2 − 2)",
+    "omega_alpha_n and G_lambda_tau": "ωαn and Gλτ",
     "A_i = (2/l)(1 - k + k(-1)^i)": "Ai = (2/l)(1 − k + k(−1)i)",
     "tau = I_h_hat theta_ddot + u": "τ = Îh θ̈ + u",
     "G_yu(s_hat)/s_hat <= 1/2 for -inf < k": "Gyu(ŝ)/ŝ ≤ 1/2 for −∞ < k",

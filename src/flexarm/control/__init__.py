@@ -35,6 +35,8 @@ What it holds (each a small module of one idea)
 :mod:`~flexarm.control.stability`   :func:`stability_degree`, :func:`stability_degree_grid`
 :mod:`~flexarm.control.locus`       :func:`gain_root_locus` (Fig. 4)
 :mod:`~flexarm.control.design`      :func:`design_ki`: the stability-degree optimum of k_I
+:mod:`~flexarm.control.margins`     :func:`loop_margins`: the loop gain's crossovers, phase, gain, modulus and
+                                    delay margins (exact, or N-pair)
 :mod:`~flexarm.control.baseline`    integral control of the contact force itself (G_lambda_tau, Eq. 16)
 :mod:`~flexarm.control.robust`      the loop under implementation errors: hub-inertia mismatch, sensor
                                     gains, delay, structural damping (:class:`RobustPlant`)
@@ -62,6 +64,7 @@ from .continuation import PoleCountError, characteristic
 from .design import GainDesign, design_ki
 from .highmodes import TailBound, yu_asymptotic_decay, yu_asymptotic_pole, yu_tail
 from .locus import GainRootLocus, gain_root_locus, output_zero_omega
+from .margins import LoopMargins, loop_gain, loop_margins
 from .plant import TruncatedPlant, YuPlant, truncated_plant
 from .poles import ClosedLoopPoles, HighModeStudy, closed_loop_poles, high_mode_study
 from .regime import K_MINIMUM_PHASE, K_PASSIVE, check_ki, k_regime
@@ -78,6 +81,7 @@ __all__ = [
     "HighModeStudy",
     "K_MINIMUM_PHASE",
     "K_PASSIVE",
+    "LoopMargins",
     "PoleCountError",
     "StabilityDegree",
     "TailBound",
@@ -92,6 +96,8 @@ __all__ = [
     "gain_root_locus",
     "high_mode_study",
     "k_regime",
+    "loop_gain",
+    "loop_margins",
     "output_zero_omega",
     "perturbed_plant",
     "robust_poles",

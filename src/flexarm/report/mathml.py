@@ -231,7 +231,7 @@ def _tex_identifier(name: str) -> str:
     core = "\\" + _TEX_GREEK.get(base, base) if base in GREEK else base
     for a in accents:
         core = f"{_TEX_ACCENTS[a]}{{{core}}}"
-    sub = "".join(_tex_atoms(s) for s in subs if s)
+    sub = " ".join(_tex_atoms(s) for s in subs if s)
     return core + (f"_{{{sub}}}" if sub else "") + ("^*" if star else "")
 
 
