@@ -20,7 +20,6 @@ previous report did not write) is refused, never overwritten.
 
 from __future__ import annotations
 
-import csv
 import ctypes
 import ctypes.util
 import datetime as _dt
@@ -31,7 +30,6 @@ import multiprocessing
 import os
 import pickle
 import platform
-import re
 import shutil
 import sys
 import time
@@ -39,14 +37,15 @@ import traceback
 import uuid
 import warnings
 from concurrent.futures import Future, ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
-from ..model.arm import PAPER_ARM, Arm
-from .claims import FINDING, VERDICTS, Claim
+from ..display import TableDisplay
 from ..fileio import json_ready
+from ..model.arm import PAPER_ARM, Arm
 from ..validation import InputError
-from .step import Context, Plot, Step, StepRecord, StepResult, Table, _check_name
+from .claims import FINDING, VERDICTS, Claim
+from .step import ClaimGrid, Context, Plot, Step, StepRecord, StepResult, Table, _check_name
 
 __all__ = [
     "MARKER",
@@ -191,6 +190,13 @@ def _validate(step: Step, res, seen_claims: dict, records: dict) -> None:
                 raise ValueError(f"claim {c.id!r} refers to figure {fig!r}, which does not exist")
             c.evidence["figure"] = f"{owner}/{fname}"
         c.step = step.name
+    for n, grid in res.grids.items():
+        _check_name("grid", n)
+        if not isinstance(grid, ClaimGrid):
+            raise TypeError(f"grid {n!r} must be a ClaimGrid, got {type(grid).__name__}")
+        unknown = sorted(set(grid.cells.values()) - ids)
+        if unknown:
+            raise ValueError(f"grid {n!r} shows claims that this step does not return: {unknown[:3]}")
 
 
 def run_steps(ctx: Context, steps, *, progress: bool = True) -> list:
@@ -207,7 +213,7 @@ def run_steps(ctx: Context, steps, *, progress: bool = True) -> list:
     display = _Progress(len(steps)) if progress else None
     try:
         for st in steps:
-            rec = StepRecord(st.name, st.title, section=st.section)
+            rec = StepRecord(st.name, st.title, section=st.section, group=st.group)
             if display:
                 display.start(st)
             _run_one(st, rec, ctx, seen_claims, renderer)
@@ -291,11 +297,22 @@ class _Progress:
         self.progress.update(self.task, description=f"{st.name}: {st.title}")
 
     def done(self, rec: StepRecord) -> None:
-        mark = {"ok": "[green]ok[/]", "failed": "[bold red]FAILED[/]", "skipped": "[yellow]skipped[/]"}[rec.status]
-        extra = f" -- {rec.error}" if rec.error else (f" -- {rec.note}" if rec.note else "")
         from rich.markup import escape
 
-        self.progress.console.print(f"  {mark} {rec.name} ({rec.seconds:.2f} s){escape(extra)}")
+        mark = {"ok": "[green]ok[/]     ", "failed": "[bold red]FAILED[/] ",
+                "skipped": "[yellow]skipped[/]"}[rec.status]
+        if rec.status == "ok":
+            claims = [c for c in rec.result.claims if not c.is_finding]
+            bad = sum(c.is_erratum for c in claims)
+            found = len(rec.result.claims) - len(claims)
+            figs = len(rec.result.figures)
+            what = ", ".join(p for p in (f"{len(claims)} claim{'s' if len(claims) != 1 else ''}" if claims else "",
+                                         f"[red]{bad} errat{'a' if bad != 1 else 'um'}[/]" if bad else "",
+                                         f"{found} finding{'s' if found != 1 else ''}" if found else "") if p)
+            what = what or (f"{figs} figure{'s' if figs != 1 else ''}, no claim of the paper" if figs else "")
+        else:
+            what = escape(rec.error or rec.note or "")
+        self.progress.console.print(f"  {mark} {rec.name:<18} {rec.seconds:6.2f} s  {what}")
         self.progress.advance(self.task)
 
     def stop(self) -> None:
@@ -327,8 +344,16 @@ def software_versions() -> dict:
 
 
 @dataclass
-class Report:
+class Report(TableDisplay):
     """A finished run: options, arm, step records and the claims they produced."""
+
+    def _display_table(self):
+        s = self.summary()
+        rows = [[v, n] for v, n in s["verdicts"].items() if n] + [["errata", s["errata"]],
+                                                                  ["findings beyond the paper", s["findings"]]]
+        return (f"{s['claims']} claims checked in {s['steps']} steps ({s['steps_ok']} ok, "
+                f"{len(s['steps_failed'])} failed) in {s['seconds']:.1f} s; write_report() writes the page",
+                ["verdict", "claims"], rows)
 
     arm: Arm
     records: list
