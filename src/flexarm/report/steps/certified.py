@@ -61,7 +61,8 @@ def certified_step(ctx):
     min_digits = min(b["k"]["digits"] for b in cert["breakaways"])
     claims = [qualitative_claim(
         "certified.float_agrees", "the floating-point results of this report lie within their stated error of the "
-        "rigorous enclosures", "flexarm self-check (certified enclosures)", "(a check of this report, not of the paper)",
+        "rigorous enclosures", "flexarm self-check (certified enclosures)",
+        "(a check of this report, not of the paper)",
         f"{'all' if not outside else 'not all'}: {n_roots} real Table 1 roots (and {n_origin} exact, beta = 0), "
         f"{len(br_rows)} c_j and k_j*, and 2 - sqrt 2 inside their enclosures; {n_absent} Table 1 entries certified to "
         "have no real root"

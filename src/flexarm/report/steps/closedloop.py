@@ -23,8 +23,8 @@ import math
 
 import numpy as np
 
-from .. import figures
 from ... import paper
+from .. import figures
 from ..claims import numeric_claim, printed_decimals, qualitative_claim
 from ..step import Plot, StepResult, Table
 
@@ -90,7 +90,8 @@ def closedloop_step(ctx):
     cc = cl.count_check
     worst = float(np.max(cl.residual))
     if not cc["agree"] or worst > 1e-10:
-        raise AssertionError(f"closed-loop poles: count check {cc}, worst scaled residual {worst:.1e} (tolerance 1e-10)")
+        raise AssertionError(f"closed-loop poles: count check {cc}, worst scaled residual {worst:.1e} "
+                             "(tolerance 1e-10)")
     sd = cl.stability_degree
     T = cl.T
     count = 500 if ctx.quick else 2000
@@ -390,9 +391,9 @@ def _half_disc(radius):
 
 def baseline_step(ctx):
     """Direct integral force feedback through G_lambda_tau (Eq. 16): its RHP zeros and the unstable loop."""
-    from ...model.arm import Arm
-    from ...control.baseline import baseline_poles, baseline_study
     from ...analysis.contour import circle, winding_number
+    from ...control.baseline import baseline_poles, baseline_study
+    from ...model.arm import Arm
     from ...model.roots import force_zero_roots
     from ...model.transfer import G_lambda_tau
 

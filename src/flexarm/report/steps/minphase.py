@@ -14,8 +14,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from .. import figures
 from ... import paper
+from .. import figures
 from ..claims import numeric_claim, printed_decimals, qualitative_claim
 from ..step import Plot, StepResult, Table
 
@@ -358,8 +358,8 @@ def _interval_claims(ctx, k3):
 
 def minphase_step(ctx):
     """The exact minimum-phase set k <= 2 - sqrt 2 against the printed k <= 0.592, checked by zero counting."""
-    from ...model.arm import PAPER_ARM, Arm
     from ...analysis.minphase import K_LIMIT, count_rhp_zeros, is_minimum_phase, minimum_phase_analysis, rhp_zeros
+    from ...model.arm import PAPER_ARM, Arm
     from ...model.transfer import G_yu
 
     mp = minimum_phase_analysis(5 if ctx.quick else 10)

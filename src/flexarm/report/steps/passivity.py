@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import figures
 from ... import paper
+from .. import figures
 from ..claims import qualitative_claim
 from ..step import Plot, StepResult, Table
 

@@ -29,8 +29,8 @@ import math
 
 import numpy as np
 
-from .. import figures
 from ... import paper
+from .. import figures
 from ..claims import finding, qualitative_claim
 from ..step import Plot, StepResult, Table
 

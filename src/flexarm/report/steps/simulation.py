@@ -26,12 +26,12 @@ import math
 
 import numpy as np
 
-from .. import figures
 from ... import paper
-from ..claims import numeric_claim, qualitative_claim
-from ..step import Plot, StepResult, Table
 from ...model.static import static_solution
 from ...model.transfer import G_lambda_u, G_tau_u, G_theta_u, G_yu
+from .. import figures
+from ..claims import numeric_claim, qualitative_claim
+from ..step import Plot, StepResult, Table
 
 __all__ = ["DISCERNIBLE", "PRODUCT_NMAX", "fig5_step", "fig6_step", "register"]
 
@@ -316,9 +316,9 @@ def _estimate_prev(res, key):
 def fig6_step(ctx):
     """Fig. 6 under the three readings of the offset, with the claims of Sec. 3 on disturbance rejection."""
     from ...model.arm import Arm
+    from ...model.static import static_solution
     from ...simulate import READINGS, simulate
     from ...simulate.scenarios import FIG6_READING, fig6
-    from ...model.static import static_solution
 
     arm, res = ctx.arm, _resolution(ctx)
     N, dt, E = res["modes"], res["dt"], 16
@@ -412,7 +412,8 @@ def fig6_step(ctx):
             f"only tau = I_h theta_ddot + u changes, by {ih_tau:.3g} N m), whereas the printed relation scales the "
             "disturbance with I_h; and the response depends on which shape carries the offset: with the same Delta "
             f"theta the bumpless and smooth readings differ by {differ['theta']:.3f} rad in theta, {differ['u']:.3f} "
-            f"N m in u and {differ['lambda']:.2f} N in lambda. The input-step reading (w = w_ss + Delta theta phi) is a "
+            f"N m in u and {differ['lambda']:.2f} N in lambda. The input-step reading (w = w_ss + Delta theta phi) "
+            "is a "
             f"disturbance at the plant input, but a step of {-U:.3f} N m = -3 EI Delta theta/l (the root moment that "
             "held the shape phi), independent of I_h")
     claims.append(qualitative_claim(
@@ -466,7 +467,8 @@ def fig6_step(ctx):
     return StepResult(
         summary=summary,
         numbers={"modes": N, "dt": dt, "t_end": t_end, "delta_theta": dth, "theta_ss": ss.theta, "lambda_0": lam0,
-                 "initial_moment_mismatch_input_step": -U, "fem_elements": E, "fem_input_step_lambda_0": float(fe_step.lam[0]),
+                 "initial_moment_mismatch_input_step": -U, "fem_elements": E,
+                 "fem_input_step_lambda_0": float(fe_step.lam[0]),
                  "fem_bumpless_minus_modal": {k: _maxdiff(fe_bump, runs["bumpless"], k)
                                               for k in ("lambda", "u", "theta")},
                  "stability_degree": sigma, "return_to_steady_state": back, "converging": conv,
@@ -484,7 +486,8 @@ def fig6_step(ctx):
              f"|theta - theta_ss| at {t_end:g} s [rad]", f"|u - u_ss| at {t_end:g} s [N m]",
              f"|lambda - lambda_ss| at {t_end:g} s [N]", "lambda converges with N", "tau converges with N",
              "contact lost"], rows,
-            f"The three readings of theta(0) - theta_ss = {dth:g} rad (modal, N = {N}; the input-step reading's lambda and "
+            f"The three readings of theta(0) - theta_ss = {dth:g} rad (modal, N = {N}; the input-step reading's "
+            "lambda and "
             "tau depend on N)"),
             "input_step_n": Table(["N", "min lambda over 0..0.2 s [N]", "lambda(0.1 s) [N]"],
                              [[n, step_min[n], step_at[n]] for n in step_ns],
