@@ -265,6 +265,7 @@ def test_control_package_reexports_its_modules_names():
              "design": ["GainDesign", "design_ki"],
              "highmodes": ["TailBound", "yu_asymptotic_decay", "yu_asymptotic_pole", "yu_tail"],
              "locus": ["GainRootLocus", "gain_root_locus", "output_zero_omega"],
+             "margins": ["LoopMargins", "loop_gain", "loop_margins"],
              "plant": ["TruncatedPlant", "YuPlant", "truncated_plant"],
              "poles": ["ClosedLoopPoles", "HighModeStudy", "closed_loop_poles", "high_mode_study"],
              "regime": ["K_MINIMUM_PHASE", "K_PASSIVE", "check_ki", "k_regime"],
