@@ -146,6 +146,8 @@ def test_bad_input():
     with pytest.raises(InputError, match="output"):
         transfer_function("nope")
     with pytest.raises(InputError, match="tau"):
-        transfer_function("theta", "tau")
+        transfer_function("tau", "tau")
+    with pytest.raises(InputError, match="input"):
+        transfer_function("theta", "torque")
     with pytest.raises(InputError, match="x must lie"):
         deflection_tf([2.0])

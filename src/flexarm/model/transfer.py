@@ -23,6 +23,12 @@ the N-pair truncated product of the Appendix (A1-A5, Eq. 25), and expands as
 .. math:: G(\hat s) = G(0) + \sum_i A_i \frac{\hat s^2}{\hat s^2 + \omega_i^2}
 
 (Mittag-Leffler; :meth:`ExactTF.modal`) with the residues in closed form.
+
+An arm with a tip rotary inertia, a compliant contact or structural damping (``not
+arm.uses_paper_model``) is evaluated by the general engine of :mod:`flexarm.model.bvp` instead,
+through the same :class:`ExactTF` interface; so is any output the paper does not have
+(``tip_shear``, ``tip_deflection``, ``y_tip``, and every output from tau). The paper's arm keeps
+the closed forms above (and a tip mass on a rigid surface, which has no effect).
 """
 
 from __future__ import annotations
@@ -33,6 +39,7 @@ import numpy as np
 
 from ..validation import InputError, check_count, check_k
 from .arm import PAPER_ARM, Arm
+from .bvp import ARM_OUTPUTS, arm_coefficients, boundary_functions, output_factor, output_num_den
 from .roots import RootSet, clamped_pinned_roots, force_pole_roots, force_zero_roots, output_zero_roots, pinned_roots
 from .special import REDUCED_SERIES, SERIES_RADIUS, beta_from_shat, force_pole_function, sin_scaled, sinh_scaled, terms
 
@@ -54,7 +61,9 @@ __all__ = [
 #: outputs available from the input u
 OUTPUTS = ("y", "lambda", "shear", "theta", "tau")
 
-_UNITS = {"y": "1/m", "lambda": "1/m", "shear": "1/m", "theta": "rad/(N m)", "tau": "1", "lambda/tau": "1/m"}
+_UNITS = {"y": "1/m", "lambda": "1/m", "shear": "1/m", "theta": "rad/(N m)", "tau": "1", "lambda/tau": "1/m",
+          "tip_shear": "1/m", "tip_deflection": "m/(N m)", "y_tip": "1/m", "y/tau": "1/m", "shear/tau": "1/m",
+          "theta/tau": "rad/(N m)", "tip_shear/tau": "1/m", "tip_deflection/tau": "m/(N m)", "y_tip/tau": "1/m"}
 _DESCR = {
     "y": "y/u, y = (k-1)[EI v_xxx(0) + lambda] + lambda (Eq. 20)",
     "lambda": "lambda/u, contact force",
@@ -62,7 +71,12 @@ _DESCR = {
     "theta": "theta/u, joint angle",
     "tau": "tau/u, joint torque tau = I_h theta_ddot + u",
     "lambda/tau": "lambda/tau, contact force from joint torque (Eq. 16)",
+    "tip_shear": "EI w_xxx(l)/u, shear at the tip (contact force plus the tip mass's inertia force)",
+    "tip_deflection": "w(l)/u, tip deflection (the contact surface's indentation)",
+    "y_tip": "y_tip/u, y with the tip shear in place of lambda",
 }
+#: the keys the paper's closed forms cover (the rest always use the general engine)
+_PAPER_KEYS = ("y", "lambda", "shear", "theta", "tau", "lambda/tau")
 
 
 @dataclass(frozen=True)
@@ -105,9 +119,23 @@ class ExactTF:
     arm: Arm
 
     # -- evaluation ---------------------------------------------------------
+    @property
+    def general(self) -> bool:
+        """True when the general engine (:mod:`flexarm.model.bvp`) evaluates this function, not the paper's closed forms."""
+        return not (self.arm.uses_paper_model and self.key in _PAPER_KEYS)
+
+    def _general_num_den(self, shat, derivative=False):
+        bf = boundary_functions(arm_coefficients(self.arm), shat, derivative=derivative)
+        return output_num_den(bf, self.output, self.input, self.k, output_factor(self.output, self.arm),
+                              derivative=derivative)
+
     def __call__(self, shat):
         """Closed-form value at complex ``s_hat`` (array_like, any shape)."""
         shat = np.asarray(shat, dtype=complex)
+        if self.general:
+            num, den = self._general_num_den(shat)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                return num / den
         t = terms(beta_from_shat(shat))
         scale = np.exp(-t.log_scale)
         l, EI, eps = self.arm.length, self.arm.EI, self.arm.epsilon
@@ -146,6 +174,8 @@ class ExactTF:
         ``s den + k_I l num``).
         """
         shat = np.asarray(shat, dtype=complex)
+        if self.general:
+            return self._general_num_den(shat, derivative)
         beta = beta_from_shat(shat)
         t = terms(beta)
         scale = np.exp(-t.log_scale)
@@ -203,20 +233,66 @@ class ExactTF:
         return _UNITS[self.key]
 
     def dcgain(self) -> float:
-        """Exact static gain (from the static solution, ``docs/derivation.md``)."""
+        """Exact static gain (from the static solution, ``docs/derivation.md``; general arms: ``docs/real-arms.md``)."""
+        if self.general:
+            num, den = self._general_num_den(np.zeros(1, dtype=complex))
+            if den[0] == 0:
+                raise InputError(f"{self.key}: no static gain (the tip is free: a rigid-body mode at s = 0)")
+            return float((num[0] / den[0]).real)
         l, EI = self.arm.length, self.arm.EI
         return {"y": 1 / l, "lambda": 1 / l, "shear": -1 / l, "theta": l / (3 * EI), "tau": 1.0,
                 "lambda/tau": 1 / l}[self.key]
 
     # -- poles, zeros, product form -----------------------------------------
     def poles(self, count: int) -> RootSet:
-        """The first ``count`` pole pairs ``s_hat = +-j omega_n`` as a :class:`RootSet`."""
+        """The first ``count`` pole pairs ``s_hat = +-j omega_n`` as a :class:`RootSet`.
+
+        General arms: the Wittrick-Williams-certified eigenvalues of :mod:`flexarm.model.modes`
+        (undamped arms only; a damped arm's poles are complex, see :class:`flexarm.control.ArmPlant`).
+        """
+        if self.general:
+            from .modes import eigenvalues
+
+            self._require_undamped("poles")
+            nf = eigenvalues(self.arm, count, "u" if self.input == "u" else "hub")
+            b = nf.beta
+            return RootSet("arm-poles", np.arange(1, b.size + 1), b, b * b, np.full(b.size, "simple"),
+                           b.astype(complex), nf.residual, (b, b), {"rigid_body_modes": nf.rigid_body_modes})
         if self.key == "lambda/tau":
             return force_pole_roots(count, self.arm.epsilon)
         return pinned_roots(count)
 
+    def _require_undamped(self, what: str):
+        if self.arm.contact_damping and not self.arm.rigid_contact or self.arm.damping:
+            raise InputError(f"{what} of a damped arm (contact or structural damping) are complex and not given by "
+                             "the undamped eigenvalue problem; use flexarm.control.ArmPlant (poles) or "
+                             "flexarm.analysis.arm_zeros (zeros)")
+
+    def _require_paper(self, what: str):
+        if self.general:
+            raise InputError(f"{what} exists for the paper's boundary (rigid contact, no tip rotary inertia, no "
+                             f"damping) only; this arm: {self.arm.describe_tip() or self.key}. Use the closed form "
+                             "(ExactTF(s_hat)), modal(), or flexarm.analysis.arm_zeros for the zeros")
+
     def zeros(self, count: int) -> RootSet:
-        """The first ``count`` zero pairs as a :class:`RootSet` (see :meth:`zero_z`)."""
+        """The first ``count`` zero pairs as a :class:`RootSet` (see :meth:`zero_z`).
+
+        General arms: theta/u and tau/u (self-adjoint, Wittrick-Williams-certified); the other zeros
+        may leave the axes and are found by :func:`flexarm.analysis.arm_zeros`.
+        """
+        if self.general:
+            from .modes import eigenvalues
+
+            self._require_undamped("zeros")
+            if self.key == "tau":
+                nf = eigenvalues(self.arm, count, "hub")
+            elif self.key == "theta":
+                nf = eigenvalues(self.arm, count, "clamped")
+            else:
+                self._require_paper(f"zeros of {self.key}")
+            b = nf.beta
+            return RootSet("arm-zeros", np.arange(1, b.size + 1), b, b * b, np.full(b.size, "simple"),
+                           b.astype(complex), nf.residual, (b, b), {})
         key = self.key
         if key == "y":
             return output_zero_roots(count, self.k)
@@ -235,6 +311,7 @@ class ExactTF:
         sqrt(z_n)``); for the contact force z_n = -4 a_n^4 (``s_hat = +-2 a_n^2``,
         real, one in the right half-plane); non-real z_n come from merged roots.
         """
+        self._require_paper("zero_z (the product form)")
         key = self.key
         if key in ("lambda", "lambda/tau"):
             a = force_zero_roots(count).beta
@@ -258,6 +335,7 @@ class ExactTF:
         as ratios so that no partial product overflows.
         """
         pairs = check_count("pairs", pairs)
+        self._require_paper("the product form")
         shat = np.asarray(shat, dtype=complex)
         z = self.zero_z(pairs)
         p = self.poles(pairs).beta ** 4
@@ -275,6 +353,8 @@ class ExactTF:
         theta: ``-2l/(EI i^2 pi^2)``, tau: ``2 eps i^2 pi^2``.
         """
         count = check_count("count", count)
+        if self.general:
+            return self._general_modal(count)
         i = np.arange(1, count + 1, dtype=float)
         l, EI, eps = self.arm.length, self.arm.EI, self.arm.epsilon
         sign = (-1.0) ** i
@@ -295,6 +375,18 @@ class ExactTF:
         }[key]()
         return ModalExpansion(self.dcgain(), A, omega)
 
+    def _general_modal(self, count: int) -> ModalExpansion:
+        """Residues ``A_i = 2 num(p_i) / (p_i den'(p_i))`` at the certified undamped poles ``p_i = j w_i``."""
+        rs = self.poles(count)
+        if rs.parameter.get("rigid_body_modes"):
+            raise InputError("the tip is free (no contact spring): the rigid-body mode gives a double pole at "
+                             "s = 0 and no modal expansion of this form")
+        w = rs.beta**2
+        p = 1j * w
+        num, _, _, dden = self._general_num_den(p, derivative=True)
+        A = (2.0 * num / (p * dden)).real
+        return ModalExpansion(self.dcgain(), A, w)
+
     def __str__(self) -> str:
         par = f", k={self.k:g}" if self.k is not None else ""
         return f"ExactTF({_DESCR[self.key]}{par}; {self.arm.name}) [{self.units}]"
@@ -305,28 +397,29 @@ def transfer_function(output: str, input: str = "u", *, k: float | None = None, 
 
     Parameters
     ----------
-    output : {"y", "lambda", "shear", "theta", "tau"}
-        With ``input="tau"`` only ``"lambda"`` (Eq. 16).
+    output : {"y", "lambda", "shear", "theta", "tau", "tip_shear", "tip_deflection", "y_tip"}
+        Eq. (20) and its companions; ``tip_shear = EI w_xxx(l)`` (the contact force plus the tip
+        mass's inertia force), ``tip_deflection = w(l)``, ``y_tip`` (y with the tip shear in place of
+        lambda). From ``input="tau"`` all but ``"tau"`` (``"lambda"``: Eq. 16).
     input : {"u", "tau"}
     k : float
-        Output weight (required for ``output="y"``), k < 1.
+        Output weight (required for ``output="y"`` and ``"y_tip"``), k < 1.
     arm : Arm
+        Any arm (:class:`flexarm.model.arm.Arm`): the paper's closed forms when
+        ``arm.uses_paper_model``, else the general engine of :mod:`flexarm.model.bvp`.
     """
     if not isinstance(arm, Arm):
         raise InputError(f"arm must be a flexarm.Arm, got {type(arm).__name__}")
-    if input == "tau":
-        if output != "lambda":
-            raise InputError(f"with input 'tau' only output 'lambda' is available (Eq. 16), got {output!r}")
-        return ExactTF("lambda", "tau", None, arm)
-    if input != "u":
+    if input not in ("u", "tau"):
         raise InputError(f"input must be 'u' or 'tau', got {input!r}")
-    if output not in OUTPUTS:
-        raise InputError(f"output must be one of {', '.join(OUTPUTS)}, got {output!r}")
-    if output == "y":
+    allowed = tuple(o for o in ARM_OUTPUTS if not (input == "tau" and o == "tau"))
+    if output not in allowed:
+        raise InputError(f"output must be one of {', '.join(allowed)} (input {input!r}), got {output!r}")
+    if output in ("y", "y_tip"):
         if k is None:
-            raise InputError("output 'y' needs the output weight k (a finite real number < 1)")
-        return ExactTF("y", "u", check_k(k), arm)
-    return ExactTF(output, "u", None, arm)
+            raise InputError(f"output {output!r} needs the output weight k (a finite real number < 1)")
+        return ExactTF(output, input, check_k(k), arm)
+    return ExactTF(output, input, None, arm)
 
 
 def G_yu(k: float, arm: Arm = PAPER_ARM) -> ExactTF:
@@ -425,15 +518,22 @@ class DeflectionTF:
         return self.arm.length**2 / self.arm.EI * (xb**3 / 6 - xb**2 / 2 + xb / 3)
 
     def modal_w(self, count: int):
-        """(static w, A_i(x)) with ``A_i(x) = -2 l^2 sin(i pi x/l) / (EI i^3 pi^3)``."""
+        """(static w, A_i(x)) with ``A_i(x) = -2 l^2 sin(i pi x/l) / (EI i^3 pi^3)`` (the paper's boundary)."""
+        if not self.arm.uses_paper_model:
+            raise InputError("the modal deflection residues are in closed form for the paper's boundary only; "
+                             "use w(s_hat) or the FE engine for this arm")
         i = np.arange(1, count + 1, dtype=float)
         xb = self.x / self.arm.length
         A = -2 * self.arm.length**2 * np.sin(np.pi * np.outer(xb, i)) / (self.arm.EI * (i * np.pi) ** 3)
         return self.static_w(), A
 
     def w(self, shat):
-        """w(x, s_hat)/u, shape ``shat.shape + x.shape``."""
+        """w(x, s_hat)/u, shape ``shat.shape + x.shape`` (general arms: :func:`flexarm.model.bvpmatrix.deflection`)."""
         shat = np.asarray(shat, dtype=complex)
+        if not self.arm.uses_paper_model:
+            from .bvpmatrix import deflection
+
+            return deflection(self.arm, shat, self.x)
         b = beta_from_shat(shat)[..., None]
         xi = 1.0 - self.x / self.arm.length
         l2 = self.arm.length**2 / self.arm.EI
