@@ -39,6 +39,8 @@ What it holds (each a small module of one idea)
 :mod:`~flexarm.control.robust`      the loop under implementation errors: hub-inertia mismatch, sensor
                                     gains, delay, structural damping (:class:`RobustPlant`)
 :mod:`~flexarm.control.export`      N-mode / N-pair models as python-control objects
+:mod:`~flexarm.control.armplant`    G_yu of a general arm (tip body, compliant contact, damping):
+                                    :class:`ArmPlant`, :func:`arm_plant`
 ==================================  ==================================================================
 
 What it may import
@@ -68,7 +70,10 @@ from .regime import K_MINIMUM_PHASE, K_PASSIVE, check_ki, k_regime
 from .robust import RobustPlant, perturbed_plant, robust_poles, robust_stability_degree
 from .stability import StabilityDegree, stability_degree, stability_degree_grid
 
+from .armplant import ArmPlant, arm_plant  # noqa: E402  (registers the general-arm plant with as_plant)
+
 __all__ = [
+    "ArmPlant",
     "BaselineStudy",
     "ClosedLoopPoles",
     "GainDesign",
@@ -83,6 +88,7 @@ __all__ = [
     "TailBound",
     "TruncatedPlant",
     "YuPlant",
+    "arm_plant",
     "baseline_poles",
     "baseline_study",
     "characteristic",

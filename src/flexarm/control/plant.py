@@ -29,7 +29,10 @@ degree is the minimum over the computed modes only and says so.
 finite modal model (:func:`truncated_plant`: the N-pair product of Eq. 25 or
 the N-mode series of Eq. 26). Elsewhere: :class:`flexarm.control.baseline.LambdaTauPlant`
 is G_lambda_tau (Eq. 16) and :class:`flexarm.control.robust.RobustPlant` G_yu under
-implementation errors. :func:`flexarm.control.poles.characteristic` turns any of them
+implementation errors, :class:`flexarm.control.armplant.ArmPlant` G_yu of a general arm (a tip
+body, a compliant contact, damping). :func:`as_plant` turns a number k and an arm into the plant of
+that arm (the factory of :mod:`flexarm.control.armplant`, registered with :func:`register_arm_plant`,
+for an arm that is not the paper's). :func:`flexarm.control.poles.characteristic` turns any of them
 into the characteristic function whose zeros are the closed-loop poles.
 """
 
@@ -46,7 +49,16 @@ from ..validation import InputError, check_count, check_k
 from .highmodes import TailBound, yu_asymptotic_pole, yu_tail, yu_tail_modes_needed
 from .regime import check_ki
 
-__all__ = ["TruncatedPlant", "YuPlant", "as_plant", "truncated_plant"]
+__all__ = ["TruncatedPlant", "YuPlant", "as_plant", "register_arm_plant", "truncated_plant"]
+
+#: the factory ``(k, arm) -> plant`` for arms that are not the paper's (set by flexarm.control.armplant)
+_ARM_PLANTS: list = []
+
+
+def register_arm_plant(factory) -> None:
+    """Register the plant factory ``factory(k, arm)`` :func:`as_plant` uses for arms with
+    ``not arm.uses_paper_model`` (:func:`flexarm.control.armplant.arm_plant`)."""
+    _ARM_PLANTS[:] = [factory]
 
 
 @dataclass(frozen=True)
@@ -58,6 +70,9 @@ class YuPlant:
 
     def __post_init__(self):
         object.__setattr__(self, "k", check_k(self.k))
+        if not self.arm.uses_paper_model:
+            raise InputError(f"YuPlant is G_yu of the paper's boundary; this arm has {self.arm.describe_tip()}: use "
+                             "flexarm.control.arm_plant(k, arm) (or as_plant), which models it")
 
     @property
     def length(self) -> float:
@@ -258,8 +273,14 @@ def truncated_plant(k: float, count: int, *, kind: str = "pairs", arm: Arm = PAP
 
 
 def as_plant(plant_or_k, arm: Arm = PAPER_ARM):
-    """A plant of the protocol: a number k becomes :class:`YuPlant` ``(k, arm)``, a plant is returned as it is."""
+    """A plant of the protocol: a number k becomes :class:`YuPlant` ``(k, arm)`` (the plant of the registered
+    factory, :func:`flexarm.control.armplant.arm_plant`, for an arm that is not the paper's), a plant is
+    returned as it is."""
     if isinstance(plant_or_k, (int, float, np.floating, np.integer)) and not isinstance(plant_or_k, bool):
+        if isinstance(arm, Arm) and not arm.uses_paper_model:
+            if not _ARM_PLANTS:
+                raise InputError("no plant for a general arm is registered (import flexarm.control)")
+            return _ARM_PLANTS[0](float(plant_or_k), arm)
         return YuPlant(float(plant_or_k), arm)
     if not hasattr(plant_or_k, "num_den"):
         raise InputError(f"plant must be a number k (for G_yu) or an object with num_den(), got {plant_or_k!r}")

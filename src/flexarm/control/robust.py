@@ -157,6 +157,14 @@ class RobustPlant:
     def __post_init__(self):
         if not isinstance(self.arm, Arm):
             raise InputError(f"arm must be a flexarm.Arm, got {type(self.arm).__name__}")
+        if not (self.arm.rigid_contact and self.arm.tip_inertia == 0):
+            raise InputError("RobustPlant models the paper's boundary (rigid contact, no tip rotary inertia); this arm "
+                             f"has {self.arm.describe_tip()}: use flexarm.control.arm_plant")
+        if self.arm.damping:  # the arm's structural damping (Arm.damping) is the damping of the plant
+            if self.damping and self.damping != self.arm.damping:
+                raise InputError(f"damping = {self.damping!r} differs from the arm's structural damping "
+                                 f"{self.arm.damping!r}; give one of them")
+            object.__setattr__(self, "damping", self.arm.damping)
         object.__setattr__(self, "k", check_k(self.k))
         dI = check_finite("delta_inertia", self.delta_inertia)
         if dI > self.arm.hub_inertia:
