@@ -260,7 +260,8 @@ def test_control_package_reexports_its_modules_names():
 
     import flexarm.control as cl
 
-    homes = {"baseline": ["BaselineStudy", "LambdaTauPlant", "baseline_poles", "baseline_study"],
+    homes = {"armplant": ["ArmPlant", "arm_plant"],
+             "baseline": ["BaselineStudy", "LambdaTauPlant", "baseline_poles", "baseline_study"],
              "continuation": ["PoleCountError", "characteristic"],
              "design": ["GainDesign", "design_ki"],
              "highmodes": ["TailBound", "yu_asymptotic_decay", "yu_asymptotic_pole", "yu_tail"],
