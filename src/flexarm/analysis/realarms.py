@@ -44,9 +44,11 @@ from ..validation import InputError, check_count, check_k
 from .contour import ContourError, winding_number
 
 __all__ = [
+    "ArmZeros",
     "MinimumPhaseSet",
     "PassivityInterval",
     "critical_points",
+    "arm_zeros",
     "high_frequency_limits",
     "minimum_phase_set",
     "minimum_phase_verdict",
@@ -265,7 +267,7 @@ def _n(arm, beta, k, output, derivative=False):
 def _real_roots(arm, k, output, R, per_pi=16):
     """Sign changes of the real N(beta; k) on (0, R), refined by bisection; returns the roots."""
     n = int(math.ceil(R / math.pi * per_pi)) + 2
-    g = np.linspace(0.0, R, n)[1:]
+    g = np.linspace(0.0, R, n)[1:] * (1.0 + 1.1e-9)
     f = _n(arm, g, k, output).real
     idx = np.flatnonzero(np.sign(f[:-1]) * np.sign(f[1:]) < 0)
     lo, hi = g[idx], g[idx + 1]
@@ -499,3 +501,56 @@ def minimum_phase_set(arm: Arm, *, R: float | None = None, output: str = "y") ->
         v["expected"] = bool(expect)
         checks.append(v)
     return MinimumPhaseSet(k_min, k_max, {"k_min": lim_lo, "k_max": lim_hi}, crit, checks, hf, R, arm, output)
+
+
+@dataclass(frozen=True)
+class ArmZeros:
+    """The zeros of G_yu (``output``) of an undamped arm with ``|beta| < R``.
+
+    ``beta`` holds the real ones (``s_hat = +-j beta^2``, ascending); ``rhp`` counts the zeros in
+    ``Re s_hat > 0`` (each zero off the imaginary axis has one there); ``counted`` is the
+    argument-principle total in ``|z| < R^4``, equal to ``beta.size + rhp`` when no zero is missed
+    (``complete``).
+    """
+
+    k: float
+    beta: np.ndarray
+    rhp: int
+    counted: int
+    R: float
+    output: str = "y"
+
+    @property
+    def complete(self) -> bool:
+        return self.counted == self.beta.size + self.rhp
+
+    @property
+    def omega(self) -> np.ndarray:
+        return self.beta**2
+
+    def to_dict(self) -> dict:
+        return {"k": self.k, "beta": self.beta, "omega": self.omega, "rhp_zeros": self.rhp, "counted": self.counted,
+                "complete": self.complete, "R": self.R, "output": self.output}
+
+
+def arm_zeros(arm: Arm, k: float, count: int = 20, *, output: str = "y") -> ArmZeros:
+    """The first ``count`` real zeros of G_yu and the number in ``Re s_hat > 0`` below them, certified.
+
+    The real roots of N(beta; k) (sign changes, refined until the argument-principle total in
+    ``|z| < R^4`` equals the real ones plus the right-half-plane count of :func:`_rhp_count`).
+    """
+    arm = _check_arm(arm)
+    k = check_k(k)
+    count = check_count("count", count, maximum=20_000)
+    R = (count + 2.25) * math.pi
+    for _ in range(8):
+        total, R = _zero_count(arm, k, output, R)
+        rhp, _ = _rhp_count(arm, k, output, R)
+        for per_pi in (16, 128, 1024):
+            real = _real_roots(arm, k, output, R, per_pi=per_pi)
+            if real.size + rhp == total:
+                break
+        if real.size >= count or real.size + rhp >= count:
+            break
+        R *= 1.5
+    return ArmZeros(k, real[:count], int(rhp), int(total), float(R), output)

@@ -26,9 +26,13 @@ def _ki(value):
     return check_ki(value)
 
 
-def _warn_k(k):
+def _warn_k(k, arm=None):
     from ..control.regime import k_regime
 
+    if arm is not None and not arm.uses_paper_model:
+        from .modes import warn_general
+
+        return warn_general(k, arm)
     msg = k_regime(k)[2]
     if msg:
         warn(msg)
@@ -59,7 +63,7 @@ def closedloop_cmd(k, ki, radius, out, arm, as_json):
     ki = _ki(ki)
     if not (math.isfinite(radius) and radius > 0):
         raise InputError(f"radius must be a finite number > 0, got {radius!r}")
-    _warn_k(k)
+    _warn_k(k, arm)
     cl = closed_loop_poles(k, ki, radius=radius, arm=arm)
     d = cl.to_dict()
     if out:
@@ -83,7 +87,7 @@ def design_cmd(k, modes, kind, ki_min, ki_max, arm, as_json):
     """The k_I maximising the stability degree (exact and N-pair truncations); what 7.533 is."""
     from ..control.design import design_ki
 
-    _warn_k(k)
+    _warn_k(k, arm)
     d = design_ki(k, pairs=_ints(modes, "modes"), kind=kind, ki_range=(ki_min, ki_max), arm=arm)
     if as_json:
         emit(d.to_dict())
@@ -98,7 +102,9 @@ def design_cmd(k, modes, kind, ki_min, ki_max, arm, as_json):
 def baseline_cmd(ki_values, radius, arm, as_json):
     """Direct integral force feedback tau = (k_I l/s)(lambda_d - lambda) through G_lambda_tau (Eq. 16)."""
     from ..control.baseline import baseline_study
+    from .modes import refuse_general
 
+    refuse_general(arm, "the baseline (direct force feedback through G_lambda_tau)", "flexarm closedloop --params")
     kis = [_ki(v) for v in ki_values] or None
     b = baseline_study(kis, radius=radius, arm=arm)
     if as_json:
@@ -126,7 +132,7 @@ def gain_cmd(k, out, ki_min, ki_max, points, pairs, radius, arm, as_json):
     lo, hi = _ki(ki_min), _ki(ki_max)
     if not lo < hi:
         raise InputError(f"--ki-min must be < --ki-max, got {lo:g} and {hi:g}")
-    _warn_k(k)
+    _warn_k(k, arm)
     loc = gain_root_locus(k, np.geomspace(lo, hi, points), pairs=_ints(pairs, "pairs"), radius=radius, arm=arm)
     fig = loc.figure()
     save_figure(fig, out)

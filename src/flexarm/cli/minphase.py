@@ -38,9 +38,15 @@ def _regime_counts(m: int) -> list[dict]:
 def minphase_cmd(count, certified, radii, arm, as_json):
     """Breakaways, the exact minimum-phase set of k and the paper's claims (Sec. 2.2, Fig. 2, Table 1).
 
-    The zeros of G_yu do not depend on the arm (Eq. 22 is dimensionless).
+    The zeros of G_yu do not depend on the paper's arm (Eq. 22 is dimensionless). For a real arm
+    (tip rotary inertia, compliant contact; --params) the certified minimum-phase set and the
+    passivity interval of k of that arm instead.
     """
     from ..analysis.minphase import minimum_phase_analysis, table1_revisited
+    from .modes import general_minphase
+
+    if not arm.uses_paper_model:
+        return general_minphase(arm, as_json)
 
     r = minimum_phase_analysis(count, certified=certified)
     d = r.to_dict()
@@ -73,6 +79,10 @@ def minphase_cmd(count, certified, radii, arm, as_json):
 def passivity_cmd(k, count, arm, as_json):
     """Is G_yu/s_hat passive (positive real) at this k? Residues, interlacing, PR test (Sec. 2.3)."""
     from ..analysis.passivity import passivity
+    from .modes import general_passivity
+
+    if not arm.uses_paper_model:
+        return general_passivity(arm, k, count, as_json)
 
     r = passivity(k, count, arm)
     if as_json:
@@ -92,6 +102,9 @@ def zeros_cmd(pairs, exact, out, arm, as_json):
     """Fig. 2: root locus of the zeros of G_yu for k in (-inf, 1), truncated and (with --exact) exact."""
     from ..analysis.minphase import fig2_figure, zeros_root_locus
     from ..fileio import save_figure
+    from .modes import refuse_general
+
+    refuse_general(arm, "Fig. 2 (the root locus of the zeros in k)", "flexarm minphase --params (the set of k)")
 
     if out is not None and not out.lower().endswith((".png", ".svg", ".pdf")):
         raise click.UsageError(f"--out must end in .png, .svg or .pdf, got {out!r}")

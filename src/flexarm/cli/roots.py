@@ -29,6 +29,9 @@ def table1_cmd(extra_k, count, csv_path, arm, as_json):
     The roots do not depend on the arm (Eq. 22 is dimensionless); --params is
     accepted for uniformity.
     """
+    from .modes import refuse_general
+
+    refuse_general(arm, "Table 1", "flexarm minphase --params (the zeros' set of k) or flexarm modes")
     t = table1(extra_k=extra_k, count=count)
     if csv_path:
         write_atomic(csv_path, t.to_csv())
@@ -52,6 +55,10 @@ def roots_cmd(family, count, k, epsilon, arm, as_json):
     FAMILY: output-zeros (N(beta,k)=0, needs --k), force-zeros (tan a + tanh a = 0),
     clamped-pinned (tan c = tanh c), pinned (sin beta = 0), force-poles (A4, epsilon).
     """
+    from .modes import refuse_general
+
+    refuse_general(arm, f"the root family {family!r}", "flexarm modes --params (natural frequencies, --problem u for "
+                   "the poles of G_yu)")
     if family == "output-zeros" and k is None:
         raise click.UsageError("output-zeros needs --k (a real number < 1 or -inf)")
     if family == "force-poles" and epsilon is None:

@@ -177,8 +177,15 @@ def gain_root_locus(k: float, ki_values=None, *, pairs=(1, 2, 6), radius: float 
         P = np.array([tp.closed_loop_poles(x) for x in ki])
         trunc[N] = P
         tsd[N] = -np.max(P.real, axis=1)
-    z = output_zero_omega(k, 60)
+    z = output_zero_omega(k, 60) if arm.uses_paper_model else _arm_zero_omega(arm, k, 60)
     return GainRootLocus(k, ki, exact, trunc, sd, tsd, z, radius)
+
+
+def _arm_zero_omega(arm, k, count):
+    """The real zeros of G_yu of a real arm (undamped) as ``w = beta^2`` (:func:`flexarm.analysis.arm_zeros`)."""
+    from ..analysis.realarms import arm_zeros
+
+    return arm_zeros(arm.replace(damping=0.0, contact_damping=0.0), k, count).omega
 
 
 def output_zero_omega(k, count):

@@ -248,17 +248,25 @@ def truncated_plant(k: float, count: int, *, kind: str = "pairs", arm: Arm = PAP
     l = arm.length
     i = np.arange(1, count + 1, dtype=float)
     omega = (i * np.pi) ** 2
+    if kind not in ("pairs", "modes"):
+        raise InputError(f"kind must be 'pairs' or 'modes', got {kind!r}")
+    if tf.general:  # a real arm: its certified poles (undamped), residues and zeros
+        return _general_truncation(k, count, kind, arm, tf)
     if kind == "modes":
         m = tf.modal(count)
         return TruncatedPlant(m.A0, np.asarray(m.A, float), omega, l, "modes", f"{count}-mode truncation (Eq. 26)")
-    if kind != "pairs":
-        raise InputError(f"kind must be 'pairs' or 'modes', got {kind!r}")
     z = tf.zero_z(count)  # w_an^2
     if np.any(np.abs(np.imag(z)) > 0):
         raise InputError(f"k = {k:g}: some of the first {count} zeros left the imaginary axis; "
                          "the N-pair product is not a real modal model")
     z = np.real(z)
-    w2 = omega**2
+    return TruncatedPlant(1.0 / l, _pair_residues(z, omega**2, l), omega, l, "pairs",
+                          f"{count}-pair truncation (Eq. 25)")
+
+
+def _pair_residues(z, w2, l):
+    """Residues ``A_i = -(1/l) prod_n (1 - w_i^2/z_n) / prod_{n != i} (1 - w_i^2/w_n^2)`` of an N-pair product."""
+    count = w2.size
     A = np.empty(count)
     for ii in range(count):
         r = w2[ii]
@@ -269,7 +277,26 @@ def truncated_plant(k: float, count: int, *, kind: str = "pairs", arm: Arm = PAP
         lp = np.sum(np.log(np.abs(1.0 - r / w2[mask])))
         sp = np.prod(np.sign(1.0 - r / w2[mask]))
         A[ii] = -(1.0 / l) * sz * sp * math.exp(lz - lp)
-    return TruncatedPlant(1.0 / l, A, omega, l, "pairs", f"{count}-pair truncation (Eq. 25)")
+    return A
+
+
+def _general_truncation(k, count, kind, arm, tf):
+    """N-mode or N-pair truncation of G_yu of a real arm (undamped): certified poles, exact residues or zeros."""
+    if arm.damping or (arm.contact_damping and not arm.rigid_contact):
+        raise InputError("truncations are built for the undamped arm; this arm has damping (use the exact plant)")
+    m = tf.modal(count)
+    omega = np.asarray(m.omega, float)
+    if kind == "modes":
+        return TruncatedPlant(m.A0, np.asarray(m.A, float), omega, arm.length, "modes",
+                              f"{count}-mode truncation (exact residues, real arm)")
+    from ..analysis.realarms import arm_zeros
+
+    zs = arm_zeros(arm, k, count)
+    if zs.rhp or zs.beta.size < count:
+        raise InputError(f"k = {k:g}: this arm's G_yu has {zs.rhp} zeros in Re s > 0 (or fewer than {count} real "
+                         "ones): the N-pair product is not a real modal model; use kind='modes'")
+    return TruncatedPlant(m.A0, _pair_residues(zs.beta**4, omega**2, arm.length), omega, arm.length, "pairs",
+                          f"{count}-pair truncation (real arm)")
 
 
 def as_plant(plant_or_k, arm: Arm = PAPER_ARM):

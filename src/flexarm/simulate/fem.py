@@ -34,6 +34,18 @@ derivation is in ``docs/fem.md``; in short, in the dimensionless variables
   one (O(h^4) for eigenvalues and transfer functions, measured in
   ``tests/simulate/test_fem.py``), plus rounding.
 
+Real arms (``docs/real-arms.md`` Sec. 8). A tip body and a compliant contact enter as lumped
+terms at the tip node, kept apart from the beam so that a contact can be switched (the
+:class:`TipTerms` of :attr:`FEModel.tip`): the tip mass ``mu_M`` on the tip deflection dof
+(:attr:`FEModel.tip_dof`, free unless the surface is rigid), the rotary inertia ``mu_J/h^2`` on the
+tip rotation dof, the contact spring ``K_hat`` and dashpot ``c_c`` on the tip deflection
+(:attr:`FEModel.K_contact`, :attr:`FEModel.C_contact`); the contact force is then the spring
+force ``lambda = K_hat w(l) + c_c w_t(l)``, not a reaction. Structural damping is
+``C_beam = c_hat K_beam`` (Kelvin-Voigt), and the root reaction carries its damping row. Undamped
+arms keep the modal closed loop below; damped ones (contact dashpot, structural damping) use the
+first-order form ``M q'' + C q' + K q = e u`` (:func:`closed_loop_first_order`), propagated the
+same way.
+
 Examples
 --------
 >>> import numpy as np
@@ -59,6 +71,9 @@ from ..validation import InputError, check_count, check_finite, check_k, check_p
 
 __all__ = [
     "FEModel",
+    "TipTerms",
+    "closed_loop_first_order",
+    "tip_terms",
     "MAX_ELEMENTS",
     "assemble",
     "closed_loop_matrices",
@@ -80,6 +95,35 @@ _KE = np.array([[12, 6, -12, 6], [6, 4, -6, 2], [-12, -6, 12, -6], [6, 2, -6, 4]
 _ME = np.array([[156, 22, 54, -13], [22, 4, 13, -3], [54, 13, 156, -22], [-13, -3, -22, 4]], dtype=float) / 420
 
 
+@dataclass(frozen=True)
+class TipTerms:
+    """Dimensionless tip and contact terms of an arm (:func:`tip_terms`): ``mu_M = M/(rho l)``,
+    ``mu_J = J/(rho l^3)``, ``K_hat = K l^3/EI`` (inf: rigid surface, w(l) = 0), ``c_c = c T/(rho l)``,
+    ``c_hat = 2 zeta_1/pi^2`` (Kelvin-Voigt)."""
+
+    mu_M: float = 0.0
+    mu_J: float = 0.0
+    K_hat: float = math.inf
+    c_c: float = 0.0
+    c_hat: float = 0.0
+
+    @property
+    def rigid(self) -> bool:
+        return math.isinf(self.K_hat)
+
+    @property
+    def damped(self) -> bool:
+        return bool(self.c_hat or (self.c_c and not self.rigid))
+
+
+def tip_terms(arm: Arm) -> TipTerms | None:
+    """The :class:`TipTerms` of ``arm`` (None for the paper's boundary, where nothing is added)."""
+    if arm.uses_paper_model:
+        return None
+    return TipTerms(arm.tip_mass_ratio, arm.tip_inertia_ratio, arm.contact_stiffness_ratio,
+                    0.0 if arm.rigid_contact else arm.contact_damping_ratio, arm.c_hat)
+
+
 @dataclass(frozen=True, eq=False)
 class FEModel:
     """Dimensionless FE matrices of the link (rho = l = EI = 1) on ``elements`` equal elements.
@@ -89,29 +133,107 @@ class FEModel:
     ``w(0) = w(l) = 0``), so the hub rotation is ``theta = q[0] / h``.
     Physical matrices follow as ``rho l M`` and ``(EI/l^3) K`` for the dofs
     ``(w, h w')`` in metres.
+
+    With ``tip`` (a real arm) on a compliant surface ``w_E`` is free too (:attr:`tip_dof`), and the
+    tip body and the contact add their lumped terms (:attr:`M_tip`, :attr:`K_contact`,
+    :attr:`C_contact`): ``M = M_beam + M_tip``, ``K = K_beam + K_contact``, ``C = C_beam + C_contact``.
     """
 
     elements: int
     M_full: np.ndarray
     K_full: np.ndarray
+    tip: TipTerms | None = None
 
     @property
     def h(self) -> float:
         return 1.0 / self.elements
 
-    @cached_property
-    def free(self) -> np.ndarray:
-        return np.delete(np.arange(2 * self.elements + 2), [0, 2 * self.elements])
+    @property
+    def rigid(self) -> bool:
+        """w(l) = 0 (the paper's surface)."""
+        return self.tip is None or self.tip.rigid
 
     @cached_property
-    def M(self) -> np.ndarray:
-        """Consistent mass matrix on the free dofs."""
+    def free(self) -> np.ndarray:
+        if self.rigid:
+            return np.delete(np.arange(2 * self.elements + 2), [0, 2 * self.elements])
+        return np.delete(np.arange(2 * self.elements + 2), [0])
+
+    @property
+    def tip_dof(self) -> int | None:
+        """Index (in the free dofs) of the tip deflection w(l); None on a rigid surface."""
+        return None if self.rigid else int(self.free.size - 2)
+
+    @property
+    def tip_rotation_dof(self) -> int:
+        """Index (in the free dofs) of the scaled tip rotation ``h w'(l)``."""
+        return int(self.free.size - 1)
+
+    @cached_property
+    def M_beam(self) -> np.ndarray:
+        """Consistent mass of the beam on the free dofs."""
         return self.M_full[np.ix_(self.free, self.free)]
 
     @cached_property
-    def K(self) -> np.ndarray:
-        """Stiffness matrix on the free dofs (symmetric positive definite)."""
+    def K_beam(self) -> np.ndarray:
+        """Stiffness of the beam on the free dofs."""
         return self.K_full[np.ix_(self.free, self.free)]
+
+    @cached_property
+    def M_tip(self) -> np.ndarray:
+        """The tip body: ``mu_M`` on w(l), ``mu_J / h^2`` on the scaled tip rotation (zero without a tip)."""
+        n = self.free.size
+        out = np.zeros((n, n))
+        if self.tip is not None:
+            if not self.rigid:
+                out[self.tip_dof, self.tip_dof] = self.tip.mu_M
+            out[self.tip_rotation_dof, self.tip_rotation_dof] = self.tip.mu_J / self.h**2
+        return out
+
+    @cached_property
+    def K_contact(self) -> np.ndarray:
+        """The contact spring ``K_hat`` on w(l) (zero on a rigid surface: the constraint replaces it)."""
+        n = self.free.size
+        out = np.zeros((n, n))
+        if not self.rigid:
+            out[self.tip_dof, self.tip_dof] = self.tip.K_hat
+        return out
+
+    @cached_property
+    def C_contact(self) -> np.ndarray:
+        """The contact dashpot ``c_c`` on w(l)."""
+        n = self.free.size
+        out = np.zeros((n, n))
+        if not self.rigid:
+            out[self.tip_dof, self.tip_dof] = self.tip.c_c
+        return out
+
+    @cached_property
+    def M(self) -> np.ndarray:
+        """Consistent mass matrix on the free dofs (with the tip body)."""
+        if self.tip is None:
+            return self.M_full[np.ix_(self.free, self.free)]
+        return self.M_beam + self.M_tip
+
+    @cached_property
+    def K(self) -> np.ndarray:
+        """Stiffness matrix on the free dofs (with the contact spring); symmetric positive definite unless the
+        tip is free (K = 0)."""
+        if self.tip is None:
+            return self.K_full[np.ix_(self.free, self.free)]
+        return self.K_beam + self.K_contact
+
+    @cached_property
+    def C(self) -> np.ndarray:
+        """Damping matrix: Kelvin-Voigt ``c_hat K_beam`` plus the contact dashpot (zero without them)."""
+        n = self.free.size
+        if self.tip is None:
+            return np.zeros((n, n))
+        return self.tip.c_hat * self.K_beam + self.C_contact
+
+    @property
+    def damped(self) -> bool:
+        return self.tip is not None and self.tip.damped
 
     @cached_property
     def e(self) -> np.ndarray:
@@ -124,8 +246,12 @@ class FEModel:
         """``(m, k)``: rows of M_full and K_full of the eliminated dof at ``end`` ("root" or "tip").
 
         The constraint reaction is ``m @ q_tt + k @ q``; ``EI w_xxx(0) = +r_root``,
-        ``EI w_xxx(l) = -r_tip`` (dimensionless).
+        ``EI w_xxx(l) = -r_tip`` (dimensionless). On a compliant surface the tip is not constrained
+        (no tip reaction: the contact force is the spring's). With structural damping the reaction
+        also has ``c_hat k @ q_t``.
         """
+        if end == "tip" and not self.rigid:
+            raise InputError("the tip is not constrained on a compliant surface: lambda = K w(l) + c w_t(l)")
         row = {"root": 0, "tip": 2 * self.elements}[end]
         return self.M_full[row, self.free], self.K_full[row, self.free]
 
@@ -149,8 +275,11 @@ class FEModel:
         return q[self.free]
 
 
-def assemble(elements: int) -> FEModel:
-    """Assemble the dimensionless consistent mass and stiffness matrices on ``elements`` elements."""
+def assemble(elements: int, tip: TipTerms | None = None) -> FEModel:
+    """Assemble the dimensionless consistent mass and stiffness matrices on ``elements`` elements.
+
+    ``tip`` (:func:`tip_terms` of a real arm) adds the tip body and the contact.
+    """
     E = check_count("elements", elements, maximum=MAX_ELEMENTS)
     h = 1.0 / E
     n = 2 * E + 2
@@ -161,7 +290,7 @@ def assemble(elements: int) -> FEModel:
     K = np.zeros((n, n))
     np.add.at(M, (rows, cols), np.tile(h * _ME.ravel(), E))
     np.add.at(K, (rows, cols), np.tile(_KE.ravel() / h**3, E))
-    return FEModel(E, M, K)
+    return FEModel(E, M, K, tip)
 
 
 # -- outputs as linear forms --------------------------------------------------------------------------------------
@@ -170,10 +299,20 @@ def assemble(elements: int) -> FEModel:
 def _outputs(model: FEModel, *, k: float, eps_hat: float, delta: float) -> dict:
     z = np.zeros(model.free.size)
     e0 = model.e  # theta = e0 @ q
-    mt, kt = model.reaction_rows("tip")
     mr, kr = model.reaction_rows("root")
-    lam = (-kt, -mt, z, 0.0)
-    shear = (-kr, -mr, z, 0.0)
+    cr = z if model.tip is None else model.tip.c_hat * kr  # Kelvin-Voigt damping of the root reaction
+    shear = (-kr, -mr, -cr, 0.0)
+    if model.rigid:
+        mt, kt = model.reaction_rows("tip")
+        ct = z if model.tip is None else model.tip.c_hat * kt
+        lam = (-kt, -mt, -ct, 0.0)
+        tip_shear = lam
+    else:
+        t = model.tip
+        et = np.zeros(model.free.size)
+        et[model.tip_dof] = 1.0
+        lam = (t.K_hat * et, z, t.c_c * et, 0.0)  # the contact force K w(l) + c w_t(l)
+        tip_shear = (t.K_hat * et, t.mu_M * et, t.c_c * et, 0.0)  # plus the tip mass's inertia force
     out = {
         "lambda": lam,
         "shear": shear,
@@ -185,6 +324,13 @@ def _outputs(model: FEModel, *, k: float, eps_hat: float, delta: float) -> dict:
         "moment": (z, -delta * e0, z, 1.0),  # root moment EI v_xx(0) = u - dI theta_tt
         "tau": (z, eps_hat * e0, z, 1.0),  # tau = I_h_hat theta_tt + u
     }
+    if model.tip is not None:
+        out["tip_shear"] = tip_shear
+        out["y_tip"] = tuple(k * a + (k - 1.0) * b for a, b in zip(tip_shear, shear, strict=True))
+        if not model.rigid:
+            et = np.zeros(model.free.size)
+            et[model.tip_dof] = 1.0
+            out["tip_deflection"] = (et, z, z, 0.0)
     return out
 
 
@@ -245,6 +391,9 @@ def closed_loop_matrices(model: FEModel, k: float, ki: float, delta: float, eps_
     near-static states carry no cancellation between the omega^2-weighted
     inertia terms of the reactions.
     """
+    if model.damped:
+        raise InputError("closed_loop_matrices is the modal (undamped) form; use closed_loop_first_order for a "
+                         "damped model")
     mu, Phi = _modes(model, delta)
     b = Phi.T @ model.e
     qs = np.linalg.solve(model.K, model.e)
@@ -287,6 +436,60 @@ def closed_loop_matrices(model: FEModel, k: float, ki: float, delta: float, eps_
     Qrows.append([1.0, 0.0])
     return {"A": A, "B": B, "C": np.array(Crows), "D": np.array(Drows), "P": P, "Dqs": np.array(Qrows),
             "names": names, "mu": mu, "Phi": Phi, "b": b, "g0": g0}
+
+
+def closed_loop_first_order(model: FEModel, k: float, ki: float, delta: float, eps_hat: float,
+                            extra: dict | None = None, output: str = "y") -> dict:
+    """Closed-loop matrices of a damped FE model in first-order form, the keys of :func:`closed_loop_matrices`.
+
+    ``M_eff q'' + C q' + K q = e (xi + d)``, ``xi' = k_I (y_d - y)``; state ``X = [q, q', xi]``. Every
+    output ``c_q q + c_a q'' + c_v q' + c_u u`` becomes ``a_q q + a_v q' + a_xi xi + a_d d`` with
+    ``q'' = M_eff^-1 (e u - K q - C q')``. ``P = -A^-1 B`` is the quasi-static state per unit
+    ``r = (y_d, d)`` and ``Dqs = C P + D`` the quasi-static outputs. ``output`` is the fed-back
+    output (``"y"`` or ``"y_tip"``).
+    """
+    M = _effective_mass(model, delta)
+    K, Cm, e = model.K, model.C, model.e
+    n = e.size
+    Minv = np.linalg.inv(M)
+    MK, MC, Me = Minv @ K, Minv @ Cm, Minv @ e
+    forms = _outputs(model, k=k, eps_hat=eps_hat, delta=delta)
+    if extra:
+        forms.update(extra)
+
+    def first(form):
+        cq, ca, cv, cu = (np.asarray(c, dtype=float) for c in form)
+        aq = cq - ca @ MK
+        av = cv - ca @ MC
+        g = ca @ Me + cu
+        return aq, av, g
+
+    ay, av, g = first(forms[output])
+    A = np.zeros((2 * n + 1, 2 * n + 1))
+    A[:n, n:2 * n] = np.eye(n)
+    A[n:2 * n, :n] = -MK
+    A[n:2 * n, n:2 * n] = -MC
+    A[n:2 * n, 2 * n] = Me
+    A[2 * n] = np.concatenate([-ki * ay, -ki * av, [-ki * g]])
+    B = np.zeros((2 * n + 1, 2))
+    B[n:2 * n, 1] = Me
+    B[2 * n] = [ki, -ki * g]
+    P = -np.linalg.solve(A, B)
+    names, Crows, Drows = [], [], []
+    for name, form in forms.items():
+        multi = np.ndim(form[0]) == 2
+        rows = [form] if not multi else [tuple(np.atleast_2d(c)[i] if np.ndim(c) == 2 else np.atleast_1d(c)[i]
+                                               for c in form) for i in range(np.shape(form[0])[0])]
+        for i, f in enumerate(rows):
+            aq, avv, gg = first(f)
+            names.append((name, i) if multi else name)
+            Crows.append(np.concatenate([aq, avv, [gg]]))
+            Drows.append([0.0, gg])
+    names.append("y_d")
+    Crows.append(np.zeros(2 * n + 1))
+    Drows.append([1.0, 0.0])
+    C, D = np.array(Crows), np.array(Drows)
+    return {"A": A, "B": B, "C": C, "D": D, "P": P, "Dqs": C @ P + D, "names": names, "kind": "first-order"}
 
 
 def _phi1(Z):
@@ -375,6 +578,9 @@ def _check_arm(arm):
 def fe_eigenvalues(arm: Arm, elements: int = 32, *, input: str = "u", residual_inertia: float = 0.0) -> np.ndarray:
     r"""Dimensionless FE eigenvalues :math:`\hat\omega_n^2 = (T\omega_n)^2` of the constrained link, ascending.
 
+    For a real arm the tip body and the contact are included (:func:`tip_terms`; damping left out);
+    a free tip (K = 0) has a zero eigenvalue (the rigid-body mode).
+
     ``input="u"`` (the control law of Eq. 19 with a perfect estimate): the link
     without hub inertia, i.e. pinned-pinned, exact :math:`\hat\omega_n = n^2\pi^2`;
     a ``residual_inertia`` dI adds dI to the hub. ``input="tau"``: the hub
@@ -386,8 +592,11 @@ def fe_eigenvalues(arm: Arm, elements: int = 32, *, input: str = "u", residual_i
     dI = check_finite("residual_inertia", residual_inertia)
     if input not in ("u", "tau"):
         raise InputError(f"input must be 'u' or 'tau', got {input!r}")
-    model = assemble(elements)
+    model = assemble(elements, tip_terms(arm))
     delta = arm.epsilon if input == "tau" else dI / (arm.rho * arm.length**3)
+    if model.tip is not None and not model.rigid and model.tip.K_hat == 0:  # a free tip: K is singular
+        w2 = sla.eigh(model.K, _effective_mass(model, delta), eigvals_only=True)
+        return np.sort(np.where(np.abs(w2) < 1e-9 * np.max(np.abs(w2)), 0.0, w2))
     mu, _ = _modes(model, delta)
     return np.sort(1.0 / mu)
 
@@ -405,31 +614,38 @@ def fe_transfer_function(arm: Arm, output: str, s_hat, *, elements: int = 32, k:
     """
     arm = _check_arm(arm)
     dI = check_finite("residual_inertia", residual_inertia)
-    allowed = {"u": ("y", "lambda", "shear", "theta", "tau"), "tau": ("y", "lambda", "shear", "theta")}
+    allowed = {"u": ("y", "lambda", "shear", "theta", "tau", "tip_shear", "tip_deflection", "y_tip"),
+               "tau": ("y", "lambda", "shear", "theta", "tip_shear", "tip_deflection", "y_tip")}
     if input not in allowed:
         raise InputError(f"input must be 'u' or 'tau', got {input!r}")
     if output not in allowed[input]:
         raise InputError(f"output must be one of {', '.join(allowed[input])} for input {input!r}, got {output!r}")
-    if output == "y":
+    if output in ("y", "y_tip"):
         if k is None:
-            raise InputError("output 'y' needs the output weight k (a finite real number < 1)")
+            raise InputError(f"output {output!r} needs the output weight k (a finite real number < 1)")
         k = check_k(k)
-    model = assemble(elements)
+    model = assemble(elements, tip_terms(arm))
+    if output in ("tip_shear", "tip_deflection", "y_tip") and model.tip is None:
+        model = assemble(elements, TipTerms())
     scale = arm.rho * arm.length**3
     delta = arm.epsilon if input == "tau" else dI / scale
     eps_hat = arm.epsilon - dI / scale
-    cq, ca, cv, cu = _outputs(model, k=0.0 if k is None else k, eps_hat=eps_hat, delta=delta)[output]
+    forms = _outputs(model, k=0.0 if k is None else k, eps_hat=eps_hat, delta=delta)
+    if output == "tip_deflection" and output not in forms:  # a rigid surface: w(l) = 0
+        return np.zeros(np.shape(s_hat), dtype=complex)
+    cq, ca, cv, cu = forms[output]
     if input == "tau":
         cu = 0.0
     s = np.asarray(s_hat, dtype=complex)
-    M, K = _effective_mass(model, delta), model.K
+    M, K, Cm = _effective_mass(model, delta), model.K, model.C
     flat = s.ravel()
     val = np.empty(flat.size, dtype=complex)
     for i, si in enumerate(flat):
-        q = np.linalg.solve(K + si * si * M, model.e)
+        q = np.linalg.solve(K + si * si * M + si * Cm, model.e)
         val[i] = cq @ q + si * si * (ca @ q) + si * (cv @ q) + cu
     l, EI = arm.length, arm.EI
-    factor = {"y": 1 / l, "lambda": 1 / l, "shear": 1 / l, "theta": l / EI, "tau": 1.0}[output]
+    factor = {"y": 1 / l, "lambda": 1 / l, "shear": 1 / l, "theta": l / EI, "tau": 1.0, "tip_shear": 1 / l,
+              "y_tip": 1 / l, "tip_deflection": l * l / EI}[output]
     return (val * factor).reshape(s.shape)
 
 
@@ -447,9 +663,17 @@ def fe_closed_loop_poles(arm: Arm, k: float, ki: float, elements: int = 32, *,
     ki = check_positive("ki", ki)
     dI = check_finite("residual_inertia", residual_inertia)
     scale = arm.rho * arm.length**3
-    sys = closed_loop_matrices(assemble(elements), k, ki, dI / scale, arm.epsilon - dI / scale)
+    model = assemble(elements, tip_terms(arm))
+    _check_contact(model)
+    build = closed_loop_first_order if model.damped else closed_loop_matrices
+    sys = build(model, k, ki, dI / scale, arm.epsilon - dI / scale)
     lam = np.linalg.eigvals(sys["A"])
     return lam[np.lexsort((lam.real, np.abs(lam.imag)))]
+
+
+def _check_contact(model: FEModel) -> None:
+    if model.tip is not None and not model.rigid and model.tip.K_hat == 0:
+        raise InputError("contact_stiffness must be > 0 for the force loop (the tip is free without a contact spring)")
 
 
 # -- simulation ---------------------------------------------------------------------------------------------------
@@ -587,11 +811,13 @@ def _error_estimate(res, arm, k, ki, t, yd, d, E, lam_ss, dth, dI, propagator):
 def _run(arm, k, ki, t, yd, d, E, lam_ss, dth, dI, xb, propagator):
     """One validated FE simulation (see :func:`simulate_fem`)."""
     l, EI, T = arm.length, arm.EI, arm.T
-    model = assemble(E)
+    model = assemble(E, tip_terms(arm))
+    _check_contact(model)
     scale = arm.rho * l**3
     delta, eps_hat = dI / scale, arm.epsilon - dI / scale
     extra = {"v": _deflection_outputs(model, xb)} if xb is not None else None
-    sys = closed_loop_matrices(model, k, ki, delta, eps_hat, extra)
+    first_order = model.damped
+    sys = (closed_loop_first_order if first_order else closed_loop_matrices)(model, k, ki, delta, eps_hat, extra)
 
     # initial state: nodal vector q0, zero velocities, integrator xi0 (dimensionless)
     uf, ff = EI / l, EI / l**2  # moment and force units
@@ -603,7 +829,10 @@ def _run(arm, k, ki, t, yd, d, E, lam_ss, dth, dI, xb, propagator):
         xi0 = u_ss - d[0] / uf
     if dth != 0.0:
         q0 = q0 + dth * model.nodal(lambda s: s - 1.5 * s**2 + 0.5 * s**3, lambda s: 1 - 3 * s + 1.5 * s**2)
-    X0 = np.concatenate([sys["Phi"].T @ (model.K @ q0) - sys["b"] * xi0, np.zeros(q0.size), [xi0]])
+    if first_order:
+        X0 = np.concatenate([q0, np.zeros(q0.size), [xi0]])
+    else:
+        X0 = np.concatenate([sys["Phi"].T @ (model.K @ q0) - sys["b"] * xi0, np.zeros(q0.size), [xi0]])
     R = np.column_stack([yd / ff, d / uf])
     tb = t / T
 
@@ -631,6 +860,10 @@ def _run(arm, k, ki, t, yd, d, E, lam_ss, dth, dI, xb, propagator):
         "theta_dot": col["theta_dot"] / T,
         "vxx0": col["moment"] / l,
     }
+    if "tip_shear" in col:
+        res["tip_shear"] = col["tip_shear"] * ff
+    if "tip_deflection" in col:
+        res["tip_deflection"] = col["tip_deflection"] * l
     if xb is not None:
         iv = [i for i, name in enumerate(sys["names"]) if isinstance(name, tuple)]
         res["v"] = out[:, iv] * l
