@@ -12,6 +12,10 @@ force lambda (``docs/derivation.md``):
 
 For the paper's arm and lambda = 1 N this gives the printed final values of
 Sec. 3: 0.85 N m, 0.157 1/m, 4.439e-2 rad.
+
+On a compliant surface (stiffness K) the moment and shear are the same and the tip sinks by
+``w(l) = lambda/K``, so ``theta = lambda l^2/(3 EI) + lambda/(K l)``; a tip mass and rotary
+inertia do not act at rest (``docs/real-arms.md``).
 """
 
 from __future__ import annotations
@@ -55,8 +59,16 @@ class StaticSolution:
 
     @property
     def theta(self) -> float:
-        """Joint angle [rad]."""
-        return self.lam * self.arm.length**2 / (3.0 * self.arm.EI)
+        """Joint angle [rad] (plus ``lambda/(K l)`` on a compliant surface)."""
+        th = self.lam * self.arm.length**2 / (3.0 * self.arm.EI)
+        if not self.arm.rigid_contact:
+            th = th + self.lam / (self.arm.contact_stiffness * self.arm.length)
+        return th
+
+    @property
+    def tip_deflection(self) -> float:
+        """w(l) [m]: 0 on a rigid surface, ``lambda/K`` on a compliant one."""
+        return 0.0 if self.arm.rigid_contact else self.lam / self.arm.contact_stiffness
 
     def y(self, k: float) -> float:
         """The output of Eq. (18): equals lambda at rest for every k."""

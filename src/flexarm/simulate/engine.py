@@ -78,9 +78,12 @@ def _tail_transient(plant: OpenLoopModel, ki: float, th) -> np.ndarray:
     the modes N+1..2N (weights ``1/omega_m`` of the torque residues) on that window.
     """
     N, k = plant.N, plant.k
-    m = np.arange(N + 1, 2 * N + 1, dtype=float)
-    w = (m * np.pi) ** 2
-    b = 2.0 * (1.0 - k + k * (-1.0) ** m)
+    if plant.tail_modes is not None:  # a real arm: its modes N+1..2N
+        w, b = (np.asarray(a, dtype=float) for a in plant.tail_modes)
+    else:
+        m = np.arange(N + 1, 2 * N + 1, dtype=float)
+        w = (m * np.pi) ** 2
+        b = 2.0 * (1.0 - k + k * (-1.0) ** m)
     pm = 1j * w - 0.5 * ki * b
     g = np.zeros(th.size)
     window = th <= 40.0 / ((2 * N + 1) * np.pi**2)
@@ -125,7 +128,7 @@ def closed_loop_response(plant: OpenLoopModel, ki: float, t, reference, *, distu
     th = t / T
     N = plant.N
     kb = plant.kb(ki)
-    cl = closed_loop_modes(plant.mode, kb, ki)
+    cl = closed_loop_modes(plant.mode, kb, ki, plant.omega_values)
     p, rho, weight, near, dec = cl.p, cl.rho, cl.weight, cl.near, cl.decoupled
     M = p.size
     reg = ~dec
@@ -234,6 +237,7 @@ def closed_loop_response(plant: OpenLoopModel, ki: float, t, reference, *, distu
         eta = out[row:row + N].T
         eta_dot = out[row + N:row + 2 * N].T
         result["eta"], result["eta_dot"] = eta, eta_dot
+    if states and plant.omega_values is None:
         # beam energy: w = sum q_m sin(m pi x/l), q_m = 2 l^2 eta_m/(EI m^3 pi^3) (docs/simulation.md §5)
         mpi = plant.mode * np.pi
         qm = 2 * l**2 * eta / (EI * mpi**3)

@@ -4,7 +4,7 @@ Both the modal engine (exact residues) and the product engine (residues of the
 paper's truncated products) describe each output o as
 
 .. math:: G_o(\hat s) = G_o(0) + \sum_{m=1}^{N} A^o_m \frac{\hat s^2}{\hat s^2 + \omega_m^2},
-          \qquad \omega_m = m^2 \pi^2,
+          \qquad \omega_m = m^2 \pi^2 \ \text{(a real arm: its own } \omega_m),
 
 with the same poles and different residues; this container holds them. The sums are
 always evaluated term by term: ``G_o(0) + sum A^o_m`` diverges as N grows for y,
@@ -52,6 +52,11 @@ class OpenLoopModel:
         ``w(x)/u`` at DC (nx,) and its residues (nx, N).
     engine : str
         "modal" or "product".
+    omega_values : ndarray or None
+        The open-loop frequencies of a real arm (None: ``m^2 pi^2``, the paper's).
+    tail_modes : tuple or None
+        ``(omega, b)`` of the modes N+1..2N of a real arm (``b = l A^y``), for the start-up of the tail
+        correction (None: the paper's closed forms).
     """
 
     arm: Arm
@@ -66,6 +71,8 @@ class OpenLoopModel:
     residues_w: np.ndarray | None = None
     engine: str = "modal"
     notes: list = field(default_factory=list)
+    omega_values: np.ndarray | None = None
+    tail_modes: tuple | None = None
 
     @property
     def N(self) -> int:
@@ -73,6 +80,8 @@ class OpenLoopModel:
 
     @property
     def omega(self) -> np.ndarray:
+        if self.omega_values is not None:
+            return self.omega_values
         return self.mode.astype(float) ** 2 * np.pi**2
 
     def kb(self, ki: float) -> np.ndarray:

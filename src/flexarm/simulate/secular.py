@@ -40,6 +40,10 @@ so the modal coordinate ``c = w^T X`` obeys ``c' = p c + k_I l rho y_d + p rho d
 Modes with ``k_I b_m = 0`` (odd modes at k = 1/2, every mode at k_I = 0) do not
 enter F; they remain closed-loop poles ``j omega_m`` with their own (closed-form)
 eigenvectors (:class:`ClosedLoopModes` ``decoupled``).
+
+A real arm (:mod:`flexarm.model.modes`) has other open-loop frequencies ``omega_m``: every function
+takes them as ``omega`` (None: ``m^2 pi^2``, with the differences ``omega_n - omega_m`` formed
+exactly from the integers; otherwise from the given values).
 """
 
 from __future__ import annotations
@@ -94,10 +98,11 @@ class ClosedLoopModes:
     kb: np.ndarray
     ki: float
     checks: dict
+    omega_values: np.ndarray | None = None
 
     @property
     def omega(self) -> np.ndarray:
-        return self.mode.astype(float) ** 2 * PI2
+        return _w(self.mode, self.omega_values)
 
     @property
     def c0(self) -> float:
@@ -106,40 +111,61 @@ class ClosedLoopModes:
 
     def s2_plus_omega2(self, rows=slice(None)) -> np.ndarray:
         """``p_j^2 + omega_m^2`` for the selected roots (rows) and every mode m, accurately."""
-        return _s2w2(self.delta[rows], self.near[rows], self.mode)
+        return _s2w2(self.delta[rows], self.near[rows], self.mode, self.omega_values)
 
     def stability_degree(self) -> float:
         """``-max Re p`` (positive for a stable loop)."""
         return float(-np.max(self.p.real))
 
 
-def _s2w2(delta, near, mode):
+def _w(mode, omega=None):
+    """The open-loop frequencies: ``m^2 pi^2`` (the paper's) or the given ``omega``."""
+    return mode.astype(float) ** 2 * PI2 if omega is None else np.asarray(omega, dtype=float)
+
+
+def _gaps(mode, omega=None):
+    """Spacing of the open-loop frequencies at each mode (``pi^2 (2m - 1)`` for the paper's)."""
+    if omega is None:
+        return PI2 * np.maximum(2 * mode - 1, 1).astype(float)
+    w = np.asarray(omega, dtype=float)
+    left = np.diff(np.concatenate([[0.0], w]))
+    right = np.concatenate([np.diff(w), [left[-1] if w.size else 1.0]])
+    return np.minimum(left, right)
+
+
+def _s2w2(delta, near, mode, omega=None):
     """(p - j w_m)(p + j w_m) with p = j w_near + delta, differences of w taken exactly."""
+    if omega is not None:
+        w = np.asarray(omega, dtype=float)
+        wm = w[None, :]
+        wn = np.where(near >= 0, w[np.maximum(near, 0)], 0.0)[:, None]
+        d = delta[:, None]
+        return (d + 1j * (wn - wm)) * (d + 1j * (wn + wm))
     m = mode.astype(float)[None, :]
     n = np.where(near >= 0, mode[np.maximum(near, 0)], 0).astype(float)[:, None]
     d = delta[:, None]
     return (d + 1j * PI2 * (n - m) * (n + m)) * (d + 1j * PI2 * (n * n + m * m))
 
 
-def secular(s, mode, kb, ki):
+def secular(s, mode, kb, ki, omega=None):
     """F(s) and F'(s) at arbitrary complex s (no regularisation), for checks."""
     s = np.asarray(s, dtype=complex)[..., None]
-    w2 = (mode.astype(float) ** 2 * PI2) ** 2
+    w2 = _w(mode, omega) ** 2
     q = s * s + w2
     F = s[..., 0] + ki + np.sum(kb * s * s / q, axis=-1)
     dF = 1.0 + np.sum(kb * 2.0 * s * w2 / (q * q), axis=-1)
     return F, dF
 
 
-def _regularised(delta, near, mode, kb, ki):
+def _regularised(delta, near, mode, kb, ki, omega=None):
     """h and h' for a block of roots: h = delta F (near >= 0, the near term in closed form) or F."""
-    w = mode.astype(float) ** 2 * PI2
+    w = _w(mode, omega)
     w2 = w * w
     has = near >= 0
     nn = np.maximum(near, 0)
     wn = np.where(has, w[nn], 0.0)
     s = 1j * wn + delta
-    q = _s2w2(delta, near, mode)  # s^2 + w_m^2
+    q = _s2w2(delta, near, mode, omega)  # s^2 + w_m^2
     rows = np.nonzero(has)[0]
     q[rows, near[rows]] = 1.0  # the near term is handled in closed form below
     t1 = kb * (s * s)[:, None] / q
@@ -163,10 +189,13 @@ def _blocks(n, size=256):
     return [slice(i, min(i + size, n)) for i in range(0, n, size)]
 
 
-def _newton(delta, near, mode, kb, ki):
+def _newton(delta, near, mode, kb, ki, omega=None):
     """Newton on h = delta F (near >= 0) or on F (near < 0); vectorised; returns (delta, converged, F')."""
     delta = delta.astype(complex).copy()
-    gap = np.where(near >= 0, 0.45 * PI2 * np.maximum(2 * mode[np.maximum(near, 0)] - 1, 1), np.inf)
+    if omega is None:
+        gap = np.where(near >= 0, 0.45 * PI2 * np.maximum(2 * mode[np.maximum(near, 0)] - 1, 1), np.inf)
+    else:
+        gap = np.where(near >= 0, 0.45 * _gaps(mode, omega)[np.maximum(near, 0)], np.inf)
     done = np.zeros(delta.size, dtype=bool)
     step = np.full(delta.size, np.inf)
     for _ in range(_NEWTON_MAXITER):
@@ -175,7 +204,7 @@ def _newton(delta, near, mode, kb, ki):
             break
         for blk in _blocks(idx.size):
             ii = idx[blk]
-            h, dh, _ = _regularised(delta[ii], near[ii], mode, kb, ki)
+            h, dh, _ = _regularised(delta[ii], near[ii], mode, kb, ki, omega)
             with np.errstate(divide="ignore", invalid="ignore"):
                 dx = h / dh
             dx = np.where(np.isfinite(dx), dx, 0.0)
@@ -187,29 +216,32 @@ def _newton(delta, near, mode, kb, ki):
             done[ii[rel <= 1e-15]] = True
     dF = np.empty(delta.size, dtype=complex)
     for blk in _blocks(delta.size):
-        dF[blk] = _regularised(delta[blk], near[blk], mode, kb, ki)[2]
+        dF[blk] = _regularised(delta[blk], near[blk], mode, kb, ki, omega)[2]
     return delta, done | (step < 1e-11), dF
 
 
-def _assign_near(s, mode):
+def _assign_near(s, mode, omega=None):
     """Index of the open-loop pole j omega_m a root estimate is written against (-1: none)."""
-    w = mode.astype(float) ** 2 * PI2
+    w = _w(mode, omega)
     idx = np.clip(np.searchsorted(w, s.imag), 1, w.size - 1) if w.size > 1 else np.zeros(s.size, dtype=int)
     if w.size > 1:
         left = idx - 1
         pick = np.where(np.abs(s.imag - w[left]) < np.abs(s.imag - w[idx]), left, idx)
     else:
         pick = idx
-    m = mode[pick].astype(float)
-    gap = PI2 * np.maximum(2 * m - 1, 1.0)
+    if omega is None:
+        m = mode[pick].astype(float)
+        gap = PI2 * np.maximum(2 * m - 1, 1.0)
+    else:
+        gap = _gaps(mode, omega)[pick]
     ok = (np.abs(s - 1j * w[pick]) < 0.3 * gap) & (s.imag > 0)
     return np.where(ok, pick, -1)
 
 
-def _closed_matrix(mode, kb, ki):
+def _closed_matrix(mode, kb, ki, omega=None):
     """The real (2N+1) closed-loop matrix in X = (u_c, eta, eta') (u_c' = k_I l(y_d - y) scaled by l)."""
     N = mode.size
-    w2 = (mode.astype(float) ** 2 * PI2) ** 2
+    w2 = _w(mode, omega) ** 2
     A = np.zeros((2 * N + 1, 2 * N + 1))
     A[0, 0] = -(ki + kb.sum())
     A[0, 1:N + 1] = kb
@@ -226,19 +258,20 @@ def _split(ev, tol):
     return np.sort(real), upper[np.argsort(upper.imag)]
 
 
-def _starts(mode, kb, ki, full: bool):
+def _starts(mode, kb, ki, full: bool, omega=None):
     """Initial estimates: small-truncation eigenvalues for the low roots, asymptotics for the rest."""
     N = mode.size
-    w = mode.astype(float) ** 2 * PI2
-    gap = PI2 * np.maximum(2 * mode - 1, 1).astype(float)
+    w = _w(mode, omega)
+    gap = _gaps(mode, omega)
     bad = np.abs(kb) > 0.05 * gap
     i_asym = int(np.nonzero(bad)[0].max()) + 1 if np.any(bad) else 0
     n_eig = N if full else min(N, max(2 * i_asym + 8, 32))
     keep = n_eig if n_eig == N else max(i_asym, n_eig // 2)
-    ev = np.linalg.eigvals(_closed_matrix(mode[:n_eig], kb[:n_eig], ki)) if n_eig else np.array([-ki + 0j])
+    sub = None if omega is None else w[:n_eig]
+    ev = np.linalg.eigvals(_closed_matrix(mode[:n_eig], kb[:n_eig], ki, sub)) if n_eig else np.array([-ki + 0j])
     real, upper = _split(ev, 1e-10)
     if keep < n_eig:
-        near = _assign_near(upper, mode[:n_eig])
+        near = _assign_near(upper, mode[:n_eig], sub)
         upper = upper[(near < 0) | (near < keep)]
     if real.size + 2 * upper.size != 2 * keep + 1:
         return None
@@ -246,19 +279,20 @@ def _starts(mode, kb, ki, full: bool):
     rest = np.arange(keep, N)
     d_rest = -0.5 * kb[rest] + 0j
     s_all = np.concatenate([real.astype(complex), upper])
-    near_all = np.concatenate([np.full(real.size, -1), _assign_near(upper, mode) if upper.size else np.zeros(0, int)])
+    near_all = np.concatenate([np.full(real.size, -1),
+                               _assign_near(upper, mode, omega) if upper.size else np.zeros(0, int)])
     delta_all = np.where(near_all >= 0, s_all - 1j * w[np.maximum(near_all, 0)], s_all)
     return (np.concatenate([delta_all, d_rest]), np.concatenate([near_all, rest]).astype(int),
             np.concatenate([np.ones(real.size, bool), np.zeros(upper.size + rest.size, bool)]))
 
 
-def _solve(mode, kb, ki, full: bool):
-    st = _starts(mode, kb, ki, full)
+def _solve(mode, kb, ki, full: bool, omega=None):
+    st = _starts(mode, kb, ki, full, omega)
     if st is None:
         return None
     delta, near, is_real = st
-    delta, conv, dF = _newton(delta, near, mode, kb, ki)
-    w = mode.astype(float) ** 2 * PI2
+    delta, conv, dF = _newton(delta, near, mode, kb, ki, omega)
+    w = _w(mode, omega)
     p = np.where(near >= 0, 1j * w[np.maximum(near, 0)], 0.0) + delta
     p = np.where(is_real, p.real + 0j, p)
     weight = np.where(is_real, 1.0, 2.0)
@@ -284,7 +318,7 @@ def _solve(mode, kb, ki, full: bool):
     return ok, p, weight, near, delta, dF, checks
 
 
-def closed_loop_modes(mode, kb, ki) -> ClosedLoopModes:
+def closed_loop_modes(mode, kb, ki, omega=None) -> ClosedLoopModes:
     """All closed-loop modes for open-loop mode numbers ``mode`` and gains ``kb = k_I b_m``.
 
     Parameters
@@ -295,6 +329,8 @@ def closed_loop_modes(mode, kb, ki) -> ClosedLoopModes:
         ``k_I b_m`` with ``b_m = l a_m`` the dimensionless residues of G_yu.
     ki : float
         Integral gain k_I >= 0 (dimensionless, Eq. 28).
+    omega : float array (N,), optional
+        The open-loop frequencies of a real arm (default ``m^2 pi^2``).
 
     Raises
     ------
@@ -305,15 +341,16 @@ def closed_loop_modes(mode, kb, ki) -> ClosedLoopModes:
     kb = np.asarray(kb, dtype=float)
     active = kb != 0.0
     ma, kba = mode[active], kb[active]
+    oma = None if omega is None else np.asarray(omega, dtype=float)[active]
     if ki == 0.0 or ma.size == 0:
         p = np.array([-ki + 0j])
         res = (True, p, np.ones(1), np.full(1, -1), p.copy(), np.ones(1, complex),
                {"count": 1, "expected_count": 1, "trace_residual": 0.0, "inverse_sum_residual": 0.0,
                 "min_relative_separation": np.inf, "newton_converged": True, "upper_half": True})
     else:
-        res = _solve(ma, kba, ki, full=False)
+        res = _solve(ma, kba, ki, full=False, omega=oma)
         if res is None or not res[0]:
-            res = _solve(ma, kba, ki, full=True)
+            res = _solve(ma, kba, ki, full=True, omega=oma)
         if res is None or not res[0]:
             checks = None if res is None else res[-1]
             raise RuntimeError(f"closed-loop roots could not be certified complete ({checks}); "
@@ -330,11 +367,11 @@ def closed_loop_modes(mode, kb, ki) -> ClosedLoopModes:
     # decoupled poles j omega_m (k_I b_m = 0)
     md = np.nonzero(~active)[0]
     if md.size:
-        wd = mode[md].astype(float) ** 2 * PI2
+        wd = _w(mode, omega)[md]
         if ki == 0.0 or ma.size == 0:
             Fd = 1j * wd + ki
         else:
-            Fd, _ = secular(1j * wd, ma, kba, ki)
+            Fd, _ = secular(1j * wd, ma, kba, ki, oma)
         p = np.concatenate([p, 1j * wd])
         weight = np.concatenate([weight, np.full(md.size, 2.0)])
         near = np.concatenate([near, md])
@@ -342,4 +379,5 @@ def closed_loop_modes(mode, kb, ki) -> ClosedLoopModes:
         rho = np.concatenate([rho, wd / (2j * Fd)])
         dec = np.concatenate([dec, np.ones(md.size, bool)])
     return ClosedLoopModes(p=p, weight=weight, near=near.astype(int), delta=delta, rho=rho, decoupled=dec,
-                           mode=mode, kb=kb, ki=float(ki), checks=checks)
+                           mode=mode, kb=kb, ki=float(ki), checks=checks,
+                           omega_values=None if omega is None else np.asarray(omega, dtype=float))
