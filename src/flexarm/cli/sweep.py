@@ -12,6 +12,8 @@ _PARAM_OPTIONS = {
     "k": "k", "ki": "ki", "rho": "rho", "EI": "EI", "length": "length", "hub_inertia": "hub_inertia",
     "delta_inertia": "delta_inertia", "inertia_error_ratio": "inertia_error_ratio", "g_lambda": "g_lambda",
     "g_shear": "g_shear", "delay": "delay", "damping": "damping",
+    "tip_mass": "tip_mass", "tip_inertia": "tip_inertia", "contact_stiffness": "contact_stiffness",
+    "contact_damping": "contact_damping",
 }
 
 
@@ -27,6 +29,8 @@ def _param_options(func):
         "inertia_error_ratio": "(I_h - I_h_hat)/I_h.", "g_lambda": "Contact-force sensor gain.",
         "g_shear": "Root-shear sensor gain.", "delay": "Loop delay [s].",
         "damping": "Kelvin-Voigt damping (damping ratio of mode 1, <= 0.05).",
+        "tip_mass": "Tip mass M [kg].", "tip_inertia": "Tip rotary inertia J [kg m^2].",
+        "contact_stiffness": "Contact stiffness K [N/m] (> 0).", "contact_damping": "Contact damping c [N s/m].",
     }
     aliases = {"length": ["--l"], "hub_inertia": ["--I_h", "--I-h"], "ki": ["--k_I"]}
     for name in reversed(list(_PARAM_OPTIONS)):

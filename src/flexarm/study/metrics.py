@@ -48,12 +48,34 @@ def register_metric(metric: Metric) -> None:
 
 
 def _arm_of(point: dict) -> Arm:
-    return Arm(point["rho"], point["length"], point["EI"], point["hub_inertia"], name="study point")
+    return Arm(point["rho"], point["length"], point["EI"], point["hub_inertia"], name="study point",
+               tip_mass=point.get("tip_mass", 0.0), tip_inertia=point.get("tip_inertia", 0.0),
+               contact_stiffness=point.get("contact_stiffness", float("inf")),
+               contact_damping=point.get("contact_damping", 0.0))
 
 
 def _is_nominal(point: dict) -> bool:
     return (point["delta_inertia"] == 0 and point["g_lambda"] == 1 and point["g_shear"] == 1
             and point["delay"] == 0 and point["damping"] == 0)
+
+
+def _real_arm_metrics(arm: Arm, point: dict, k: float, ki: float):
+    """(minimum phase, passive, stability degree) of a real arm (tip rotary inertia, compliant contact).
+
+    The verdicts are those of the undamped arm (:mod:`flexarm.analysis.realarms`: the passivity interval
+    from the residues, the argument-principle minimum-phase verdict on ``|beta| < 20 pi``); the stability
+    degree is the exact one of the (damped) arm.
+    """
+    from ..analysis.realarms import minimum_phase_verdict, passivity_interval
+    from ..control.armplant import arm_plant
+    from ..control.stability import stability_degree
+
+    a = arm.replace(damping=float(point["damping"]))
+    und = a.replace(damping=0.0, contact_damping=0.0)
+    passive = passivity_interval(und, 200).contains(k)
+    mp = minimum_phase_verdict(und, k, R=20.0 * math.pi + 0.7)["minimum_phase"]
+    sd = stability_degree(arm_plant(k, a), ki, arm=a)
+    return mp, passive, sd
 
 
 def evaluate_point(point: dict, metrics=(), options: dict | None = None) -> dict:
@@ -69,7 +91,10 @@ def evaluate_point(point: dict, metrics=(), options: dict | None = None) -> dict
 
     arm = _arm_of(point)
     k, ki = float(point["k"]), float(point["ki"])
-    if _is_nominal(point):
+    if not arm.rigid_contact or arm.tip_inertia > 0:  # a real arm (its implementation errors are refused by the spec)
+        mp, passive, sd = _real_arm_metrics(arm, point, k, ki)
+        ke, g = k, 1.0
+    elif _is_nominal(point):
         mp, passive, _ = k_regime(k)
         sd = stability_degree(k, ki, arm=arm)
         ke, g = k, 1.0

@@ -2,7 +2,8 @@ r"""The parameters of a study, their grid axes and their Monte-Carlo distributio
 
 :data:`PARAMETERS` lists what a study (:mod:`flexarm.study`) can vary or fix -- ``k, ki``, the arm
 ``rho, length, EI, hub_inertia`` and the implementation errors of :mod:`flexarm.control.robust`
-(``delta_inertia`` or ``inertia_error_ratio = dI/I_h``, ``g_lambda, g_shear, delay, damping``) -- each
+(``delta_inertia`` or ``inertia_error_ratio = dI/I_h``, ``g_lambda, g_shear, delay, damping``) and the real arm's
+tip and contact (``tip_mass, tip_inertia, contact_stiffness, contact_damping``; ``docs/real-arms.md``) -- each
 with its unit, allowed interval and default; :func:`canonical_name` resolves the aliases
 (``l, I_h, k_I, dI, ...``). A grid axis is an :class:`Axis` (:func:`parse_range`:
 ``start:stop:count[:log]``, ``a,b,c`` or one number), a Monte-Carlo parameter a :class:`Distribution`
@@ -21,6 +22,7 @@ from ..validation import InputError, check_finite
 
 __all__ = [
     "ARM_PARAMS",
+    "TIP_PARAMS",
     "Axis",
     "COLUMNS",
     "Distribution",
@@ -74,15 +76,22 @@ PARAMETERS: dict[str, Param] = {p.name: p for p in [
     Param("g_shear", "", "root-shear sensor gain", 0.0, _INF, True, True, 1.0),
     Param("delay", "s", "loop delay tau_d", 0.0, _INF, False, True, 0.0),
     Param("damping", "", "Kelvin-Voigt damping, damping ratio of mode 1", 0.0, 0.05, False, False, 0.0),
+    Param("tip_mass", "kg", "tip mass M (sensor, end effector)", 0.0, _INF, False, True, None),
+    Param("tip_inertia", "kg m^2", "tip rotary inertia J", 0.0, _INF, False, True, None),
+    Param("contact_stiffness", "N/m", "contact stiffness K (the arm's: inf = rigid)", 0.0, _INF, True, True, None),
+    Param("contact_damping", "N s/m", "contact damping c", 0.0, _INF, False, True, None),
 ]}
 _ALIASES = {"l": "length", "I_h": "hub_inertia", "Ih": "hub_inertia", "i_h": "hub_inertia", "ei": "EI",
             "k_I": "ki", "k_i": "ki", "dI": "delta_inertia", "delta_I": "delta_inertia", "tau_d": "delay",
-            "zeta1": "damping", "zeta_1": "damping"}
+            "zeta1": "damping", "zeta_1": "damping", "M": "tip_mass", "J": "tip_inertia", "K": "contact_stiffness",
+            "c": "contact_damping"}
 #: the parameters taken from the study's arm unless varied or fixed
 ARM_PARAMS = ("rho", "length", "EI", "hub_inertia")
+#: the real arm's tip and contact, also taken from the study's arm (``damping`` too: the arm's structural damping)
+TIP_PARAMS = ("tip_mass", "tip_inertia", "contact_stiffness", "contact_damping")
 #: the parameter columns of every result table, in this order (inertia_error_ratio is derived)
 COLUMNS = ("k", "ki", "rho", "length", "EI", "hub_inertia", "delta_inertia", "inertia_error_ratio",
-           "g_lambda", "g_shear", "delay", "damping")
+           "g_lambda", "g_shear", "delay", "damping") + TIP_PARAMS
 
 
 def canonical_name(name: str) -> str:

@@ -26,6 +26,7 @@ from .metrics import METRICS
 from .params import (
     ARM_PARAMS,
     COLUMNS,
+    TIP_PARAMS,
     PARAMETERS,
     Axis,
     Distribution,
@@ -90,7 +91,7 @@ class StudySpec:
             "kind": self.kind, "axes": [a.to_dict() for a in self.axes],
             "distributions": [d.to_dict() for d in self.distributions], "fixed": dict(self.fixed),
             "samples": self.samples, "seed": self.seed,
-            "arm": {k: getattr(self.arm, k) for k in ARM_PARAMS}, "chunk_size": self.chunk_size,
+            "arm": _arm_dict(self.arm), "chunk_size": self.chunk_size,
             "metrics": list(self.metrics), "response": dict(self.response),
         }
 
@@ -116,6 +117,16 @@ class StudySpec:
                    tuple(d["metrics"]), dict(d["response"]))
 
 
+def _arm_dict(arm: Arm) -> dict:
+    """The arm in a spec: the four numbers, and the tip, contact and damping when they are not the paper's
+    (so that the identity of a study of the paper's boundary does not change)."""
+    d = {k: getattr(arm, k) for k in ARM_PARAMS}
+    extra = {k: getattr(arm, k) for k in TIP_PARAMS + ("damping",)}
+    if any(v != getattr(PAPER_ARM, k) for k, v in extra.items()):
+        d.update(extra)
+    return d
+
+
 def _complete_columns(cols: dict, fixed: dict, arm: Arm, n: int) -> dict:
     out = {}
     for name in COLUMNS:
@@ -123,7 +134,7 @@ def _complete_columns(cols: dict, fixed: dict, arm: Arm, n: int) -> dict:
             out[name] = np.asarray(cols[name], dtype=float)
         elif name in fixed:
             out[name] = np.full(n, float(fixed[name]))
-        elif name in ARM_PARAMS:
+        elif name in ARM_PARAMS or name in TIP_PARAMS or (name == "damping" and arm.damping):
             out[name] = np.full(n, float(getattr(arm, name)))
         elif name not in ("delta_inertia", "inertia_error_ratio"):
             out[name] = np.full(n, float(PARAMETERS[name].default))
@@ -235,6 +246,17 @@ def _check_points(spec: StudySpec) -> None:
             raise InputError(f"{name} = {cols[name][i]:g} at {'sample' if spec.kind == 'montecarlo' else 'point'} "
                              f"{i} ({int(np.sum(~ok))} of {ok.size}) is outside the allowed {p.allowed()}"
                              + (" (truncate the distribution)" if spec.kind == "montecarlo" else ""))
+    real = ((cols["tip_inertia"] > 0) | np.isfinite(cols["contact_stiffness"]))
+    errs = ((cols["delta_inertia"] != 0) | (cols["g_lambda"] != 1) | (cols["g_shear"] != 1) | (cols["delay"] != 0))
+    bad = np.flatnonzero(real & errs)
+    if bad.size:
+        i = int(bad[0])
+        raise InputError(f"point {i}: implementation errors (delta_inertia, g_lambda, g_shear, delay) are modelled on "
+                         "the paper's boundary only, not with a tip rotary inertia or a compliant contact "
+                         f"({bad.size} point(s))")
+    bad = np.flatnonzero(cols["contact_stiffness"] == 0)
+    if bad.size:
+        raise InputError(f"contact_stiffness = 0 at point {int(bad[0])}: the force loop needs a contact spring K > 0")
     dI, Ih = cols["delta_inertia"], cols["hub_inertia"]
     bad = np.flatnonzero(~(dI <= Ih))
     if bad.size:
