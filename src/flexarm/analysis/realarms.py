@@ -48,7 +48,9 @@ __all__ = [
     "MinimumPhaseSet",
     "PassivityInterval",
     "critical_points",
+    "crossover_beta",
     "arm_zeros",
+    "k_bounds_map",
     "high_frequency_limits",
     "minimum_phase_set",
     "minimum_phase_verdict",
@@ -203,13 +205,49 @@ def _bounds(a, b, size=None):
     return lo, ilo, hi, ihi
 
 
+def crossover_beta(arm: Arm) -> float:
+    r"""The beta beyond which the tip's high-frequency behaviour has set in (``docs/real-arms.md`` Sec. 5).
+
+    The largest of: where the tip impedance over the beam's, ``zeta = K_hat/beta^3 - mu_M beta``, passes
+    1 (the worst residues sit there), ``mu_J^(-1/3)`` (the rotary inertia takes over) and ``1/mu_M`` (the
+    mass pins the tip); 0 for the paper's boundary.
+    """
+    if arm.uses_paper_model:
+        return 0.0
+    out = []
+    if not arm.rigid_contact:
+        K, M = arm.contact_stiffness_ratio, arm.tip_mass_ratio
+        lo, hi = 1e-6, max(1.0, K ** (1.0 / 3.0)) * 2.0 + 10.0
+        f = lambda b: K / b**3 - M * b - 1.0  # noqa: E731  (decreasing in b)
+        if f(lo) > 0:
+            while f(hi) > 0:
+                hi *= 2.0
+            for _ in range(100):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if f(mid) > 0 else (lo, mid)
+            out.append(hi)
+        if M > 0:
+            out.append(1.0 / M)
+    if arm.tip_inertia > 0:
+        out.append(arm.tip_inertia_ratio ** (-1.0 / 3.0))
+    return float(max(out)) if out else 0.0
+
+
+def _modes_needed(arm: Arm, count: int, cap: int = 20_000) -> int:
+    """``count``, or enough modes to pass 8 x :func:`crossover_beta` (at most ``cap``)."""
+    bx = crossover_beta(arm)
+    return int(min(max(count, math.ceil(8.0 * bx / math.pi) + 10), max(count, cap)))
+
+
 def passivity_interval(arm: Arm, count: int = 400, output: str = "y") -> PassivityInterval:
     """The exact interval of k for which G_yu/s_hat (``output="y"``) or G_y_tip/s_hat is positive real.
 
-    Modes 1..count exactly (residues at the certified poles), the rest by the high-frequency limits
-    (:func:`high_frequency_limits`): ``l A_n(k)/2 -> k F + (k - 1) Sh``; a limit constraint
-    ``k F + (k-1) Sh >= 0`` joins the finite ones.
+    Modes 1..N exactly (residues at the certified poles; N = ``count`` or more, to 8 times
+    :func:`crossover_beta`, where the worst residues of a compliant or inertial tip lie), the rest by
+    the high-frequency limits (:func:`high_frequency_limits`): ``l A_n(k)/2 -> k F + (k - 1) Sh``; a
+    limit constraint ``k F + (k-1) Sh >= 0`` joins the finite ones.
     """
+    count = _modes_needed(_check_arm(arm), check_count("count", count, maximum=100_000))
     parts = residue_parts(arm, count, output)
     F, Sh = parts["force"], parts["shear"]
     a, b = -Sh, F + Sh  # A(k) = a + k b
@@ -436,8 +474,8 @@ class MinimumPhaseSet:
 
     @property
     def certified(self) -> bool:
-        """Every check agrees: minimum phase inside the ends, not outside (where tested)."""
-        return all(c["expected"] == c["minimum_phase"] for c in self.checks)
+        """Every check agrees: minimum phase inside the ends, not outside (where tested); False without checks."""
+        return bool(self.checks) and all(c["expected"] == c["minimum_phase"] for c in self.checks)
 
     def contains(self, k) -> bool:
         return bool(self.k_min <= float(k) <= self.k_max)
@@ -467,7 +505,7 @@ def _high_frequency_mp(arm: Arm, output: str) -> dict:
                                     "every k < 1"}
 
 
-def minimum_phase_set(arm: Arm, *, R: float | None = None, output: str = "y") -> MinimumPhaseSet:
+def minimum_phase_set(arm: Arm, *, R: float | None = None, output: str = "y", certify: bool = True) -> MinimumPhaseSet:
     """The certified set of k (containing 0) for which G_yu of ``arm`` is minimum phase.
 
     Critical values ``k*`` of the double real zeros below ``R`` (default ``40 pi``) bound it; the
@@ -476,6 +514,7 @@ def minimum_phase_set(arm: Arm, *, R: float | None = None, output: str = "y") ->
     """
     arm = _check_arm(arm)
     R = 40.0 * math.pi + 0.7 if R is None else float(R)
+    R = max(R, 6.0 * crossover_beta(arm) + 0.7)
     crit = critical_points(arm, R, output)
     hf = _high_frequency_mp(arm, output)
     ups = [c for c in crit if c["lost"] == "above" and c["k"] >= 0.0]
@@ -490,11 +529,11 @@ def minimum_phase_set(arm: Arm, *, R: float | None = None, output: str = "y") ->
         c = max(los, key=lambda c: c["k"])
         k_min, lim_lo = c["k"], f"double zero at beta = {c['beta']:.8g}"
     checks = []
-    tests = [(0.0, True)]
-    if k_max < 1.0:
+    tests = [(0.0, True)] if certify else []
+    if k_max < 1.0 and certify:
         tests += [(k_max - 1e-6 * max(1.0, abs(k_max)), True), (min(k_max + 1e-6 * max(1.0, abs(k_max)), 1 - 1e-9),
                                                                  lim_hi == "high-frequency limit")]
-    if math.isfinite(k_min):
+    if math.isfinite(k_min) and certify:
         tests += [(k_min + 1e-6 * max(1.0, abs(k_min)), True), (k_min - 1e-6 * max(1.0, abs(k_min)), False)]
     for kk, expect in tests:
         v = minimum_phase_verdict(arm, kk, R=R, output=output)
@@ -554,3 +593,46 @@ def arm_zeros(arm: Arm, k: float, count: int = 20, *, output: str = "y") -> ArmZ
             break
         R *= 1.5
     return ArmZeros(k, real[:count], int(rhp), int(total), float(R), output)
+
+
+#: the dimensionless tip and contact parameters of :func:`k_bounds_map` and the Arm fields they set
+MAP_PARAMETERS = {"tip_mass_ratio": "M/(rho l)", "tip_inertia_ratio": "J/(rho l^3)",
+                  "contact_stiffness_ratio": "K l^3/EI"}
+
+
+def _with_ratios(arm: Arm, **ratios) -> Arm:
+    """``arm`` with the tip and contact given as ratios (:data:`MAP_PARAMETERS`)."""
+    ch = {}
+    if "tip_mass_ratio" in ratios:
+        ch["tip_mass"] = ratios["tip_mass_ratio"] * arm.rho * arm.length
+    if "tip_inertia_ratio" in ratios:
+        ch["tip_inertia"] = ratios["tip_inertia_ratio"] * arm.rho * arm.length**3
+    if "contact_stiffness_ratio" in ratios:
+        ch["contact_stiffness"] = ratios["contact_stiffness_ratio"] * arm.EI / arm.length**3
+    return arm.replace(**ch)
+
+
+def k_bounds_map(arm: Arm, x: str, xs, y: str, ys, *, output: str = "y", modes: int = 200,
+                 R: float = 20.0 * math.pi + 0.7) -> dict:
+    """The passive and minimum-phase sets of k over a grid of two tip/contact ratios (:data:`MAP_PARAMETERS`).
+
+    Returns ``{"x", "y", "passive_max", "passive_min", "mp_max", "mp_min"}`` (arrays of shape
+    ``(len(ys), len(xs))``): :func:`passivity_interval` with ``modes`` modes and the critical-value
+    bounds of :func:`minimum_phase_set` (no argument-principle checks here: certify sample points
+    with :func:`minimum_phase_verdict`).
+    """
+    for name in (x, y):
+        if name not in MAP_PARAMETERS:
+            raise InputError(f"map parameter must be one of {', '.join(MAP_PARAMETERS)}, got {name!r}")
+    xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+    shape = (ys.size, xs.size)
+    out = {key: np.full(shape, np.nan) for key in ("passive_max", "passive_min", "mp_max", "mp_min")}
+    for i, yv in enumerate(ys):
+        for j, xv in enumerate(xs):
+            a = _with_ratios(arm, **{x: xv, y: yv})
+            pi = passivity_interval(a, modes, output)
+            mp = minimum_phase_set(a, R=R, output=output, certify=False)
+            out["passive_max"][i, j], out["passive_min"][i, j] = pi.k_max, pi.k_min
+            out["mp_max"][i, j], out["mp_min"][i, j] = mp.k_max, mp.k_min
+    out.update(x=x, y=y, xs=xs, ys=ys, output=output)
+    return out
