@@ -308,16 +308,8 @@ def _real_roots(arm, k, output, R, per_pi=16):
     g = np.linspace(0.0, R, n)[1:] * (1.0 + 1.1e-9)
     f = _n(arm, g, k, output).real
     idx = np.flatnonzero(np.sign(f[:-1]) * np.sign(f[1:]) < 0)
-    lo, hi = g[idx], g[idx + 1]
-    flo = f[idx]
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        fm = _n(arm, mid, k, output).real
-        same = np.sign(fm) == np.sign(flo)
-        lo = np.where(same, mid, lo)
-        flo = np.where(same, fm, flo)
-        hi = np.where(same, hi, mid)
-    roots = 0.5 * (lo + hi)
+    roots = (_illinois(lambda x: _n(arm, x, k, output).real, g[idx], g[idx + 1], f[idx], f[idx + 1])
+             if idx.size else np.zeros(0))
     exact = g[:-1][f[:-1] == 0]
     return np.sort(np.concatenate([roots, exact]))
 
@@ -342,9 +334,10 @@ def _rhp_count(arm, k, output, R, margin=1e-9):
     With ``s_hat = j beta^2``, ``Re s_hat > 0`` is the sector ``-pi/2 < arg beta < 0``, where each zero
     ``z = beta^4`` off the positive real axis has exactly one of its four roots. The contour runs
     along ``arg beta = -margin``, the arc ``|beta| = R`` and ``arg beta = -pi/2 + margin``; zeros on the
-    imaginary s_hat-axis (real or imaginary beta) stay outside.
+    imaginary s_hat-axis (real or imaginary beta) stay outside. (Counter-clockwise: out along
+    ``arg beta = -pi/2 + margin``, the arc, back along ``arg beta = -margin``.)
     """
-    a0, a1 = -margin, -0.5 * math.pi + margin
+    a0, a1 = -0.5 * math.pi + margin, -margin
 
     def path(t, R=R):
         t = np.asarray(t, dtype=float)
@@ -396,6 +389,35 @@ def minimum_phase_verdict(arm: Arm, k: float, *, R: float | None = None, output:
             "real_zeros_found": int(real.size), "R": float(R), "first_zeros_beta": [float(x) for x in real[:8]]}
 
 
+def _illinois(fun, lo, hi, flo, fhi, iters=60, rtol=4e-16):
+    """Vectorised Illinois (modified regula falsi) on brackets with ``flo * fhi < 0``; returns the roots."""
+    lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
+    flo, fhi = np.array(flo, dtype=float), np.array(fhi, dtype=float)
+    side = np.zeros(lo.size, dtype=int)
+    active = np.arange(lo.size)
+    for _ in range(iters):
+        if active.size == 0:
+            break
+        a, b, fa, fb = lo[active], hi[active], flo[active], fhi[active]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = (a * fb - b * fa) / (fb - fa)
+        bad = ~np.isfinite(x) | (x <= np.minimum(a, b)) | (x >= np.maximum(a, b))
+        x = np.where(bad, 0.5 * (a + b), x)
+        fx = fun(x)
+        left = np.sign(fx) == np.sign(fa)
+        # keep the bracket: replace the end with the same sign; halve the other end's value if it is kept twice
+        lo[active] = np.where(left, x, a)
+        flo[active] = np.where(left, fx, np.where(side[active] == -1, 0.5 * fa, fa))
+        hi[active] = np.where(left, b, x)
+        fhi[active] = np.where(left, np.where(side[active] == 1, 0.5 * fb, fb), fx)
+        side[active] = np.where(left, 1, -1)
+        done = (fx == 0) | (np.abs(hi[active] - lo[active]) <= rtol * np.abs(x) + 1e-300)
+        lo[active[fx == 0]] = x[fx == 0]
+        hi[active[fx == 0]] = x[fx == 0]
+        active = active[~done]
+    return 0.5 * (lo + hi)
+
+
 def critical_points(arm: Arm, R: float, output: str = "y", per_pi: int = 24) -> list[dict]:
     """Double real zeros of N(beta; k) for beta in (0, R): zeros of ``W = a b' - a' b``, ``k* = -a/b`` there.
 
@@ -403,7 +425,7 @@ def critical_points(arm: Arm, R: float, output: str = "y", per_pi: int = 24) -> 
     real zeros meeting at beta is lost (has left the axis); ``k* >= 1`` is left out.
     """
     n = int(math.ceil(R / math.pi * per_pi)) + 2
-    g = np.linspace(0.0, R, n)[1:]
+    g = np.linspace(0.0, R, n)[1:] * (1.0 + 1.3e-9)
 
     def W(x):
         a, b, da, db = _ab(arm, x, output, True)
@@ -411,32 +433,31 @@ def critical_points(arm: Arm, R: float, output: str = "y", per_pi: int = 24) -> 
 
     w = W(g)
     idx = np.flatnonzero(np.sign(w[:-1]) * np.sign(w[1:]) < 0)
-    lo, hi, flo = g[idx], g[idx + 1], w[idx]
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        fm = W(mid)
-        same = np.sign(fm) == np.sign(flo)
-        lo, flo, hi = np.where(same, mid, lo), np.where(same, fm, flo), np.where(same, hi, mid)
-    bc = 0.5 * (lo + hi)
     out = []
-    if bc.size == 0:
+    if idx.size == 0:
         return out
+    bc = _illinois(W, g[idx], g[idx + 1], w[idx], w[idx + 1])
     a, b = _ab(arm, bc, output)
     ks = (-a / b).real
-    for beta, kstar in zip(bc, ks, strict=True):
-        if not np.isfinite(kstar) or kstar >= 1.0:
-            continue
-        # the side on which the pair is lost: count sign changes of N near beta on both sides of k*
-        d = 0.02 * max(1.0, beta / 10.0)
-        gg = np.linspace(beta - d, beta + d, 81)
-        eta = 1e-7 * max(1.0, abs(kstar))
-        nz = {}
-        for side, kk in (("above", kstar + eta), ("below", kstar - eta)):
-            f = _n(arm, gg, kk, output).real
-            nz[side] = int(np.sum(np.sign(f[:-1]) * np.sign(f[1:]) < 0))
-        if nz["above"] == nz["below"]:
+    keep = np.isfinite(ks) & (ks < 1.0)
+    bc, ks = bc[keep], ks[keep]
+    if bc.size == 0:
+        return out
+    # the side on which the pair is lost: count sign changes of N near beta on both sides of k* (all at once)
+    d = 0.02 * np.maximum(1.0, bc / 10.0)
+    gg = bc[:, None] + d[:, None] * np.linspace(-1.0, 1.0, 81)[None, :]
+    a, b = _ab(arm, gg.ravel(), output)
+    a, b = a.real.reshape(gg.shape), b.real.reshape(gg.shape)
+    eta = 1e-7 * np.maximum(1.0, np.abs(ks))[:, None]
+    nz = {}
+    for side, kk in (("above", ks[:, None] + eta), ("below", ks[:, None] - eta)):
+        f = a + kk * b
+        nz[side] = np.sum(np.sign(f[:, :-1]) * np.sign(f[:, 1:]) < 0, axis=1)
+    for i in range(bc.size):
+        if nz["above"][i] == nz["below"][i]:
             continue  # an inflection, not a double root
-        out.append({"beta": float(beta), "k": float(kstar), "lost": "above" if nz["above"] < nz["below"] else "below"})
+        out.append({"beta": float(bc[i]), "k": float(ks[i]),
+                    "lost": "above" if nz["above"][i] < nz["below"][i] else "below"})
     return out
 
 
@@ -546,10 +567,10 @@ def minimum_phase_set(arm: Arm, *, R: float | None = None, output: str = "y", ce
 class ArmZeros:
     """The zeros of G_yu (``output``) of an undamped arm with ``|beta| < R``.
 
-    ``beta`` holds the real ones (``s_hat = +-j beta^2``, ascending); ``rhp`` counts the zeros in
+    ``beta`` holds the first real ones (``s_hat = +-j beta^2``, ascending); ``rhp`` counts the zeros in
     ``Re s_hat > 0`` (each zero off the imaginary axis has one there); ``counted`` is the
-    argument-principle total in ``|z| < R^4``, equal to ``beta.size + rhp`` when no zero is missed
-    (``complete``).
+    argument-principle total in ``|z| < R^4``, equal to ``found + rhp`` (``found`` the real zeros
+    below R) when no zero is missed (``complete``).
     """
 
     k: float
@@ -558,10 +579,12 @@ class ArmZeros:
     counted: int
     R: float
     output: str = "y"
+    found: int = -1
 
     @property
     def complete(self) -> bool:
-        return self.counted == self.beta.size + self.rhp
+        """The count in ``|z| < R^4`` equals the real zeros found there plus the right-half-plane ones."""
+        return self.counted == (self.found if self.found >= 0 else self.beta.size) + self.rhp
 
     @property
     def omega(self) -> np.ndarray:
@@ -569,7 +592,7 @@ class ArmZeros:
 
     def to_dict(self) -> dict:
         return {"k": self.k, "beta": self.beta, "omega": self.omega, "rhp_zeros": self.rhp, "counted": self.counted,
-                "complete": self.complete, "R": self.R, "output": self.output}
+                "found_below_R": self.found, "complete": self.complete, "R": self.R, "output": self.output}
 
 
 def arm_zeros(arm: Arm, k: float, count: int = 20, *, output: str = "y") -> ArmZeros:
@@ -592,7 +615,7 @@ def arm_zeros(arm: Arm, k: float, count: int = 20, *, output: str = "y") -> ArmZ
         if real.size >= count or real.size + rhp >= count:
             break
         R *= 1.5
-    return ArmZeros(k, real[:count], int(rhp), int(total), float(R), output)
+    return ArmZeros(k, real[:count], int(rhp), int(total), float(R), output, int(real.size))
 
 
 #: the dimensionless tip and contact parameters of :func:`k_bounds_map` and the Arm fields they set

@@ -53,6 +53,8 @@ __all__ = ["ArmPlant", "arm_plant", "residue_limits"]
 
 _SQRT2 = math.sqrt(2.0)
 _GAMMA = 0.318309886  # imaginary detour of the damping path (any generic value)
+#: the most modes of a general arm solved exactly (beyond: the asymptotic tail)
+MAX_MODES = 20_000
 
 
 def residue_limits(arm: Arm, k: float, output: str = "y") -> dict:
@@ -149,8 +151,8 @@ class ArmPlant:
     @property
     def max_modes(self) -> int:
         if math.isfinite(self.omega_cut):
-            return max(1, int(np.atleast_1d(eigenvalue_count(self.arm, self.omega_cut, "u"))[0]))
-        return MAX_COUNT
+            return max(1, min(MAX_MODES, int(np.atleast_1d(eigenvalue_count(self.arm, self.omega_cut, "u"))[0])))
+        return MAX_MODES
 
     def num_den(self, shat, derivative: bool = False):
         return self.tf.num_den(shat, derivative=derivative)
@@ -165,7 +167,7 @@ class ArmPlant:
         if have is not None and have.size >= count:
             return have[:count]
         n = min(max(count, 16, 2 * (0 if have is None else have.size)), MAX_COUNT)
-        if count > n:
+        if count > n:  # pragma: no cover - max_modes keeps the callers below MAX_COUNT
             raise InputError(f"more than {MAX_COUNT} modes requested")
         b = eigenvalues(self.arm, n, "u").beta
         self._cache["beta"] = b
@@ -238,26 +240,31 @@ class ArmPlant:
         return ki * np.where(sg >= 0, L["sigma=+1"], L["sigma=-1"])
 
     def _tail_sample(self, ki, n_from):
-        """Exact closed-loop decay rates of modes n_from..n_from+7, their limits and the constant C of
-        ``|decay_n - limit_n| <= C / beta_n`` observed on them."""
+        """Exact closed-loop decay rates of modes n_from..n_from+7 per family sigma = +-1: ``{sigma: (d, dev,
+        beta)}`` with ``dev = decay - limit``; and the constants ``C_sigma = max |dev| beta`` (cached)."""
         top = min(n_from + 7, self.max_modes)
         n = np.arange(n_from, top + 1)
         P, _, _ = solve_modes(self, ki, n)
         d = -P.real
-        lim = self._limit_of(ki, n)
         beta = self._beta(int(n.max()))[n - 1]
-        dev = d - lim
-        C = float(np.max(np.abs(dev) * beta))
+        sg = _sigma(self.arm, self.output, beta)
+        lim = self._limit_of(ki, n)
+        out, C = {}, {}
+        for s_ in (1.0, -1.0):
+            m = sg == s_ if np.any(sg == s_) else np.ones(n.size, bool)
+            out[s_] = (d[m], d[m] - lim[m], beta[m])
+            C[s_] = float(np.max(np.abs(d[m] - lim[m]) * beta[m]))
         self._cache["tail_C"] = (float(ki), C)
-        return n, d, dev, beta, C
+        return n, out, C
 
     def tail(self, ki: float, n_from: int) -> TailBound:
         """Decay rates of the modes ``n >= n_from`` (asymptotic; see the module docstring).
 
-        From the exact decay rates of modes ``n_from .. n_from + 7``: when all lie above their limits
-        the infimum over the tail is the limit ``k_I min(L_+, L_-)`` (not attained); otherwise the
-        lower bound ``limit - 2 C / beta_{n_from}`` with ``C = max |decay_n - limit_n| beta_n`` on the
-        sample (attained: the caller computes more modes, :meth:`tail_modes_needed`).
+        From the exact decay rates of modes ``n_from .. n_from + 7``, per family ``sigma_n = +-1``: when all
+        of a family lie above its limit, its infimum over the tail is the limit ``k_I L_sigma`` (not
+        attained); otherwise the lower bound ``min(limit, decays) - 2 C/beta_{n_from}`` with
+        ``C = max |decay_n - limit_n| beta_n`` on the sample (attained: the caller computes more modes,
+        :meth:`tail_modes_needed`). The infimum is the smaller of the two families'.
         """
         K = check_ki(ki)
         n_from = max(int(n_from), 1)
@@ -270,26 +277,35 @@ class ArmPlant:
                 return TailBound(b, False, {"above omega_cut": b}, f"modes above omega_cut = {self.omega_cut:.4g}: "
                                  f"open-loop damping zeta w >= {b:.4g} (estimate)")
             return TailBound(lim, False, limits, "beyond the modes computed: the high-mode limit (asymptotic)")
-        n, d, dev, beta, C = self._tail_sample(K, n_from)
+        n, fam, C = self._tail_sample(K, n_from)
+        best, attained, how = math.inf, True, ""
+        for s_, (d, dev, beta) in fam.items():
+            ls = limits["sigma=+1" if s_ > 0 else "sigma=-1"]
+            if np.all(dev > 0):
+                v, att, h = ls, False, "approached from above (infimum not attained)"
+            else:
+                v, att, h = min(ls, float(np.min(d))) - 2.0 * C[s_] / float(beta[0]), True, \
+                    "lower bound with twice the observed deviation"
+            if v < best:
+                best, attained, how = v, att, h
         note = (f"asymptotic: the decay of mode n tends to k_I l A_inf/2, inf {lim:.6g} ({L['regime']}); "
-                f"|decay - limit| <= {C:.3g}/beta_n on modes {n[0]}..{n[-1]}")
-        if np.all(dev > 0):  # from above: the infimum over the tail is the limit, not attained
-            return TailBound(lim, False, limits, note + "; approached from above (infimum not attained)")
-        return TailBound(min(lim, float(np.min(d))) - 2.0 * C / float(beta[0]), True, limits,
-                         note + "; lower bound with twice the observed deviation")
+                f"|decay - limit| <= C/beta_n, C = {max(C.values()):.3g}, on modes {n[0]}..{n[-1]}; {how}")
+        return TailBound(best, attained, limits, note)
 
     def tail_modes_needed(self, ki: float, best: float) -> int:
-        """The mode beyond which ``limit - 2C/beta_n`` exceeds ``best`` (capped by :attr:`max_modes`)."""
+        """The mode beyond which ``limit - 2C/beta_n`` exceeds ``best`` for both families (capped by :attr:`max_modes`)."""
         K = float(ki)
         L = self.limits()
-        lim = K * min(L["sigma=+1"], L["sigma=-1"])
         kc, C = self._cache.get("tail_C", (None, None))
         if kc != K:
-            _, _, _, _, C = self._tail_sample(K, 1)
-        if lim <= best:
-            have = self._cache.get("beta")
-            return int(min(2 * (have.size if have is not None else 16), self.max_modes))
-        b = 2.0 * C / (lim - best)
+            _, _, C = self._tail_sample(K, 1)
+        b = 0.0
+        for s_, key in ((1.0, "sigma=+1"), (-1.0, "sigma=-1")):
+            ls = K * L[key]
+            if ls <= best:
+                have = self._cache.get("beta")
+                return int(min(2 * (have.size if have is not None else 16), self.max_modes))
+            b = max(b, 2.0 * C[s_] / (ls - best))
         return int(min(max(math.ceil(b / math.pi) + 4, 8), self.max_modes))
 
     def describe(self) -> str:

@@ -223,6 +223,12 @@ class Arm:
         """True when every parameter equals the paper's (Sec. 3)."""
         return self == PAPER_ARM
 
+    def paper_model(self) -> Arm:
+        """The paper's model of this arm: its rho, l, EI, I_h with a massless tip on a rigid surface, undamped."""
+        return Arm(self.rho, self.length, self.EI, self.hub_inertia,
+                   name=self.name if self.uses_paper_model and not self.tip_mass and not self.contact_damping
+                   else f"{self.name} (the paper's model: no tip body, rigid surface, no damping)")
+
     def replace(self, **changes) -> Arm:
         """Return a copy with some parameters changed (validated)."""
         data = {k: getattr(self, k) for k in ("rho", "length", "EI", "hub_inertia", "name", "tip_mass", "tip_inertia",

@@ -120,8 +120,13 @@ def _clamped_count(beta: np.ndarray) -> np.ndarray:
     return np.where(m >= 1, m - 1 + past.astype(np.int64), 0)
 
 
-def _count(coef: ArmCoefficients, beta: np.ndarray, problem: str) -> np.ndarray:
-    """Wittrick-Williams count of eigenvalues with omega_hat < beta^2 (beta > 0), vectorised."""
+def _count(coef: ArmCoefficients, beta: np.ndarray, problem: str, chunk: int = 65_536) -> np.ndarray:
+    """Wittrick-Williams count of eigenvalues with omega_hat < beta^2 (beta > 0), vectorised (in chunks)."""
+    beta = np.asarray(beta, dtype=float)
+    if beta.size > chunk:
+        flat = beta.ravel()
+        return np.concatenate([_count(coef, flat[i:i + chunk], problem) for i in range(0, flat.size, chunk)]
+                              ).reshape(beta.shape)
     K = _stiffness(coef, beta, problem)
     ev = np.linalg.eigvalsh(K)
     neg = np.sum(ev < 0, axis=-1)

@@ -416,12 +416,18 @@ def run_report(arm: Arm = PAPER_ARM, *, quick: bool = False, certified: bool = F
     if steps is None:
         from .steps import STEPS as steps
     steps = list(steps)
-    ctx = Context(arm=arm, quick=quick, certified=certified, robustness=robustness)
+    # a real arm (tip rotary inertia, compliant contact, damping): the paper's steps audit the paper's model of it
+    # (its rho, l, EI, I_h), the steps beyond the paper analyse the arm itself (docs/real-arms.md)
+    real = not arm.uses_paper_model
+    ctx = Context(arm=arm.paper_model() if real else arm, quick=quick, certified=certified,
+                  robustness=robustness or real)
+    if real:
+        ctx.shared["real_arm"] = arm
     created = _dt.datetime.now(_dt.UTC).replace(microsecond=0).isoformat().replace("+00:00", "Z")
     t0 = time.perf_counter()
     records = run_steps(ctx, steps, progress=progress)
     seconds = time.perf_counter() - t0
-    options = {"quick": quick, "certified": certified, "robustness": robustness, "params": params,
+    options = {"quick": quick, "certified": certified, "robustness": robustness, "params": params, "real_arm": real,
                "certified_steps": [s.name for s in steps if s.certified],
                "robustness_steps": [s.name for s in steps if s.robustness]}
     return Report(arm, records, options, created, seconds, software_versions(),

@@ -23,14 +23,17 @@ Steps, in report order:
 ``final_values``  the final values of the Fig. 5 run (Sec. 3) from the static solution
 
 Beyond the paper, only with ``--robustness`` (``robustness=True``; :mod:`.steps_robustness`), registered last:
-``robustness``, ``robust_inertia``, ``robust_damping``, ``robust_sensor``, ``robust_montecarlo``.
+``robustness``, ``robust_inertia``, ``robust_damping``, ``robust_sensor``, ``robust_montecarlo``; then the real arms
+(:mod:`.realarms`: a tip body, a compliant contact, damping; also run for a real arm given with ``--params``):
+``realarms_modes``, ``realarms_engine``, ``realarms_rigid``, ``realarms_compliant``, ``realarms_output``,
+``realarms_arms``.
 """
 
 from __future__ import annotations
 
 from ... import paper
 from ..step import StepList
-from . import arm, certified, closedloop, minphase, passivity, robustness, simulation, table1
+from . import arm, certified, closedloop, minphase, passivity, realarms, robustness, simulation, table1
 
 __all__ = ["STEPS"]
 
@@ -62,3 +65,4 @@ simulation.register(STEPS)
 STEPS.add("final_values", "Final values of the Fig. 5 run (Sec. 3, after Eq. 31)")(simulation.final_values_step)
 # Beyond the paper, only with --robustness: registered last
 robustness.register(STEPS)
+realarms.register(STEPS)

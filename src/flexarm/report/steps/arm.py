@@ -18,11 +18,15 @@ def arm_step(ctx):
     rows.append(["epsilon = I_h/(rho l^3)", "-", a.epsilon, None])
     rows.append(["T = sqrt(rho l^4/EI)", "s", a.T, None])
     same = ctx.is_paper_arm
+    real = ctx.shared.get("real_arm")
+    note = (f" This study's arm is a real arm ({real.describe_tip()}): the paper's steps audit the paper's model of "
+            "it (the same rho, l, EI, I_h, a massless tip pinned on a rigid surface); the arm itself is analysed in "
+            "'Beyond the paper: real arms'." if real is not None else "")
     summary = (f"{a}. " + ("These are the parameters of the paper's simulation (Sec. 3): every printed value "
                            "applies." if same else
                            "This is not the paper's arm: printed values that depend on the arm are marked "
                            "'not applicable' and not compared; dimensionless results (Table 1, the breakaways) "
-                           "do not depend on the arm and are still compared."))
+                           "do not depend on the arm and are still compared.")) + note
     return StepResult(
         summary=summary,
         numbers={**a.to_dict(), "is_paper_arm": same},
