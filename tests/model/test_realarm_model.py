@@ -14,7 +14,7 @@ import mpmath as mp
 import numpy as np
 import pytest
 
-from flexarm import PAPER_ARM, Arm, load_arm, transfer_function
+from flexarm import PAPER_ARM, load_arm, transfer_function
 from flexarm.model.bvp import arm_coefficients, boundary_functions, output_factor, output_num_den
 from flexarm.model.bvpmatrix import deflection, solve_outputs
 from flexarm.model.modes import eigenvalue_count, eigenvalues, natural_frequencies, rigid_body_modes, u_poles
@@ -227,7 +227,7 @@ def test_textbook_natural_frequencies():
     mu, j = 0.7, 0.05
     tj = natural_frequencies(huge.replace(contact_stiffness=0.0, tip_mass=mu * huge.rho * huge.length,
                                           tip_inertia=j * huge.rho * huge.length**3), 3)
-    for i, x0 in enumerate(tj.beta):
+    for x0 in tj.beta:
         assert abs(x0 / _mp_root(lambda b: tipmass(b, mu, j), x0) - 1) <= 1e-10
 
 

@@ -12,7 +12,7 @@ def register(group: click.Group) -> None:
     group.add_command(reproduce_cmd)
 
 
-def _command_line(out_dir, params, quick, certified, robustness=False) -> str:
+def _command_line(out_dir, params, quick, certified, robustness=False, real_arms=False) -> str:
     parts = ["flexarm", "reproduce", "--out", str(out_dir)]
     if params:
         parts += ["--params", str(params)]
@@ -22,6 +22,8 @@ def _command_line(out_dir, params, quick, certified, robustness=False) -> str:
         parts.append("--certified")
     if robustness:
         parts.append("--robustness")
+    if real_arms:
+        parts.append("--real-arms")
     return " ".join(parts)
 
 
@@ -34,8 +36,12 @@ def _command_line(out_dir, params, quick, certified, robustness=False) -> str:
 @click.option("--robustness", is_flag=True,
               help="Also run the steps beyond the paper: the robustness study (hub-inertia mismatch, delay, damping, "
                    "sensor gains, Monte Carlo), in its own section of the report (about 5 s more).")
+@click.option("--real-arms", "real_arms", is_flag=True,
+              help="Also run the steps beyond the paper on real arms (tip mass and rotary inertia, compliant "
+                   "contact, damping: the sets of k, the contact mode, the output redefinition); always run for a "
+                   "real arm in --params.")
 @arm_options
-def reproduce_cmd(out_dir, quick, certified, robustness, arm, as_json):
+def reproduce_cmd(out_dir, quick, certified, robustness, real_arms, arm, as_json):
     """Reproduce and audit the paper: every table, figure and claim, as DIR/index.html.
 
     Writes DIR/index.html (one self-contained page: summary, claims table with
@@ -50,8 +56,9 @@ def reproduce_cmd(out_dir, quick, certified, robustness, arm, as_json):
     """
     params = click.get_current_context().params.get("params")
     check_out_dir(out_dir)  # refuse a foreign directory before any work
-    command = _command_line(out_dir, params, quick, certified, robustness)
-    report = run_report(arm, quick=quick, certified=certified, robustness=robustness, command=command, params=params)
+    command = _command_line(out_dir, params, quick, certified, robustness, real_arms)
+    report = run_report(arm, quick=quick, certified=certified, robustness=robustness, command=command, params=params,
+                        real_arms=real_arms)
     if certified and not report.options["certified_steps"]:
         warn("--certified: no certified (interval-arithmetic) step is available yet; all results are floating point")
     out = write_report(report, out_dir)

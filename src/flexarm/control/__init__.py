@@ -59,6 +59,7 @@ Examples
 
 from __future__ import annotations
 
+from .armplant import ArmPlant, arm_plant  # noqa: E402  (registers the general-arm plant with as_plant)
 from .baseline import BaselineStudy, LambdaTauPlant, baseline_poles, baseline_study
 from .continuation import PoleCountError, characteristic
 from .design import GainDesign, design_ki
@@ -69,8 +70,6 @@ from .poles import ClosedLoopPoles, HighModeStudy, closed_loop_poles, high_mode_
 from .regime import K_MINIMUM_PHASE, K_PASSIVE, check_ki, k_regime
 from .robust import RobustPlant, perturbed_plant, robust_poles, robust_stability_degree
 from .stability import StabilityDegree, stability_degree, stability_degree_grid
-
-from .armplant import ArmPlant, arm_plant  # noqa: E402  (registers the general-arm plant with as_plant)
 
 __all__ = [
     "ArmPlant",

@@ -293,7 +293,7 @@ class ArmPlant:
         return TailBound(best, attained, limits, note)
 
     def tail_modes_needed(self, ki: float, best: float) -> int:
-        """The mode beyond which ``limit - 2C/beta_n`` exceeds ``best`` for both families (capped by :attr:`max_modes`)."""
+        """The mode beyond which ``limit - 2C/beta_n`` exceeds ``best`` for both families (<= :attr:`max_modes`)."""
         K = float(ki)
         L = self.limits()
         kc, C = self._cache.get("tail_C", (None, None))

@@ -55,8 +55,8 @@ from .bvp import ArmCoefficients, arm_coefficients, boundary_functions
 from .reduced import reduced
 from .roots import RootSet, newton_bracketed
 
-__all__ = ["PROBLEMS", "NaturalFrequencies", "eigenvalue_count", "eigenvalues", "natural_frequencies", "rigid_body_modes",
-           "u_poles"]
+__all__ = ["PROBLEMS", "NaturalFrequencies", "eigenvalue_count", "eigenvalues", "natural_frequencies",
+           "rigid_body_modes", "u_poles"]
 
 #: the eigenvalue problems: "hub" (tau = 0, free hub) and "u" (u = 0: the poles of the u-input functions)
 PROBLEMS = ("hub", "u", "clamped")

@@ -121,7 +121,7 @@ class ExactTF:
     # -- evaluation ---------------------------------------------------------
     @property
     def general(self) -> bool:
-        """True when the general engine (:mod:`flexarm.model.bvp`) evaluates this function, not the paper's closed forms."""
+        """True when the general engine (:mod:`flexarm.model.bvp`) evaluates it, not the paper's closed forms."""
         return not (self.arm.uses_paper_model and self.key in _PAPER_KEYS)
 
     def _general_num_den(self, shat, derivative=False):

@@ -231,6 +231,9 @@ def _run_one(st: Step, rec: StepRecord, ctx: Context, seen_claims: dict, rendere
     if st.robustness and not ctx.robustness:
         rec.status, rec.note = "skipped", "runs only with --robustness"
         return
+    if st.real_arms and not ctx.real_arms:
+        rec.status, rec.note = "skipped", "runs only with --real-arms (or for a real arm in --params)"
+        return
     if st.skip_quick and ctx.quick:
         rec.status, rec.note = "skipped", "not run with --quick"
         return
@@ -406,12 +409,14 @@ class Report:
 
 
 def run_report(arm: Arm = PAPER_ARM, *, quick: bool = False, certified: bool = False, robustness: bool = False,
-               steps=None, progress: bool = True, command: str = "", params: str | None = None) -> Report:
+               steps=None, progress: bool = True, command: str = "", params: str | None = None,
+               real_arms: bool = False) -> Report:
     """Run the study (default :data:`flexarm.report.steps.STEPS`) and return the :class:`Report`.
 
-    ``certified`` / ``robustness`` also run the steps registered with
-    ``certified=True`` / ``robustness=True`` (otherwise they are listed as
-    skipped). Nothing is written; see :func:`write_report`.
+    ``certified`` / ``robustness`` / ``real_arms`` also run the steps registered with
+    ``certified=True`` / ``robustness=True`` / ``real_arms=True`` (otherwise they are listed as
+    skipped; a real arm, ``not arm.uses_paper_model``, runs the real-arm steps and audits the paper on
+    the paper's model of it). Nothing is written; see :func:`write_report`.
     """
     if steps is None:
         from .steps import STEPS as steps
@@ -420,14 +425,15 @@ def run_report(arm: Arm = PAPER_ARM, *, quick: bool = False, certified: bool = F
     # (its rho, l, EI, I_h), the steps beyond the paper analyse the arm itself (docs/real-arms.md)
     real = not arm.uses_paper_model
     ctx = Context(arm=arm.paper_model() if real else arm, quick=quick, certified=certified,
-                  robustness=robustness or real)
+                  robustness=robustness, real_arms=real_arms or real)
     if real:
         ctx.shared["real_arm"] = arm
     created = _dt.datetime.now(_dt.UTC).replace(microsecond=0).isoformat().replace("+00:00", "Z")
     t0 = time.perf_counter()
     records = run_steps(ctx, steps, progress=progress)
     seconds = time.perf_counter() - t0
-    options = {"quick": quick, "certified": certified, "robustness": robustness, "params": params, "real_arm": real,
+    options = {"quick": quick, "certified": certified, "robustness": robustness, "params": params,
+               "real_arms": bool(real_arms or real), "real_arm": real,
                "certified_steps": [s.name for s in steps if s.certified],
                "robustness_steps": [s.name for s in steps if s.robustness]}
     return Report(arm, records, options, created, seconds, software_versions(),

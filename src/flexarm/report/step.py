@@ -168,6 +168,9 @@ class Step:
     robustness : bool
         Runs only with ``--robustness``: a step beyond the paper, shown in the
         page's "Beyond the paper: robustness" section.
+    real_arms : bool
+        Runs only with ``--real-arms`` (or for a real arm in ``--params``): a step beyond the paper
+        (tip body, compliant contact, damping), in the same section.
     """
 
     name: str
@@ -177,10 +180,11 @@ class Step:
     certified: bool = False
     skip_quick: bool = False
     robustness: bool = False
+    real_arms: bool = False
 
     @property
     def section(self) -> str:
-        return SECTION_BEYOND if self.robustness else SECTION_PAPER
+        return SECTION_BEYOND if self.robustness or self.real_arms else SECTION_PAPER
 
 
 class StepList(list):
@@ -197,7 +201,7 @@ class StepList(list):
     """
 
     def add(self, name: str, title: str, *, needs=(), certified: bool = False, skip_quick: bool = False,
-            robustness: bool = False):
+            robustness: bool = False, real_arms: bool = False):
         """Decorator: append ``func`` as step ``name`` (order of registration = order in the report)."""
         _check_name("step", name)
         if name in self.names():
@@ -207,7 +211,7 @@ class StepList(list):
                 raise ValueError(f"step {name!r} needs {n!r}, which is not registered before it")
 
         def deco(func):
-            self.append(Step(name, title, func, tuple(needs), certified, skip_quick, robustness))
+            self.append(Step(name, title, func, tuple(needs), certified, skip_quick, robustness, real_arms))
             return func
 
         return deco
@@ -241,6 +245,8 @@ class Context:
         ``--certified`` was given.
     robustness : bool
         ``--robustness`` was given.
+    real_arms : bool
+        ``--real-arms`` was given, or the study's arm is a real arm.
     records : dict
         ``name -> StepRecord`` of the steps run so far.
     shared : dict
@@ -255,6 +261,7 @@ class Context:
     records: dict = field(default_factory=dict)
     robustness: bool = False
     shared: dict = field(default_factory=dict)
+    real_arms: bool = False
 
     @property
     def is_paper_arm(self) -> bool:

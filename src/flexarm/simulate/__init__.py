@@ -265,7 +265,8 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
     if steady_lambda is not None:
         steady_lambda = check_finite("steady_lambda", steady_lambda)
     xs = _positions(x, arm)
-    if not arm.uses_paper_model and method != "fem" and (initial is not None or (dth != 0.0 and perturbation == "smooth")):
+    custom = initial is not None or (dth != 0.0 and perturbation == "smooth")
+    if not arm.uses_paper_model and method != "fem" and custom:
         raise InputError("for a real arm (tip body, compliant contact, damping) the modal engine starts from rest, a "
                          "steady state or the 'input-step'/'bumpless' Fig. 6 perturbation; use method 'fem'")
     if xs is not None and method == "product":

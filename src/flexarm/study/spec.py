@@ -26,8 +26,8 @@ from .metrics import METRICS
 from .params import (
     ARM_PARAMS,
     COLUMNS,
-    TIP_PARAMS,
     PARAMETERS,
+    TIP_PARAMS,
     Axis,
     Distribution,
     canonical_name,

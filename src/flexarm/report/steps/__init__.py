@@ -23,8 +23,9 @@ Steps, in report order:
 ``final_values``  the final values of the Fig. 5 run (Sec. 3) from the static solution
 
 Beyond the paper, only with ``--robustness`` (``robustness=True``; :mod:`.steps_robustness`), registered last:
-``robustness``, ``robust_inertia``, ``robust_damping``, ``robust_sensor``, ``robust_montecarlo``; then the real arms
-(:mod:`.realarms`: a tip body, a compliant contact, damping; also run for a real arm given with ``--params``):
+``robustness``, ``robust_inertia``, ``robust_damping``, ``robust_sensor``, ``robust_montecarlo``; then, only with
+``--real-arms`` (``real_arms=True``; also run for a real arm given with ``--params``), the real arms
+(:mod:`.realarms`: a tip body, a compliant contact, damping):
 ``realarms_modes``, ``realarms_engine``, ``realarms_rigid``, ``realarms_compliant``, ``realarms_output``,
 ``realarms_arms``.
 """

@@ -1,4 +1,4 @@
-"""Report steps beyond the paper: real arms -- a tip body, a compliant contact, damping (``reproduce --robustness``).
+"""Report steps beyond the paper: real arms -- a tip body, a compliant contact, damping (``reproduce --real-arms``).
 
 The paper proves minimum phase (k <= 0.592; exactly k <= 2 - sqrt 2) and passivity (k < 1/2) for a
 massless tip pinned on a rigid surface. These steps compute what survives on a real arm
@@ -10,9 +10,9 @@ the closed loop of :class:`flexarm.control.ArmPlant` and the FE engine. Results 
 the paper's claim of a globally stable loop, read for a real arm, is a claim with a verdict
 (``realarms_arms.globally_stable``).
 
-Registered after the robustness steps with ``robustness=True``. A study of a real arm
-(``--params`` with a tip body, a contact or damping) runs them too, with that arm among the
-examples.
+Registered after the robustness steps with ``real_arms=True``: they run with ``--real-arms``, and
+always for a study of a real arm (``--params`` with a tip body, a contact or damping), with that arm
+among the examples.
 
 ``realarms_modes``       natural frequencies: textbook checks, FE, the contact mode
 ``realarms_engine``      the general engine against the paper's closed forms, the 4 x 4 solve and the FE
@@ -83,14 +83,11 @@ def modes_step(ctx):
     E = 32 if ctx.quick else 64
     rows, worst = [], 0.0
     for label, arm, i, ref in cases:
-        b = float(natural_frequencies(arm, i + 1).beta[i])
-        fe = np.sort(fe_eigenvalues(arm, E, input="tau"))
-        if arm.contact_stiffness == 0:  # the rigid-body mode
-            fe = fe[1:]
-        bfe = float(fe[i] ** 0.25)
+        nf = natural_frequencies(arm, i + 1)
+        b = float(nf.beta[i])
         err = abs(b - ref) / ref
         worst = max(worst, err)
-        rows.append([label, ref, b, err, bfe, abs(bfe - b) / b])
+        rows.append([label, ref, b, err, nf.rigid_body_modes, nf.count_check["count_below_top"]])
     # the example arms: natural frequencies (Hz) and FE
     ex_rows = []
     fe_worst = 0.0
@@ -129,8 +126,9 @@ def modes_step(ctx):
                "closed-form bracket: flexarm counts them with the Wittrick-Williams theorem (the exact dynamic "
                "stiffness of the beam on its end degrees of freedom, plus the lumped tip and hub terms), so that no "
                f"root is missed or found twice. Textbook checks: worst relative error {worst:.1e} (the textbook values "
-               f"have 9 digits); FE ({E} elements) within {max(r[5] for r in rows):.1e}. Example arms against FE: "
-               f"{fe_worst:.1e}. A compliant surface with a tip mass adds one mode, the contact mode: for the 50 g "
+               f"have 9 digits; flexarm's tests hold them to 1e-10 against mpmath roots of the frequency equations). "
+               f"The example arms against FE ({E} elements): {fe_worst:.1e} relative. A compliant surface with a tip "
+               "mass adds one mode, the contact mode: for the 50 g "
                f"sensor on K = {comp.contact_stiffness:g} N/m it is pole {i_c + 1} of G_yu at {f_c:.1f} Hz (the mass "
                f"on the spring alone: {math.sqrt(comp.contact_stiffness / comp.tip_mass) / (2 * math.pi):.1f} Hz); "
                f"the count of poles below {1.2 * bc:.3g}^2 grows by {cnt}.")
@@ -138,9 +136,10 @@ def modes_step(ctx):
         finding("realarms_modes.textbook", "the certified natural frequencies of the general engine reproduce the "
                 "textbook beam eigenvalues (cantilever, clamped-pinned, cantilever with a tip mass)",
                 f"worst relative error {worst:.2e} against the 9-digit literature values (1.87510407, 4.69409113, "
-                f"3.92660231, 1.24791741); FE with {E} elements within {max(r[5] for r in rows):.1e}",
+                f"3.92660231, 1.24791741); the example arms against FE ({E} elements) within {fe_worst:.1e}",
                 evidence={"summary": "flexarm.model.modes.natural_frequencies with I_h = 1e12 kg m^2 (clamped root) "
-                          "and K = 0 (free tip) or inf (pinned tip); the cantilever with a tip mass equal to the beam's "
+                          "and K = 0 (free tip) or inf (pinned tip); the cantilever with a tip mass equal to the "
+                          "beam's "
                           "mass; FE eigenvalues of the same arms (flexarm.simulate.fem.fe_eigenvalues)",
                           "command": "flexarm modes --params arm.toml --count 4 --json"}),
         finding("realarms_modes.contact_mode", "a compliant surface with a tip mass adds one mode to G_yu (the contact "
@@ -155,8 +154,8 @@ def modes_step(ctx):
         numbers={"textbook_worst_relative_error": worst, "fe_elements": E, "fe_worst_relative": fe_worst,
                  "contact_mode": {"pole": i_c + 1, "beta": float(up[i_c]), "frequency_hz": float(f_c),
                                   "count_added": cnt}},
-        tables={"textbook": Table(["case", "literature beta", "flexarm beta", "relative error", f"FE ({E}) beta",
-                                   "FE relative difference"], rows, "Textbook beam eigenvalues"),
+        tables={"textbook": Table(["case", "literature beta", "flexarm beta", "relative error", "rigid-body modes",
+                                   "Wittrick-Williams count at the top"], rows, "Textbook beam eigenvalues"),
                 "examples": Table(["arm", "tip and contact"] + [f"f_{n} [Hz]" for n in range(1, 7)]
                                   + [f"FE ({E}) max relative difference (beta)"], ex_rows,
                                   "Natural frequencies (tau = 0) of the example arms (undamped)")},
@@ -223,7 +222,7 @@ def rigid_step(ctx):
     d0 = boundary_functions(arm_coefficients(PAPER_ARM), s).den
     d1 = boundary_functions(arm_coefficients(PAPER_ARM.replace(tip_mass=5.0)), s).den
     mass_effect = float(np.max(np.abs(d1 - d0)))
-    jr = np.geomspace(1e-7, 1e-1, 7 if ctx.quick else 13)
+    jr = np.geomspace(1e-7, 1e-1, 4 if ctx.quick else 13)
     rows, pmax, pmin, mmax, sdv = [], [], [], [], []
     for r in jr:
         a = PAPER_ARM.replace(tip_inertia=r * PAPER_ARM.rho * PAPER_ARM.length**3)
@@ -315,7 +314,7 @@ def compliant_step(ctx):
     from ...analysis.realarms import _with_ratios, k_bounds_map, minimum_phase_verdict, passivity_interval
     from ...control import arm_plant, stability_degree
 
-    nx, ny = (7, 4) if ctx.quick else (13, 7)
+    nx, ny = (5, 3) if ctx.quick else (13, 7)
     xs = np.geomspace(1.0, 1e6, nx)
     ys = np.linspace(0.0, 1.0, ny)
     sensor = EXAMPLE_ARMS["sensor"]
@@ -324,13 +323,13 @@ def compliant_step(ctx):
                       "tip_mass_ratio", ys)
     # the stiff limit of a massless, inertia-free tip
     stiff = []
-    for K in (1e2, 1e4, 1e6, 1e8, 1e10):
+    for K in ((1e4, 1e8) if ctx.quick else (1e2, 1e4, 1e6, 1e8, 1e10)):
         a = _with_ratios(PAPER_ARM, contact_stiffness_ratio=K)
         pi = passivity_interval(a, 200)
         stiff.append([K, pi.k_min, pi.k_max, pi.limited_by["k_max"]])
     # cross-checks at sample points: the argument principle (minimum phase) and the closed loop (passivity)
     checks, agree = [], True
-    pts = [(1e2, 0.0), (1e4, 0.2), (3e3, 1.0), (1e5, 0.4)] if not ctx.quick else [(1e4, 0.2), (1e5, 0.4)]
+    pts = [(1e2, 0.0), (1e4, 0.2), (3e3, 1.0), (1e5, 0.4)] if not ctx.quick else [(1e4, 0.2)]
     for K, M in pts:
         a = _with_ratios(PAPER_ARM, contact_stiffness_ratio=K, tip_mass_ratio=M)
         pi = passivity_interval(a, 200)
@@ -346,14 +345,17 @@ def compliant_step(ctx):
     sd_c = stability_degree(paper.K_SIM, paper.K_I, arm=comp)
     frac = float(np.mean(m0["passive_max"] >= paper.K_SIM))
     fracJ = float(np.mean(mJ["passive_max"] >= paper.K_SIM))
-    text = (f"over K l^3/EI = 1 .. 1e6 and M/(rho l) = 0 .. 1 the passive k_max ranges {np.nanmin(m0['passive_max']):.3g} "
+    text = (f"over K l^3/EI = 1 .. 1e6 and M/(rho l) = 0 .. 1 the passive k_max ranges "
+            f"{np.nanmin(m0['passive_max']):.3g} "
             f".. {np.nanmax(m0['passive_max']):.3g} without rotary inertia (k = {paper.K_SIM:g} passive at "
-            f"{100 * frac:.0f} % of the grid) and {np.nanmin(mJ['passive_max']):.3g} .. {np.nanmax(mJ['passive_max']):.3g} "
+            f"{100 * frac:.0f} % of the grid) and {np.nanmin(mJ['passive_max']):.3g} .. "
+            f"{np.nanmax(mJ['passive_max']):.3g} "
             f"with the 50 g sensor's J ({100 * fracJ:.0f} %); the minimum-phase k_max {np.nanmin(m0['mp_max']):.3g} .. "
             f"{np.nanmax(m0['mp_max']):.3g}. A stiffer surface does not bring the paper back: for a massless tip the "
             f"passive k_max tends to sqrt2 - 1 = {K_PASS_ROBUST:.6f}, not 1/2 ("
             + ", ".join(f"K l^3/EI = {r[0]:.0e}: {r[2]:.6f}" for r in stiff)
-            + "): near the frequency where the spring matches the beam's tip stiffness, K = EI beta^3/l^3, the residues "
+            + "): near the frequency where the spring matches the beam's tip stiffness, K = EI beta^3/l^3, the "
+            "residues "
             "reach 1 - k - sqrt2 k. The 50 g sensor on K = 5e4 N/m (K l^3/EI = "
             f"{comp.contact_stiffness_ratio:.4g}, M/(rho l) = {comp.tip_mass_ratio:.4g}): passive only for "
             f"{pc.k_min:.4f} <= k <= {pc.k_max:.4f} ({pc.limited_by['k_max']}: the contact mode); the paper's design "
@@ -376,7 +378,8 @@ def compliant_step(ctx):
         summary="Beyond the paper: on a compliant surface " + text + ".",
         numbers={"stiff_limit": stiff, "cross_checks_agree": bool(agree), "sensor_compliant_passive": [pc.k_min,
                                                                                                       pc.k_max],
-                 "design_growth_per_s_undamped": -sd_u.value / comp.T, "design_growth_per_s_damped": -sd_c.value / comp.T},
+                 "design_growth_per_s_undamped": -sd_u.value / comp.T,
+                 "design_growth_per_s_damped": -sd_c.value / comp.T},
         tables={"map": Table(["K l^3/EI", "M/(rho l)", "passive k_min", "passive k_max", "minimum-phase k_min",
                               "minimum-phase k_max", "passive k_max (J sensor)", "minimum-phase k_max (J sensor)"],
                              rows, "The sets of k over the contact stiffness and the tip mass"),
@@ -391,11 +394,13 @@ def compliant_step(ctx):
                         "depend on the contact stiffness and the tip mass; they tend to -(1 + sqrt2) <= k <= sqrt2 - 1 "
                         "and k <= 1/2 for a stiff surface, not to the paper's sets", text,
                         evidence={"figure": "passive_map", "summary": "flexarm.analysis.realarms.k_bounds_map "
-                                  "(residues at the certified poles, critical values of the double zeros); cross-checked "
+                                  "(residues at the certified poles, critical values of the double zeros); "
+                                  "cross-checked "
                                   "by the exact closed loop and argument-principle counts at sample points "
                                   f"({'all agree' if agree else 'DISAGREEMENT'})",
                                   "command": "flexarm minphase --params examples/arms/sensor_compliant.toml"}),
-                finding("realarms_compliant.contact_mode", "the contact mode of a tip mass on a compliant surface breaks "
+                finding("realarms_compliant.contact_mode", "the contact mode of a tip mass on a compliant surface "
+                        "breaks "
                         "the pole-zero interlacing at the paper's k = 0.4: the design is unstable",
                         f"50 g sensor on K = 5e4 N/m: passive only for {pc.k_min:.4f} <= k <= {pc.k_max:.4f} "
                         f"({pc.limited_by['k_max']}); at k = 0.4, k_I = 7.533 the contact mode grows at "
@@ -421,7 +426,7 @@ def output_step(ctx):
     sd_y = stability_degree(ArmPlant(paper.K_SIM, comp, "y"), paper.K_I)
     sd_t = stability_degree(ArmPlant(paper.K_SIM, comp, "y_tip"), paper.K_I)
     sd_tu = stability_degree(ArmPlant(paper.K_SIM, und, "y_tip"), paper.K_I)
-    nx, ny = (7, 4) if ctx.quick else (13, 7)
+    nx, ny = (5, 3) if ctx.quick else (13, 7)
     xs = np.geomspace(1.0, 1e6, nx)
     ys = np.linspace(0.05, 1.0, ny)
     mt = k_bounds_map(PAPER_ARM.replace(tip_inertia=comp.tip_inertia), "contact_stiffness_ratio", xs,
@@ -483,7 +488,8 @@ def arms_step(ctx):
     from ...simulate import simulate
 
     rows, holds_all = [], True
-    T_end = 0.6
+    T_end = 0.4 if ctx.quick else 0.6
+    E = 8 if ctx.quick else 16
     fig, axs = _fig(2, figsize=(9.5, 4.0))
     for key, arm in example_arms(ctx).items():
         und = _undamped(arm)
@@ -495,7 +501,7 @@ def arms_step(ctx):
             lo, hi, mlo, mhi = pi.k_min, pi.k_max, mp.k_min, mp.k_max
         sd = stability_degree(paper.K_SIM, paper.K_I, arm=arm)
         holds_all &= sd.value > 0
-        r = simulate(paper.K_SIM, paper.K_I, T_end, arm=arm, method="fem", elements=16, estimate_error=False)
+        r = simulate(paper.K_SIM, paper.K_I, T_end, arm=arm, method="fem", elements=E, estimate_error=False)
         axs[0].plot(r.t, r.lam, label=key)
         axs[1].plot(r.t, r.tau, label=key)
         rows.append([key, arm.describe_tip() or "paper's boundary", lo, hi, mlo, mhi, sd.value, sd.value / arm.T,
@@ -527,24 +533,24 @@ def arms_step(ctx):
                           for r in rows}},
         tables={"arms": Table(["arm", "tip and contact", "passive k_min", "passive k_max", "minimum-phase k_min",
                                "minimum-phase k_max", "stability degree at the design [1/T]", "[1/s]", "limited by",
-                               "max |lambda| in 0.6 s [N]", "contact lost"], rows,
+                               f"max |lambda| in {T_end:g} s [N]", "contact lost"], rows,
                               "The example arms: the sets of k (undamped) and the paper's design")},
-        figures={"response": Plot(fig, "The Fig. 5 case on the example arms (FE, 16 elements): the paper's design "
+        figures={"response": Plot(fig, f"The Fig. 5 case on the example arms (FE, {E} elements): the paper's design "
                                        "on the compliant surface diverges.")},
         claims=[claim])
 
 
 def register(steps) -> None:
-    """Append the real-arm steps (``robustness=True``: they run with ``--robustness``, or for a real arm)."""
+    """Append the real-arm steps (``real_arms=True``: they run with ``--real-arms``, or for a real arm)."""
     steps.add("realarms_modes", "Beyond the paper, real arms: natural frequencies, textbook checks, the contact mode",
-              robustness=True)(modes_step)
+              real_arms=True)(modes_step)
     steps.add("realarms_engine", "Beyond the paper, real arms: the general engine against three others",
-              robustness=True)(engine_step)
-    steps.add("realarms_rigid", "Beyond the paper, real arms: a tip body on a rigid surface", robustness=True)(
+              real_arms=True)(engine_step)
+    steps.add("realarms_rigid", "Beyond the paper, real arms: a tip body on a rigid surface", real_arms=True)(
         rigid_step)
-    steps.add("realarms_compliant", "Beyond the paper, real arms: a compliant surface", robustness=True)(
+    steps.add("realarms_compliant", "Beyond the paper, real arms: a compliant surface", real_arms=True)(
         compliant_step)
     steps.add("realarms_output", "Beyond the paper, real arms: an output with the tip shear restores passivity",
-              robustness=True)(output_step)
+              real_arms=True)(output_step)
     steps.add("realarms_arms", "Beyond the paper, real arms: the example arms and the paper's design",
-              robustness=True)(arms_step)
+              real_arms=True)(arms_step)
