@@ -62,6 +62,8 @@ def test_minphase_and_simulate_on_the_sensor(run_cli, tmp_path):
     assert abs(d["passivity"]["k_max"] - (math.sqrt(2) - 1)) < 1e-9
     code, out, err = run_cli("simulate", "--t-end", "0.2", "--modes", "16", "--no-error-estimate", "--params", arm,
                              "--json")
-    assert code == 0 and json.loads(out)["final"]["lambda"] > 0.9
+    _, ref, _ = run_cli("simulate", "--t-end", "0.2", "--modes", "16", "--no-error-estimate", "--json")
+    lam, lam0 = json.loads(out)["final"]["lambda"], json.loads(ref)["final"]["lambda"]
+    assert code == 0 and abs(lam - lam0) < 1e-2 * lam0  # the sensor barely changes the Fig. 5 response
     code, _, err = run_cli("simulate", "--method", "product", "--t-end", "0.1", "--params", arm)
     assert code == 2 and "paper's boundary" in err

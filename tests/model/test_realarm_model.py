@@ -104,7 +104,11 @@ def test_arm_constructor_checks():
 
 def test_reduced_functions_against_mpmath():
     """Every reduced function and its z-derivative, scaled, against 30-digit mpmath, 1e-3 <= |beta| <= 3e3."""
-    mp.mp.dps = 30
+    with mp.workdps(30):
+        _check_reduced()
+
+
+def _check_reduced():
     rng = np.random.default_rng(3)
     for r in (1e-3, 0.9, 1.99, 2.01, 7.0, 60.0, 3000.0):
         for ang in rng.uniform(-math.pi, math.pi, 3):
@@ -197,8 +201,8 @@ def test_deflection_shape_at_the_ends():
 
 
 def _mp_root(f, x0):
-    mp.mp.dps = 30
-    return float(mp.findroot(f, x0))
+    with mp.workdps(30):
+        return float(mp.findroot(f, x0))
 
 
 def test_textbook_natural_frequencies():

@@ -304,6 +304,8 @@ def test_results_json_numbers_tables_timings(quick_report):
             assert t["status"] == "skipped" and res["steps"]["certified"]["note"] == "runs only with --certified"
         elif t["step"] in ROBUSTNESS_STEPS:  # runs only with --robustness
             assert t["status"] == "skipped" and res["steps"][t["step"]]["note"] == "runs only with --robustness"
+        elif t["step"].startswith("realarms_"):  # runs only with --real-arms (tests/report/test_realarms_report.py)
+            assert t["status"] == "skipped" and "--real-arms" in res["steps"][t["step"]]["note"]
         else:
             assert t["status"] == "ok" and 0 < t["seconds"] < 60, t
     assert res["total_seconds"] >= sum(t["seconds"] for t in res["timings"]) * 0.99
@@ -396,7 +398,8 @@ def test_robustness_steps_skipped_without_the_flag(quick_report):
         st = res["steps"][n]
         assert st["status"] == "skipped" and st["note"] == "runs only with --robustness", n
         assert st["section"] == "beyond the paper" and "figures" not in st and "numbers" not in st
-    assert all(s["section"] == "paper" for n, s in res["steps"].items() if n not in ROBUSTNESS_STEPS)
+    assert all(s["section"] == "paper" for n, s in res["steps"].items()
+               if n not in ROBUSTNESS_STEPS and not n.startswith("realarms_"))
     assert res["robustness"] == {"requested": False, "steps": ROBUSTNESS_STEPS}
     assert res["options"]["robustness"] is False
     assert res["findings"] == [] and res["summary"]["findings"] == 0

@@ -239,6 +239,15 @@ class ArmPlant:
         sg = _sigma(self.arm, self.output, self._beta(int(np.max(n)))[np.asarray(n) - 1])
         return ki * np.where(sg >= 0, L["sigma=+1"], L["sigma=-1"])
 
+    @property
+    def crossover(self) -> float:
+        """:func:`flexarm.analysis.realarms.crossover_beta`: beyond 4 times it the modes are asymptotic."""
+        if "crossover" not in self._cache:
+            from ..analysis.realarms import crossover_beta
+
+            self._cache["crossover"] = crossover_beta(self.arm)
+        return self._cache["crossover"]
+
     def _tail_sample(self, ki, n_from):
         """Exact closed-loop decay rates of modes n_from..n_from+7 per family sigma = +-1: ``{sigma: (d, dev,
         beta)}`` with ``dev = decay - limit``; and the constants ``C_sigma = max |dev| beta`` (cached)."""
@@ -261,8 +270,8 @@ class ArmPlant:
         """Decay rates of the modes ``n >= n_from`` (asymptotic; see the module docstring).
 
         From the exact decay rates of modes ``n_from .. n_from + 7``, per family ``sigma_n = +-1``: when all
-        of a family lie above its limit, its infimum over the tail is the limit ``k_I L_sigma`` (not
-        attained); otherwise the lower bound ``min(limit, decays) - 2 C/beta_{n_from}`` with
+        of a family lie above its limit and the modes are asymptotic (beta beyond 4 times
+        :attr:`crossover`), its infimum over the tail is the limit ``k_I L_sigma`` (not attained); otherwise the lower bound ``min(limit, decays) - 2 C/beta_{n_from}`` with
         ``C = max |decay_n - limit_n| beta_n`` on the sample (attained: the caller computes more modes,
         :meth:`tail_modes_needed`). The infimum is the smaller of the two families'.
         """
@@ -279,9 +288,10 @@ class ArmPlant:
             return TailBound(lim, False, limits, "beyond the modes computed: the high-mode limit (asymptotic)")
         n, fam, C = self._tail_sample(K, n_from)
         best, attained, how = math.inf, True, ""
+        asymptotic = float(self._beta(int(n[0]))[n[0] - 1]) >= 4.0 * self.crossover
         for s_, (d, dev, beta) in fam.items():
             ls = limits["sigma=+1" if s_ > 0 else "sigma=-1"]
-            if np.all(dev > 0):
+            if asymptotic and np.all(dev > 0):
                 v, att, h = ls, False, "approached from above (infimum not attained)"
             else:
                 v, att, h = min(ls, float(np.min(d))) - 2.0 * C[s_] / float(beta[0]), True, \

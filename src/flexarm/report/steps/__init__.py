@@ -22,12 +22,11 @@ Steps, in report order:
 ``fig5``, ``fig6`` the simulations of Sec. 3: Figs. 5 and 6 and their claims (:mod:`.steps_simulate`)
 ``final_values``  the final values of the Fig. 5 run (Sec. 3) from the static solution
 
-Beyond the paper, only with ``--robustness`` (``robustness=True``; :mod:`.steps_robustness`), registered last:
-``robustness``, ``robust_inertia``, ``robust_damping``, ``robust_sensor``, ``robust_montecarlo``; then, only with
-``--real-arms`` (``real_arms=True``; also run for a real arm given with ``--params``), the real arms
-(:mod:`.realarms`: a tip body, a compliant contact, damping):
-``realarms_modes``, ``realarms_engine``, ``realarms_rigid``, ``realarms_compliant``, ``realarms_output``,
-``realarms_arms``.
+Beyond the paper, only with ``--real-arms`` (``real_arms=True``; also run for a real arm given with ``--params``),
+the real arms (:mod:`.realarms`: a tip body, a compliant contact, damping): ``realarms_modes``, ``realarms_engine``,
+``realarms_rigid``, ``realarms_compliant``, ``realarms_output``, ``realarms_arms``; then, only with ``--robustness``
+(``robustness=True``; :mod:`.steps_robustness`), registered last: ``robustness``, ``robust_inertia``,
+``robust_damping``, ``robust_sensor``, ``robust_montecarlo``.
 """
 
 from __future__ import annotations
@@ -64,6 +63,7 @@ STEPS.add("baseline", "Baseline: integral control of the contact force through t
 # Sec. 3: the simulations and the final values
 simulation.register(STEPS)
 STEPS.add("final_values", "Final values of the Fig. 5 run (Sec. 3, after Eq. 31)")(simulation.final_values_step)
+# Beyond the paper: real arms, only with --real-arms (or a real arm in --params)
+realarms.register(STEPS)
 # Beyond the paper, only with --robustness: registered last
 robustness.register(STEPS)
-realarms.register(STEPS)

@@ -10,7 +10,7 @@ the closed loop of :class:`flexarm.control.ArmPlant` and the FE engine. Results 
 the paper's claim of a globally stable loop, read for a real arm, is a claim with a verdict
 (``realarms_arms.globally_stable``).
 
-Registered after the robustness steps with ``real_arms=True``: they run with ``--real-arms``, and
+Registered before the robustness steps with ``real_arms=True``: they run with ``--real-arms``, and
 always for a study of a real arm (``--params`` with a tip body, a contact or damping), with that arm
 among the examples.
 
