@@ -39,7 +39,7 @@ import numpy as np
 
 from ..model.arm import Arm
 from ..model.bvp import arm_coefficients, boundary_functions, output_factor
-from ..model.modes import eigenvalues
+from ..model.modes import crossover_beta, eigenvalues
 from ..validation import InputError, check_count, check_k
 from .contour import ContourError, winding_number
 
@@ -203,34 +203,6 @@ def _bounds(a, b, size=None):
     if np.any((b == 0) & (a < 0)):  # a residue negative for every k
         return math.nan, None, math.nan, None
     return lo, ilo, hi, ihi
-
-
-def crossover_beta(arm: Arm) -> float:
-    r"""The beta beyond which the tip's high-frequency behaviour has set in (``docs/real-arms.md`` Sec. 5).
-
-    The largest of: where the tip impedance over the beam's, ``zeta = K_hat/beta^3 - mu_M beta``, passes
-    1 (the worst residues sit there), ``mu_J^(-1/3)`` (the rotary inertia takes over) and ``1/mu_M`` (the
-    mass pins the tip); 0 for the paper's boundary.
-    """
-    if arm.uses_paper_model:
-        return 0.0
-    out = []
-    if not arm.rigid_contact:
-        K, M = arm.contact_stiffness_ratio, arm.tip_mass_ratio
-        lo, hi = 1e-6, max(1.0, K ** (1.0 / 3.0)) * 2.0 + 10.0
-        f = lambda b: K / b**3 - M * b - 1.0  # noqa: E731  (decreasing in b)
-        if f(lo) > 0:
-            while f(hi) > 0:
-                hi *= 2.0
-            for _ in range(100):
-                mid = 0.5 * (lo + hi)
-                lo, hi = (mid, hi) if f(mid) > 0 else (lo, mid)
-            out.append(hi)
-        if M > 0:
-            out.append(1.0 / M)
-    if arm.tip_inertia > 0:
-        out.append(arm.tip_inertia_ratio ** (-1.0 / 3.0))
-    return float(max(out)) if out else 0.0
 
 
 def _modes_needed(arm: Arm, count: int, cap: int = 20_000) -> int:

@@ -40,7 +40,7 @@ import numpy as np
 
 from ..model.arm import Arm
 from ..model.bvp import ArmCoefficients, arm_coefficients, boundary_functions
-from ..model.modes import MAX_COUNT, eigenvalue_count, eigenvalues
+from ..model.modes import MAX_COUNT, crossover_beta, eigenvalue_count, eigenvalues
 from ..model.transfer import transfer_function
 from ..validation import InputError, check_k
 from .continuation import PoleCountError, solve_modes
@@ -166,7 +166,7 @@ class ArmPlant:
         have = self._cache.get("beta")
         if have is not None and have.size >= count:
             return have[:count]
-        n = min(max(count, 16, 2 * (0 if have is None else have.size)), MAX_COUNT)
+        n = min(max(count, 64, 2 * (0 if have is None else have.size)), MAX_COUNT)
         if count > n:  # pragma: no cover - max_modes keeps the callers below MAX_COUNT
             raise InputError(f"more than {MAX_COUNT} modes requested")
         b = eigenvalues(self.arm, n, "u").beta
@@ -241,10 +241,8 @@ class ArmPlant:
 
     @property
     def crossover(self) -> float:
-        """:func:`flexarm.analysis.realarms.crossover_beta`: beyond 4 times it the modes are asymptotic."""
+        """:func:`flexarm.model.modes.crossover_beta`: beyond 4 times it the modes are asymptotic."""
         if "crossover" not in self._cache:
-            from ..analysis.realarms import crossover_beta
-
             self._cache["crossover"] = crossover_beta(self.arm)
         return self._cache["crossover"]
 

@@ -51,11 +51,11 @@ import numpy as np
 
 from ..validation import InputError, check_count
 from .arm import Arm
-from .bvp import ArmCoefficients, arm_coefficients, boundary_functions
-from .reduced import reduced
+from .bvp import ArmCoefficients, arm_coefficients
+from .reduced import reduced_real
 from .roots import RootSet, newton_bracketed
 
-__all__ = ["PROBLEMS", "NaturalFrequencies", "eigenvalue_count", "eigenvalues", "natural_frequencies",
+__all__ = ["PROBLEMS", "NaturalFrequencies", "crossover_beta", "eigenvalue_count", "eigenvalues", "natural_frequencies",
            "rigid_body_modes", "u_poles"]
 
 #: the eigenvalue problems: "hub" (tau = 0, free hub) and "u" (u = 0: the poles of the u-input functions)
@@ -76,14 +76,14 @@ def _stiffness(coef: ArmCoefficients, beta: np.ndarray, problem: str) -> np.ndar
     ``b^2 S/D = S_r/T_r`` -- accurate at every beta, the static stiffness (4, 6, 2, 12, 6) at 0.
     """
     b = np.asarray(beta, dtype=float)
-    f = reduced(b.astype(complex) ** 4, b.astype(complex), derivative=False)
+    f = reduced_real(b)
     with np.errstate(divide="ignore", invalid="ignore"):
-        T = f.Tr.real
-        k_tt = f.Rr.real / T  # theta-theta (either end)
-        k_tw = -f.Qmr.real / T  # theta_0 - w_1
-        k_tt2 = f.Q3r.real / T  # theta_0 - theta_1
-        k_ww = f.Pr.real / T  # w_1 - w_1
-        k_wt = -f.Sr.real / T  # w_1 - theta_1
+        T = f["Tr"]
+        k_tt = f["Rr"] / T  # theta-theta (either end)
+        k_tw = -f["Qmr"] / T  # theta_0 - w_1
+        k_tt2 = f["Q3r"] / T  # theta_0 - theta_1
+        k_ww = f["Pr"] / T  # w_1 - w_1
+        k_wt = -f["Sr"] / T  # w_1 - theta_1
     w2 = b**4  # omega_hat^2
     hub = -coef.eps * w2 if problem == "hub" else np.zeros_like(b)
     tipr = -coef.mu_J * w2
@@ -128,24 +128,86 @@ def _count(coef: ArmCoefficients, beta: np.ndarray, problem: str, chunk: int = 6
         return np.concatenate([_count(coef, flat[i:i + chunk], problem) for i in range(0, flat.size, chunk)]
                               ).reshape(beta.shape)
     K = _stiffness(coef, beta, problem)
-    ev = np.linalg.eigvalsh(K)
-    neg = np.sum(ev < 0, axis=-1)
-    return _clamped_count(beta) + neg
+    return _clamped_count(beta) + _negative_count(K)
+
+
+def _negative_count(K: np.ndarray) -> np.ndarray:
+    """Number of negative eigenvalues of symmetric 1x1, 2x2 or 3x3 matrices (batched), by Sylvester's law of
+    inertia: the signs of the pivots of the LDL^T factorisation ``d_1 = a11``, ``d_2 = a22 - a12^2/a11``,
+    ``d_3 = det / (d_1 d_2)``; where a pivot is (numerically) zero, the eigenvalues themselves."""
+    m = K.shape[-1]
+    a11 = K[..., 0, 0]
+    if m == 1:
+        return (a11 < 0).astype(np.int64)
+    a12, a22 = K[..., 0, 1], K[..., 1, 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d2 = a22 - a12 * a12 / a11
+        neg = (a11 < 0).astype(np.int64) + (d2 < 0)
+        if m == 3:
+            a13, a23, a33 = K[..., 0, 2], K[..., 1, 2], K[..., 2, 2]
+            det = (a11 * (a22 * a33 - a23 * a23) - a12 * (a12 * a33 - a23 * a13) + a13 * (a12 * a23 - a22 * a13))
+            d3 = det / (a11 * d2)
+            neg = neg + (d3 < 0)
+            bad = ~np.isfinite(d3)
+        else:
+            bad = ~np.isfinite(d2)
+        scale = np.max(np.abs(K), axis=(-1, -2))
+        bad |= np.abs(a11) <= 1e-12 * scale
+        bad |= np.abs(d2) <= 1e-12 * scale
+    if np.any(bad):  # a tiny pivot: the eigenvalues decide
+        neg[bad] = np.sum(np.linalg.eigvalsh(K[bad]) < 0, axis=-1)
+    return neg
 
 
 def _char(coef: ArmCoefficients, beta, problem: str, derivative: bool = False):
-    """The real characteristic function (scaled) at real beta, and f/f' (Newton step in beta)."""
+    """The real characteristic function (scaled) at real beta, and with ``derivative`` f/f' (Newton step in beta).
+
+    The real fast path of :func:`flexarm.model.reduced.reduced_real`: the arm is undamped, so every
+    function is real on the real beta axis (``s_hat^2 = -beta^4``); the formulas of
+    :mod:`flexarm.model.bvp` (Delta for ``"u"``, Delta + eps s^2 n_theta for ``"hub"``, n_theta for
+    ``"clamped"``), with their beta-derivatives from the z-derivatives (``dz/dbeta = 4 beta^3``).
+    """
     b = np.asarray(beta, dtype=float)
-    s = 1j * b * b
-    bf = boundary_functions(coef, s, derivative=derivative)
-    key = {"u": None, "hub": "tau", "clamped": "theta"}[problem]
-    f = bf.den if key is None else bf.num[key]
+    names = ("Rr", "Sr") if coef.rigid else ("Rr", "Sr", "C")
+    if problem != "u":
+        names = names + (("Tr",) if coef.rigid else ("Tr", "Pr", "C", "One"))
+    f = reduced_real(b, derivative=derivative, names=tuple(dict.fromkeys(names)))
+    b3 = b * b * b
+    s2 = -(b3 * b)  # s_hat^2 = -beta^4
+    Y = coef.mu_J * s2
+    Z = None if coef.rigid else coef.mu_M * s2 + coef.K_hat
+    den = nth = None
+    if problem != "clamped":
+        den = (Y * f["Rr"] + 2.0 * f["Sr"] if coef.rigid else
+               Y * Z * f["Rr"] + s2 * f["Rr"] + 2.0 * Z * f["Sr"] + 2.0 * Y * f["C"])
+    if problem != "u":
+        nth = (Y * f["Tr"] + f["Rr"] if coef.rigid else
+               f["One"] + f["C"] + Y * Z * f["Tr"] + Z * f["Rr"] + Y * f["Pr"])
+    val = den if problem == "u" else nth if problem == "clamped" else den + coef.eps * s2 * nth
     if not derivative:
-        return f.real
-    df = bf.dden if key is None else bf.dnum[key]
-    dfb = (df * 2j * b).real  # d/dbeta = d/ds * ds/dbeta
+        return val
+    zb = 4.0 * b3  # dz/dbeta
+    g = {n: f["d" + n] * zb for n in names}
+    ds2 = -zb
+    dY = coef.mu_J * ds2
+    dden = dnth = None
+    if coef.rigid:
+        if problem != "clamped":
+            dden = dY * f["Rr"] + Y * g["Rr"] + 2.0 * g["Sr"]
+        if problem != "u":
+            dnth = dY * f["Tr"] + Y * g["Tr"] + g["Rr"]
+    else:
+        dZ = coef.mu_M * ds2
+        YZ, dYZ = Y * Z, dY * Z + Y * dZ
+        if problem != "clamped":
+            dden = (dYZ * f["Rr"] + YZ * g["Rr"] + ds2 * f["Rr"] + s2 * g["Rr"] + 2.0 * (dZ * f["Sr"] + Z * g["Sr"])
+                    + 2.0 * (dY * f["C"] + Y * g["C"]))
+        if problem != "u":
+            dnth = g["C"] + dYZ * f["Tr"] + YZ * g["Tr"] + dZ * f["Rr"] + Z * g["Rr"] + dY * f["Pr"] + Y * g["Pr"]
+    dval = (dden if problem == "u" else dnth if problem == "clamped"
+            else dden + coef.eps * (ds2 * nth + s2 * dnth))
     with np.errstate(divide="ignore", invalid="ignore"):
-        return f.real, f.real / dfb
+        return val, val / dval
 
 
 def eigenvalue_count(arm: Arm, omega_hat, problem: str = "hub") -> np.ndarray:
@@ -227,30 +289,73 @@ class NaturalFrequencies:
         return "\n".join(lines)
 
 
-def _roots_in(coef, problem, lo, hi, counts_lo, counts_hi, depth=0):
-    """Roots in (lo, hi) (arrays of intervals) with known counts; returns list of (beta, residual)."""
+def _illinois(fun, lo, hi, flo, fhi, iters=80, rtol=4 * _EPS, brackets: bool = False):
+    """Vectorised Illinois (modified regula falsi) on brackets with a sign change.
+
+    Converged when the bracket is below ``rtol`` relative, or |f| below
+    ``1e-11 min(|f(lo)|, |f(hi)|)`` (where the rounding of f would slow it; the caller polishes by Newton).
+    """
+    lo, hi, flo, fhi = (np.array(v, dtype=float) for v in (lo, hi, flo, fhi))
+    noise = 1e-11 * np.minimum(np.abs(flo), np.abs(fhi))  # |f| this small: a Newton step finishes it
+    side = np.zeros(lo.size, dtype=int)
+    last = np.full(lo.size, np.inf)
+    act = np.arange(lo.size)
+    for _ in range(iters):
+        if act.size == 0:
+            break
+        a, b, fa, fb = lo[act], hi[act], flo[act], fhi[act]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = (a * fb - b * fa) / (fb - fa)
+        bad = ~np.isfinite(x) | (x <= a) | (x >= b)
+        x = np.where(bad, 0.5 * (a + b), x)
+        fx = fun(x)
+        left = np.sign(fx) == np.sign(fa)
+        sd = side[act]
+        lo[act], hi[act] = np.where(left, x, a), np.where(left, b, x)
+        flo[act] = np.where(left, fx, np.where(sd == -1, 0.5 * fa, fa))
+        fhi[act] = np.where(left, np.where(sd == 1, 0.5 * fb, fb), fx)
+        side[act] = np.where(left, 1, -1)
+        zero = fx == 0
+        lo[act[zero]] = hi[act[zero]] = x[zero]
+        tol = rtol * np.abs(x)
+        done = zero | (hi[act] - lo[act] <= tol) | (np.abs(fx) <= noise[act])
+        last[act] = x
+        act = act[~done]
+    x = np.where(np.isfinite(last), last, 0.5 * (lo + hi))
+    if brackets:
+        return x, lo, hi
+    return x
+
+
+def _roots_in(coef, problem, lo, hi, counts_lo, counts_hi, depth=0, f_lo=None, f_hi=None):
+    """Roots in the intervals (lo, hi) with known counts (and the characteristic function at their ends).
+
+    An interval with one root and a sign change is solved by Illinois; one with more roots (or one
+    root and no sign change: an end next to a singularity of the scaled function) is subdivided, its
+    counts taken at the new points. Returns (roots, relative Newton residuals).
+    """
     out_b, out_r = [], []
     n = counts_hi - counts_lo
+    fa = _char(coef, lo, problem) if f_lo is None else f_lo
+    fb = _char(coef, hi, problem) if f_hi is None else f_hi
     one = n == 1
-    if np.any(one):
-        a, b = lo[one], hi[one]
-        fa = _char(coef, a, problem)
-        sign_lo = np.sign(fa)
-        ok = sign_lo != 0
-
-        def fun(x):
-            return _char(coef, x, problem, derivative=True)
-
-        if np.any(ok):
-            r = newton_bracketed(fun, a[ok], b[ok], 0.5 * (a[ok] + b[ok]), sign_lo[ok])
-            f, st = _char(coef, r, problem, derivative=True)
-            out_b.append(r)
-            out_r.append(np.abs(st) / np.maximum(r, 1.0))
-        if np.any(~ok):  # a root exactly at the grid point
-            out_b.append(a[~ok])
-            out_r.append(np.zeros(int(np.sum(~ok))))
-    many = np.flatnonzero(n >= 2)
-    for i in many:
+    change = np.sign(fa) * np.sign(fb) < 0
+    solve = one & change
+    if np.any(solve):
+        a0, b0 = lo[solve], hi[solve]
+        # four Illinois steps (no derivative) from the bracket, then Newton safeguarded in it to 4 ulp
+        r, lb, hb = _illinois(lambda x: _char(coef, x, problem), a0, b0, fa[solve], fb[solve], iters=4,
+                              brackets=True)
+        r = newton_bracketed(lambda x: _char(coef, x, problem, derivative=True), lb, hb, r, np.sign(fa[solve]))
+        _, st = _char(coef, r, problem, derivative=True)
+        out_b.append(r)
+        out_r.append(np.abs(st) / np.maximum(r, 1.0))
+    exact = one & ~change & ((fa == 0) | (fb == 0))  # a root exactly at a grid point
+    if np.any(exact):
+        out_b.append(np.where(fa[exact] == 0, lo[exact], hi[exact]))
+        out_r.append(np.zeros(int(np.sum(exact))))
+    split = np.flatnonzero((n >= 2) | (one & ~change & ~exact))
+    for i in split:
         a, b = float(lo[i]), float(hi[i])
         if depth > 60 or b - a <= 8 * _EPS * b:  # unresolvable: a multiple root at (a + b)/2
             out_b.append(np.full(int(n[i]), 0.5 * (a + b)))
@@ -259,7 +364,8 @@ def _roots_in(coef, problem, lo, hi, counts_lo, counts_hi, depth=0):
         g = np.linspace(a, b, 9)
         c = _count(coef, g[1:-1], problem)
         cs = np.concatenate([[counts_lo[i]], c, [counts_hi[i]]])
-        bb, rr = _roots_in(coef, problem, g[:-1], g[1:], cs[:-1], cs[1:], depth + 1)
+        fg = np.concatenate([[fa[i]], _char(coef, g[1:-1], problem), [fb[i]]])
+        bb, rr = _roots_in(coef, problem, g[:-1], g[1:], cs[:-1], cs[1:], depth + 1, fg[:-1], fg[1:])
         out_b.append(bb)
         out_r.append(rr)
     if not out_b:
@@ -267,9 +373,14 @@ def _roots_in(coef, problem, lo, hi, counts_lo, counts_hi, depth=0):
     return np.concatenate(out_b), np.concatenate(out_r)
 
 
-def _grid(beta_top, per_pi=8):
-    n = int(math.ceil(beta_top / math.pi * per_pi)) + 1
-    g = np.linspace(0.0, beta_top, n)[1:]
+def _grid(beta_top, per_pi=2, dense_to=40.0):
+    """Grid points in (0, beta_top]: ``per_pi`` per pi up to ``dense_to`` (where the tip's transitions and
+    the contact mode sit), one per pi beyond (the eigenvalues are then about pi apart; an interval with
+    two is subdivided by the counts)."""
+    d = min(beta_top, dense_to)
+    g = np.linspace(0.0, d, int(math.ceil(d / math.pi * per_pi)) + 1)[1:]
+    if beta_top > d:
+        g = np.concatenate([g, np.linspace(d, beta_top, int(math.ceil((beta_top - d) / math.pi)) + 1)[1:]])
     # keep grid points off the clamped-clamped roots (the dynamic stiffness is infinite there)
     return g * (1.0 + 1.37e-9)
 
@@ -304,7 +415,8 @@ def eigenvalues(arm: Arm, count: int, problem: str = "hub") -> NaturalFrequencie
     if np.any(np.diff(c) < 0):  # the count is monotone; a drop means a grid point sat on a singularity
         g = g * (1.0 + 3.1e-8)
         c = _count(coef, g, problem)
-    beta, res = _roots_in(coef, problem, g[:-1], g[1:], c[:-1], c[1:])
+    f = _char(coef, g, problem)
+    beta, res = _roots_in(coef, problem, g[:-1], g[1:], c[:-1], c[1:], 0, f[:-1], f[1:])
     order = np.argsort(beta)
     beta, res = beta[order][:count], res[order][:count]
     found = int(beta.size)
@@ -316,6 +428,34 @@ def eigenvalues(arm: Arm, count: int, problem: str = "hub") -> NaturalFrequencie
     if found < count:  # pragma: no cover
         raise RuntimeError(f"found {found} of {count} eigenvalues")
     return NaturalFrequencies(problem, beta, rigid, arm.T, check, res, arm, notes)
+
+
+def crossover_beta(arm: Arm) -> float:
+    r"""The beta beyond which the tip's high-frequency behaviour has set in (``docs/real-arms.md`` Sec. 5).
+
+    The largest of: where the tip impedance over the beam's, ``zeta = K_hat/beta^3 - mu_M beta``, passes
+    1 (the worst residues sit there), ``mu_J^(-1/3)`` (the rotary inertia takes over) and ``1/mu_M`` (the
+    mass pins the tip); 0 for the paper's boundary.
+    """
+    if arm.uses_paper_model:
+        return 0.0
+    out = []
+    if not arm.rigid_contact:
+        K, M = arm.contact_stiffness_ratio, arm.tip_mass_ratio
+        lo, hi = 1e-6, max(1.0, K ** (1.0 / 3.0)) * 2.0 + 10.0
+        f = lambda b: K / b**3 - M * b - 1.0  # noqa: E731  (decreasing in b)
+        if f(lo) > 0:
+            while f(hi) > 0:
+                hi *= 2.0
+            for _ in range(100):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if f(mid) > 0 else (lo, mid)
+            out.append(hi)
+        if M > 0:
+            out.append(1.0 / M)
+    if arm.tip_inertia > 0:
+        out.append(arm.tip_inertia_ratio ** (-1.0 / 3.0))
+    return float(max(out)) if out else 0.0
 
 
 def rigid_body_modes(arm: Arm, problem: str = "hub") -> int:

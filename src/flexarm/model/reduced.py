@@ -35,7 +35,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["NAMES", "ReducedValues", "SERIES_RADIUS", "SERIES", "beta_of_z", "reduced"]
+__all__ = ["NAMES", "ReducedValues", "SERIES_RADIUS", "SERIES", "beta_of_z", "reduced", "reduced_real"]
 
 #: the functions, in the order of :class:`ReducedValues`
 NAMES = ("Sr", "Pr", "Rr", "C", "Qr", "Qmr", "Tr", "Q3r", "One")
@@ -152,18 +152,87 @@ def reduced(z, beta=None, *, derivative: bool = True) -> ReducedValues:
                    "Tr": (vals["Rr"] - 4.0 * vals["Tr"]) / z4, "Q3r": (vals["Qmr"] - 3.0 * vals["Q3r"]) / z4,
                    "One": np.zeros_like(scale)}
     shape = z.shape
-    vals = {k: np.array(np.broadcast_to(v, shape), dtype=complex) for k, v in vals.items()}
-    if derivative:
-        der = {k: np.array(np.broadcast_to(v, shape), dtype=complex) for k, v in der.items()}
     small = np.abs(b) <= SERIES_RADIUS
-    if np.any(small):
+    any_small = bool(np.any(small))
+
+    def own(v):  # an array of the full shape that may be written (only copies what is not one already)
+        if any_small or np.shape(v) != shape:
+            return np.array(np.broadcast_to(v, shape), dtype=complex)
+        return v
+
+    vals = {k: own(v) for k, v in vals.items()}
+    if derivative:
+        der = {k: own(v) for k, v in der.items()}
+    if any_small:
         zs = z[small]
         sc = scale[small] if np.ndim(scale) else scale
         for name in NAMES:
             vals[name][small] = np.polyval(SERIES[name], zs) * sc
             if derivative:
                 der[name][small] = np.polyval(_DSERIES[name], zs) * sc
-    scale = np.array(np.broadcast_to(scale, shape), dtype=float)
+    if np.shape(scale) != shape:
+        scale = np.array(np.broadcast_to(scale, shape), dtype=float)
     if not derivative:
         der = dict.fromkeys(NAMES)
     return ReducedValues(**vals, **{"d" + k: v for k, v in der.items()}, scale=scale, beta=b)
+
+
+def reduced_real(beta, derivative: bool = False, names=NAMES) -> dict:
+    """The functions of :data:`NAMES` at real ``beta >= 0`` (``z = beta^4``), real, scaled by ``exp(-beta)``.
+
+    The fast path of :func:`reduced` for the real axis of beta (the imaginary s_hat-axis), where every
+    function is real: ``cosh``, ``sinh`` times ``e^{-beta}`` from ``e^{-2 beta}``. Returns
+    ``{name: ndarray}`` for ``names`` (and what their derivatives need) plus ``"scale"``, and with
+    ``derivative=True`` the z-derivatives of ``names`` as ``"d" + name``.
+    """
+    b = np.asarray(beta, dtype=float)
+    need = set(names)
+    if derivative:
+        need |= {n for name in names for n in _DNEEDS[name]}
+    em = np.exp(-2.0 * b)
+    chs, shs = 0.5 * (1.0 + em), -0.5 * np.expm1(-2.0 * b)
+    sn, cs = np.sin(b), np.cos(b)
+    ex = np.exp(-b)
+    out = {}
+    with np.errstate(divide="ignore", invalid="ignore"):
+        b2 = b * b
+        b3 = b2 * b
+        C = chs * cs
+        make = {"Sr": lambda: sn * shs / b2, "Pr": lambda: (chs * sn + cs * shs) / b,
+                "Rr": lambda: (chs * sn - cs * shs) / b3, "C": lambda: C, "Qr": lambda: (sn * ex + shs) / b,
+                "Qmr": lambda: (chs - cs * ex) / b2, "Tr": lambda: (ex - C) / (b2 * b2),
+                "Q3r": lambda: (shs - sn * ex) / b3, "One": lambda: ex}
+        for name in NAMES:
+            if name in need:
+                out[name] = make[name]()
+    small = b <= SERIES_RADIUS
+    zs = b[small] ** 4 if np.any(small) else None
+    if zs is not None:
+        sc = ex[small]
+        for name in out:
+            v = np.array(np.broadcast_to(out[name], b.shape), dtype=float)
+            v[small] = np.polyval(SERIES[name], zs) * sc
+            out[name] = v
+    if derivative:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            z4 = 4.0 * b2 * b2
+            dmake = {"Sr": lambda: (out["Pr"] - 2.0 * out["Sr"]) / z4, "Pr": lambda: (2.0 * C - out["Pr"]) / z4,
+                     "Rr": lambda: (2.0 * out["Sr"] - 3.0 * out["Rr"]) / z4, "C": lambda: -0.25 * out["Rr"],
+                     "Qr": lambda: (cs * ex + chs - out["Qr"]) / z4,
+                     "Qmr": lambda: (out["Qr"] - 2.0 * out["Qmr"]) / z4,
+                     "Tr": lambda: (out["Rr"] - 4.0 * out["Tr"]) / z4,
+                     "Q3r": lambda: (out["Qmr"] - 3.0 * out["Q3r"]) / z4, "One": lambda: np.zeros_like(ex)}
+            for name in names:
+                out["d" + name] = dmake[name]()
+        if zs is not None:
+            for name in names:
+                dv = np.array(np.broadcast_to(out["d" + name], b.shape), dtype=float)
+                dv[small] = np.polyval(_DSERIES[name], zs) * sc
+                out["d" + name] = dv
+    out["scale"] = ex
+    return out
+
+
+#: the functions each z-derivative is formed from (the closed algebra)
+_DNEEDS = {"Sr": ("Pr", "Sr"), "Pr": ("C", "Pr"), "Rr": ("Sr", "Rr"), "C": ("Rr",), "Qr": ("Qr",),
+           "Qmr": ("Qr", "Qmr"), "Tr": ("Rr", "Tr"), "Q3r": ("Qmr", "Q3r"), "One": ()}
