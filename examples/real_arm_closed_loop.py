@@ -45,4 +45,5 @@ def visualize():
 
 if __name__ == "__main__":
     for name, cl in loops.items():
-        print(f"{name}: stability degree {cl.stability_degree.value:.6g} (1/T), limited by {cl.stability_degree.limited_by}")
+        sd = cl.stability_degree
+        print(f"{name}: stability degree {sd.value:.6g} (1/T), limited by {sd.limited_by}")

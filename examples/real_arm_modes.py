@@ -31,7 +31,7 @@ def visualize():
 
     fig = Figure(figsize=(7, 4), layout="constrained")
     ax = fig.subplots()
-    for i, (name, nf) in enumerate(freqs.items()):
+    for name, nf in freqs.items():
         ax.plot(range(1, 7), nf.frequency_hz, "o-", label=f"{name}: {ARMS[name].describe_tip() or 'the paper'}"[:70])
     ax.set_yscale("log")
     ax.set_xlabel("mode n")

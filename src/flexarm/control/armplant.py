@@ -269,7 +269,8 @@ class ArmPlant:
 
         From the exact decay rates of modes ``n_from .. n_from + 7``, per family ``sigma_n = +-1``: when all
         of a family lie above its limit and the modes are asymptotic (beta beyond 4 times
-        :attr:`crossover`), its infimum over the tail is the limit ``k_I L_sigma`` (not attained); otherwise the lower bound ``min(limit, decays) - 2 C/beta_{n_from}`` with
+        :attr:`crossover`), its infimum over the tail is the limit ``k_I L_sigma`` (not attained); otherwise
+        the lower bound ``min(limit, decays) - 2 C/beta_{n_from}`` with
         ``C = max |decay_n - limit_n| beta_n`` on the sample (attained: the caller computes more modes,
         :meth:`tail_modes_needed`). The infimum is the smaller of the two families'.
         """
