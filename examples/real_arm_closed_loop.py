@@ -25,7 +25,7 @@ fe = fe_closed_loop_poles(comp, paper.K_SIM, paper.K_I, 32)
 growth = -loops["sensor_compliant"].stability_degree.value / comp.T
 
 HEADLINE = {"name": "growth rate of the contact mode, 50 g sensor on K = 5e4 N/m, c = 2 N s/m (1/s)",
-            "value": float(growth), "expected": float(fe.real.max() / comp.T), "rtol": 1e-4}
+            "value": float(growth), "expected": float(fe.real.max() / comp.T), "rtol": 1e-4}  # FE: 4e-5 at 32 el.
 
 
 def visualize():

@@ -324,7 +324,8 @@ def test_results_json_numbers_tables_timings(quick_report):
                                                  "truncation_agree": 15}
     assert list(res["steps"]) == ["arm", "table1", "fig2", "breakaway", "minphase", "passivity", "certified",
                                   "closedloop", "fig4", "design", "baseline", "fig5", "fig6", "final_values",
-                                  *ROBUSTNESS_STEPS]
+                                  "realarms_modes", "realarms_engine", "realarms_rigid", "realarms_compliant",
+                                  "realarms_output", "realarms_arms", *ROBUSTNESS_STEPS]
     # the closed loop: poles in |s_hat| <= 2000 to 1e-10, modes 1..500 with --quick
     cl = res["steps"]["closedloop"]
     poles = cl["tables"]["poles"]
