@@ -39,7 +39,7 @@ import numpy as np
 
 from ..model.arm import Arm
 from ..model.bvp import arm_coefficients, boundary_functions, output_factor
-from ..model.modes import crossover_beta, eigenvalues
+from ..model.modes import crossover_beta, eigenvalues, illinois
 from ..validation import InputError, check_count, check_k
 from .contour import ContourError, winding_number
 
@@ -311,35 +311,26 @@ def _rhp_count(arm, k, output, R, margin=1e-9):
     """
     a0, a1 = -0.5 * math.pi + margin, -margin
 
-    def path(t, R=R):
-        t = np.asarray(t, dtype=float)
-        out = np.empty(t.shape, dtype=complex)
-        u = t * 3.0
-        m1, m2 = u < 1.0, (u >= 1.0) & (u < 2.0)
-        m3 = u >= 2.0
-        out[m1] = u[m1] * R * np.exp(1j * a0)
-        out[m2] = R * np.exp(1j * (a0 + (u[m2] - 1.0) * (a1 - a0)))
-        out[m3] = (3.0 - u[m3]) * R * np.exp(1j * a1)
-        return out
+    def sector(R):
+        def path(t):
+            t = np.asarray(t, dtype=float)
+            out = np.empty(t.shape, dtype=complex)
+            u = t * 3.0
+            m1, m2 = u < 1.0, (u >= 1.0) & (u < 2.0)
+            m3 = u >= 2.0
+            out[m1] = u[m1] * R * np.exp(1j * a0)
+            out[m2] = R * np.exp(1j * (a0 + (u[m2] - 1.0) * (a1 - a0)))
+            out[m3] = (3.0 - u[m3]) * R * np.exp(1j * a1)
+            return out
+        return path
 
     for attempt in range(6):
         try:
-            w = winding_number(lambda z: _n(arm, z, k, output, True), path, n0=max(512, int(24 * R)),
+            w = winding_number(lambda z: _n(arm, z, k, output, True), sector(R), n0=max(512, int(24 * R)),
                                with_derivative=True)
             return int(w.count), R
         except ContourError:
             R = R * (1.0 + 3.7e-3 * (attempt + 1))
-
-            def path(t, R=R):  # noqa: F811
-                t = np.asarray(t, dtype=float)
-                out = np.empty(t.shape, dtype=complex)
-                u = t * 3.0
-                m1, m2 = u < 1.0, (u >= 1.0) & (u < 2.0)
-                m3 = u >= 2.0
-                out[m1] = u[m1] * R * np.exp(1j * a0)
-                out[m2] = R * np.exp(1j * (a0 + (u[m2] - 1.0) * (a1 - a0)))
-                out[m3] = (3.0 - u[m3]) * R * np.exp(1j * a1)
-                return out
     raise ContourError(f"the sector contour |beta| = {R:g} passes through zeros of N (k = {k:g})")
 
 
@@ -361,33 +352,9 @@ def minimum_phase_verdict(arm: Arm, k: float, *, R: float | None = None, output:
             "real_zeros_found": int(real.size), "R": float(R), "first_zeros_beta": [float(x) for x in real[:8]]}
 
 
-def _illinois(fun, lo, hi, flo, fhi, iters=60, rtol=4e-16):
-    """Vectorised Illinois (modified regula falsi) on brackets with ``flo * fhi < 0``; returns the roots."""
-    lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
-    flo, fhi = np.array(flo, dtype=float), np.array(fhi, dtype=float)
-    side = np.zeros(lo.size, dtype=int)
-    active = np.arange(lo.size)
-    for _ in range(iters):
-        if active.size == 0:
-            break
-        a, b, fa, fb = lo[active], hi[active], flo[active], fhi[active]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x = (a * fb - b * fa) / (fb - fa)
-        bad = ~np.isfinite(x) | (x <= np.minimum(a, b)) | (x >= np.maximum(a, b))
-        x = np.where(bad, 0.5 * (a + b), x)
-        fx = fun(x)
-        left = np.sign(fx) == np.sign(fa)
-        # keep the bracket: replace the end with the same sign; halve the other end's value if it is kept twice
-        lo[active] = np.where(left, x, a)
-        flo[active] = np.where(left, fx, np.where(side[active] == -1, 0.5 * fa, fa))
-        hi[active] = np.where(left, b, x)
-        fhi[active] = np.where(left, np.where(side[active] == 1, 0.5 * fb, fb), fx)
-        side[active] = np.where(left, 1, -1)
-        done = (fx == 0) | (np.abs(hi[active] - lo[active]) <= rtol * np.abs(x) + 1e-300)
-        lo[active[fx == 0]] = x[fx == 0]
-        hi[active[fx == 0]] = x[fx == 0]
-        active = active[~done]
-    return 0.5 * (lo + hi)
+def _illinois(fun, lo, hi, flo, fhi):
+    """Illinois to the bracket tolerance (:func:`flexarm.model.modes.illinois` without the noise stop)."""
+    return illinois(fun, lo, hi, flo, fhi, iters=60, rtol=4e-16, noise=0.0)
 
 
 def critical_points(arm: Arm, R: float, output: str = "y", per_pi: int = 24) -> list[dict]:

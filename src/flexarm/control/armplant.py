@@ -205,15 +205,8 @@ class ArmPlant:
         out[ok] = p[n[ok] - 1]
         return out
 
-    def residues(self, n):
-        """Residues ``num / den'`` of G at the open-loop poles."""
-        p = self.poles(n)
-        out = np.full(p.shape, np.nan + 0j)
-        ok = np.isfinite(p)
-        if np.any(ok):
-            num, _, _, dden = self.num_den(p[ok], derivative=True)
-            out[ok] = num / dden
-        return out
+    #: Residues ``num / den'`` of G at the open-loop poles (the same exact formula as RobustPlant's).
+    residues = RobustPlant.residues
 
     def modal_residues(self, m) -> np.ndarray:
         """``A_m`` of ``G = A_0 + sum A_m s^2/(s^2 + w_m^2)`` (undamped arms): ``2 r_m / p_m``."""

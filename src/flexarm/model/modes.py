@@ -289,14 +289,16 @@ class NaturalFrequencies:
         return "\n".join(lines)
 
 
-def _illinois(fun, lo, hi, flo, fhi, iters=80, rtol=4 * _EPS, brackets: bool = False):
-    """Vectorised Illinois (modified regula falsi) on brackets with a sign change.
+def illinois(fun, lo, hi, flo, fhi, iters=80, rtol=4 * _EPS, noise: float = 1e-11, brackets: bool = False):
+    """Vectorised Illinois (modified regula falsi) on brackets ``lo < hi`` with a sign change.
 
     Converged when the bracket is below ``rtol`` relative, or |f| below
-    ``1e-11 min(|f(lo)|, |f(hi)|)`` (where the rounding of f would slow it; the caller polishes by Newton).
+    ``noise * min(|f(lo)|, |f(hi)|)`` (where the rounding of f would slow it and the caller polishes
+    by Newton; ``noise = 0`` runs to the bracket tolerance). Returns the last iterates (and the
+    brackets if asked).
     """
     lo, hi, flo, fhi = (np.array(v, dtype=float) for v in (lo, hi, flo, fhi))
-    noise = 1e-11 * np.minimum(np.abs(flo), np.abs(fhi))  # |f| this small: a Newton step finishes it
+    noise = noise * np.minimum(np.abs(flo), np.abs(fhi))  # |f| this small: a Newton step finishes it
     side = np.zeros(lo.size, dtype=int)
     last = np.full(lo.size, np.inf)
     act = np.arange(lo.size)
@@ -344,7 +346,7 @@ def _roots_in(coef, problem, lo, hi, counts_lo, counts_hi, depth=0, f_lo=None, f
     if np.any(solve):
         a0, b0 = lo[solve], hi[solve]
         # four Illinois steps (no derivative) from the bracket, then Newton safeguarded in it to 4 ulp
-        r, lb, hb = _illinois(lambda x: _char(coef, x, problem), a0, b0, fa[solve], fb[solve], iters=4,
+        r, lb, hb = illinois(lambda x: _char(coef, x, problem), a0, b0, fa[solve], fb[solve], iters=4,
                               brackets=True)
         r = newton_bracketed(lambda x: _char(coef, x, problem, derivative=True), lb, hb, r, np.sign(fa[solve]))
         _, st = _char(coef, r, problem, derivative=True)
