@@ -41,6 +41,8 @@ What it holds (each a small module of one idea)
 :mod:`~flexarm.control.robust`      the loop under implementation errors: hub-inertia mismatch, sensor
                                     gains, delay, structural damping (:class:`RobustPlant`)
 :mod:`~flexarm.control.export`      N-mode / N-pair models as python-control objects
+:mod:`~flexarm.control.armplant`    G_yu of a general arm (tip body, compliant contact, damping):
+                                    :class:`ArmPlant`, :func:`arm_plant`
 ==================================  ==================================================================
 
 What it may import
@@ -59,6 +61,7 @@ Examples
 
 from __future__ import annotations
 
+from .armplant import ArmPlant, arm_plant  # noqa: E402  (registers the general-arm plant with as_plant)
 from .baseline import BaselineStudy, LambdaTauPlant, baseline_poles, baseline_study
 from .continuation import PoleCountError, characteristic
 from .design import GainDesign, design_ki
@@ -72,6 +75,7 @@ from .robust import RobustPlant, perturbed_plant, robust_poles, robust_stability
 from .stability import StabilityDegree, stability_degree, stability_degree_grid
 
 __all__ = [
+    "ArmPlant",
     "BaselineStudy",
     "ClosedLoopPoles",
     "GainDesign",
@@ -87,6 +91,7 @@ __all__ = [
     "TailBound",
     "TruncatedPlant",
     "YuPlant",
+    "arm_plant",
     "baseline_poles",
     "baseline_study",
     "characteristic",

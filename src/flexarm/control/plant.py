@@ -29,7 +29,10 @@ degree is the minimum over the computed modes only and says so.
 finite modal model (:func:`truncated_plant`: the N-pair product of Eq. 25 or
 the N-mode series of Eq. 26). Elsewhere: :class:`flexarm.control.baseline.LambdaTauPlant`
 is G_lambda_tau (Eq. 16) and :class:`flexarm.control.robust.RobustPlant` G_yu under
-implementation errors. :func:`flexarm.control.poles.characteristic` turns any of them
+implementation errors, :class:`flexarm.control.armplant.ArmPlant` G_yu of a general arm (a tip
+body, a compliant contact, damping). :func:`as_plant` turns a number k and an arm into the plant of
+that arm (the factory of :mod:`flexarm.control.armplant`, registered with :func:`register_arm_plant`,
+for an arm that is not the paper's). :func:`flexarm.control.poles.characteristic` turns any of them
 into the characteristic function whose zeros are the closed-loop poles.
 """
 
@@ -46,7 +49,16 @@ from ..validation import InputError, check_count, check_k
 from .highmodes import TailBound, yu_asymptotic_pole, yu_tail, yu_tail_modes_needed
 from .regime import check_ki
 
-__all__ = ["TruncatedPlant", "YuPlant", "as_plant", "truncated_plant"]
+__all__ = ["TruncatedPlant", "YuPlant", "as_plant", "register_arm_plant", "truncated_plant"]
+
+#: the factory ``(k, arm) -> plant`` for arms that are not the paper's (set by flexarm.control.armplant)
+_ARM_PLANTS: list = []
+
+
+def register_arm_plant(factory) -> None:
+    """Register the plant factory ``factory(k, arm)`` :func:`as_plant` uses for arms with
+    ``not arm.uses_paper_model`` (:func:`flexarm.control.armplant.arm_plant`)."""
+    _ARM_PLANTS[:] = [factory]
 
 
 @dataclass(frozen=True)
@@ -58,6 +70,9 @@ class YuPlant:
 
     def __post_init__(self):
         object.__setattr__(self, "k", check_k(self.k))
+        if not self.arm.uses_paper_model:
+            raise InputError(f"YuPlant is G_yu of the paper's boundary; this arm has {self.arm.describe_tip()}: use "
+                             "flexarm.control.arm_plant(k, arm) (or as_plant), which models it")
 
     @property
     def length(self) -> float:
@@ -233,17 +248,25 @@ def truncated_plant(k: float, count: int, *, kind: str = "pairs", arm: Arm = PAP
     l = arm.length
     i = np.arange(1, count + 1, dtype=float)
     omega = (i * np.pi) ** 2
+    if kind not in ("pairs", "modes"):
+        raise InputError(f"kind must be 'pairs' or 'modes', got {kind!r}")
+    if tf.general:  # a real arm: its certified poles (undamped), residues and zeros
+        return _general_truncation(k, count, kind, arm, tf)
     if kind == "modes":
         m = tf.modal(count)
         return TruncatedPlant(m.A0, np.asarray(m.A, float), omega, l, "modes", f"{count}-mode truncation (Eq. 26)")
-    if kind != "pairs":
-        raise InputError(f"kind must be 'pairs' or 'modes', got {kind!r}")
     z = tf.zero_z(count)  # w_an^2
     if np.any(np.abs(np.imag(z)) > 0):
         raise InputError(f"k = {k:g}: some of the first {count} zeros left the imaginary axis; "
                          "the N-pair product is not a real modal model")
     z = np.real(z)
-    w2 = omega**2
+    return TruncatedPlant(1.0 / l, _pair_residues(z, omega**2, l), omega, l, "pairs",
+                          f"{count}-pair truncation (Eq. 25)")
+
+
+def _pair_residues(z, w2, l):
+    """Residues ``A_i = -(1/l) prod_n (1 - w_i^2/z_n) / prod_{n != i} (1 - w_i^2/w_n^2)`` of an N-pair product."""
+    count = w2.size
     A = np.empty(count)
     for ii in range(count):
         r = w2[ii]
@@ -254,12 +277,37 @@ def truncated_plant(k: float, count: int, *, kind: str = "pairs", arm: Arm = PAP
         lp = np.sum(np.log(np.abs(1.0 - r / w2[mask])))
         sp = np.prod(np.sign(1.0 - r / w2[mask]))
         A[ii] = -(1.0 / l) * sz * sp * math.exp(lz - lp)
-    return TruncatedPlant(1.0 / l, A, omega, l, "pairs", f"{count}-pair truncation (Eq. 25)")
+    return A
+
+
+def _general_truncation(k, count, kind, arm, tf):
+    """N-mode or N-pair truncation of G_yu of a real arm (undamped): certified poles, exact residues or zeros."""
+    if arm.damping or (arm.contact_damping and not arm.rigid_contact):
+        raise InputError("truncations are built for the undamped arm; this arm has damping (use the exact plant)")
+    m = tf.modal(count)
+    omega = np.asarray(m.omega, float)
+    if kind == "modes":
+        return TruncatedPlant(m.A0, np.asarray(m.A, float), omega, arm.length, "modes",
+                              f"{count}-mode truncation (exact residues, real arm)")
+    from ..analysis.realarms import arm_zeros
+
+    zs = arm_zeros(arm, k, count)
+    if zs.rhp or zs.beta.size < count:
+        raise InputError(f"k = {k:g}: this arm's G_yu has {zs.rhp} zeros in Re s > 0 (or fewer than {count} real "
+                         "ones): the N-pair product is not a real modal model; use kind='modes'")
+    return TruncatedPlant(m.A0, _pair_residues(zs.beta**4, omega**2, arm.length), omega, arm.length, "pairs",
+                          f"{count}-pair truncation (real arm)")
 
 
 def as_plant(plant_or_k, arm: Arm = PAPER_ARM):
-    """A plant of the protocol: a number k becomes :class:`YuPlant` ``(k, arm)``, a plant is returned as it is."""
+    """A plant of the protocol: a number k becomes :class:`YuPlant` ``(k, arm)`` (the plant of the registered
+    factory, :func:`flexarm.control.armplant.arm_plant`, for an arm that is not the paper's), a plant is
+    returned as it is."""
     if isinstance(plant_or_k, (int, float, np.floating, np.integer)) and not isinstance(plant_or_k, bool):
+        if isinstance(arm, Arm) and not arm.uses_paper_model:
+            if not _ARM_PLANTS:
+                raise InputError("no plant for a general arm is registered (import flexarm.control)")
+            return _ARM_PLANTS[0](float(plant_or_k), arm)
         return YuPlant(float(plant_or_k), arm)
     if not hasattr(plant_or_k, "num_den"):
         raise InputError(f"plant must be a number k (for G_yu) or an object with num_den(), got {plant_or_k!r}")

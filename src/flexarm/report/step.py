@@ -217,7 +217,11 @@ class Step:
         The heading under which the page shows the step, with the other steps
         of the same group and their claims (``"Passivity (Sec. 2.3)"``); groups
         appear in the order of their first step. Default: :data:`GROUP_PAPER`,
-        or :data:`GROUP_BEYOND` ``+ ": robustness"`` for a robustness step.
+        or :data:`GROUP_BEYOND` ``+ ": robustness"`` for a robustness step (``+ ": real arms"`` for a
+        real-arm step).
+    real_arms : bool
+        Runs only with ``--real-arms`` (or for a real arm in ``--params``): a step beyond the paper
+        (tip body, compliant contact, damping), in the part "Beyond the paper".
     """
 
     name: str
@@ -228,14 +232,16 @@ class Step:
     skip_quick: bool = False
     robustness: bool = False
     group: str = ""
+    real_arms: bool = False
 
     def __post_init__(self):
         if not self.group:
-            self.group = f"{GROUP_BEYOND}: robustness" if self.robustness else GROUP_PAPER
+            self.group = (f"{GROUP_BEYOND}: robustness" if self.robustness else
+                          f"{GROUP_BEYOND}: real arms" if self.real_arms else GROUP_PAPER)
 
     @property
     def section(self) -> str:
-        return SECTION_BEYOND if self.robustness else SECTION_PAPER
+        return SECTION_BEYOND if self.robustness or self.real_arms else SECTION_PAPER
 
 
 class StepList(list):
@@ -252,7 +258,7 @@ class StepList(list):
     """
 
     def add(self, name: str, title: str, *, needs=(), certified: bool = False, skip_quick: bool = False,
-            robustness: bool = False, group: str | None = None):
+            robustness: bool = False, group: str | None = None, real_arms: bool = False):
         """Decorator: append ``func`` as step ``name`` (order of registration = order in the report).
 
         ``group`` is the page heading the step is shown under (see :class:`Step`); without it the
@@ -268,7 +274,7 @@ class StepList(list):
         group = group or getattr(self, "_group", "") or ""
 
         def deco(func):
-            self.append(Step(name, title, func, tuple(needs), certified, skip_quick, robustness, group))
+            self.append(Step(name, title, func, tuple(needs), certified, skip_quick, robustness, group, real_arms))
             return func
 
         return deco
@@ -312,6 +318,8 @@ class Context:
         ``--certified`` was given.
     robustness : bool
         ``--robustness`` was given.
+    real_arms : bool
+        ``--real-arms`` was given, or the study's arm is a real arm.
     records : dict
         ``name -> StepRecord`` of the steps run so far.
     shared : dict
@@ -326,6 +334,7 @@ class Context:
     records: dict = field(default_factory=dict)
     robustness: bool = False
     shared: dict = field(default_factory=dict)
+    real_arms: bool = False
 
     @property
     def is_paper_arm(self) -> bool:

@@ -24,6 +24,11 @@ def arm_step(ctx):
                 "This is not the paper's arm: printed values that depend on the arm are marked 'not applicable' and "
                 "not compared; dimensionless results (Table 1, the breakaways) do not depend on the arm and are still "
                 "compared.")
+    real = ctx.shared.get("real_arm")
+    if real is not None:
+        summary += (f" This study's arm is a real arm ({real.describe_tip()}): the paper's steps audit the paper's "
+                    "model of it (the same rho, l, EI, I_h, a massless tip pinned on a rigid surface); the arm itself "
+                    "is analysed in 'Beyond the paper: real arms'.")
     return StepResult(
         summary=summary,
         numbers={**a.to_dict(), "is_paper_arm": same},
