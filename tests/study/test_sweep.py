@@ -144,25 +144,26 @@ def test_resume_after_interruption(tmp_path, monkeypatch, client):
     clean = run_study(spec, executor="serial")
     calls = []
     real = sw.evaluate_point
+    real_chunk = runner.run_chunk
 
-    def flaky(point, metrics=(), options=None):
-        calls.append((point["k"], point["ki"]))
-        if point["k"] == pytest.approx(0.2) and point["ki"] == 8.0:
+    def flaky_chunk(chunk, *args, **kwargs):  # a lost worker: the whole chunk fails
+        if chunk == 1:
             raise RuntimeError("simulated worker crash")
-        return real(point, metrics, options)
+        return real_chunk(chunk, *args, **kwargs)
 
-    monkeypatch.setattr(runner, "evaluate_point", flaky)
+    monkeypatch.setattr(runner, "run_chunk", flaky_chunk)
     out = tmp_path / "study"
     with pytest.raises(SweepError) as e:
         run_study(spec, out, executor="dask", client=client)
     msg = str(e.value)
-    assert "k=0.2" in msg and "ki=8" in msg and "simulated worker crash" in msg and "chunk 1" in msg
+    assert "simulated worker crash" in msg and "chunk 1" in msg
     assert "--resume" in msg
     chunks = sorted(p.name for p in (out / "chunks").glob("*.parquet"))
     assert chunks == ["chunk-000000.parquet", "chunk-000002.parquet", "chunk-000003.parquet"]
     assert not (out / "results.parquet").exists()
     summ = json.loads((out / "summary.json").read_text())
-    assert summ["complete"] is False and summ["n_done"] == 6 and "k=0.2" in summ["failures"][0]
+    assert summ["complete"] is False and summ["n_done"] == 6 and "chunk 1" in summ["failures"][0]
+    monkeypatch.setattr(runner, "run_chunk", real_chunk)
     part = load_result(out)
     assert len(part) == 6 and not part.complete
     # resume (the crash is gone): only the failed chunk is computed
@@ -185,18 +186,26 @@ def test_resume_after_interruption(tmp_path, monkeypatch, client):
         run_study(other, out, executor="serial", resume=True)
 
 
-def test_worker_error_names_the_point_serial_too(monkeypatch):
-    spec = make_spec(ranges={"k": "0.1,0.3", "delta_inertia": "0,1e-3"}, chunk_size=1)
+def test_failed_point_is_recorded_with_its_reason(monkeypatch, tmp_path):
+    spec = make_spec(ranges={"k": "0.1,0.3", "delta_inertia": "0,1e-3"}, chunk_size=2)
 
     def boom(point, metrics=(), options=None):
         if point["delta_inertia"] > 0 and point["k"] == 0.3:
             raise ValueError("bad point")
-        return {c: 0 for c in sw.BASE_METRICS} | {"limited_by": "x"}
+        return {c: 0.5 for c in sw.BASE_METRICS} | {"limited_by": "x", "stable": True}
 
     monkeypatch.setattr(runner, "evaluate_point", boom)
-    with pytest.raises(SweepError, match=r"point 3 \{k=0.3, delta_inertia=0.001\}: ValueError: bad point") as e:
-        run_study(spec, executor="serial")
-    assert len(e.value.result) == 3  # the other chunks' results are kept
+    res = run_study(spec, tmp_path / "s", executor="serial")
+    assert res.complete and len(res) == 4  # the chunk with the failed point is complete
+    fp = res.failed_points
+    assert len(fp) == 1 and fp[0]["point"] == 3
+    assert "point 3 {k=0.3, delta_inertia=0.001}: ValueError: bad point" in fp[0]["error"]
+    assert math.isnan(res.table["stability_degree"][3]) and not res.table["stable"][3]
+    s = res.summary()
+    assert s["n_failed_points"] == 1 and s["metrics"]["evaluated"] == 3 and s["metrics"]["stable_fraction"] == 1.0
+    assert "1 of 4 points failed" in str(res)
+    back = load_result(tmp_path / "s")  # the reason survives the Parquet round trip
+    assert back.failed_points == fp
 
 
 def test_monte_carlo_failure_probability():

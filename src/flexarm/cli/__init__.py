@@ -11,7 +11,9 @@ control, simulate, analysis, model and the shared modules); nothing imports it b
 from __future__ import annotations
 
 import importlib
+import os
 import sys
+import warnings
 
 import click
 
@@ -44,16 +46,29 @@ for _name in COMMAND_MODULES:
     importlib.import_module(f"{__name__}.{_name}").register(cli)
 
 
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
 def main(argv=None) -> int:
-    """Run the CLI; map :class:`InputError` and usage errors to exit code 2."""
+    """Run the CLI; map :class:`InputError` and usage errors to exit code 2.
+
+    Floating-point warnings of numpy are not printed (a result that is not finite is an error of its
+    own); an unexpected exception is one ``Error:`` line with exit code 1 (``FLEXARM_TRACEBACK=1``
+    shows the traceback).
+    """
+    import numpy as np
+
     try:
-        rv = cli.main(args=argv, prog_name="flexarm", standalone_mode=False)
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            rv = cli.main(args=argv, prog_name="flexarm", standalone_mode=False)
     except InputError as e:
-        click.echo(f"Error: {e}", err=True)
+        click.echo(f"Error: {_one_line(e)}", err=True)
         return 2
     except click.exceptions.UsageError as e:
-        hint = f" (see 'flexarm {e.ctx.info_name} --help')" if e.ctx is not None and e.ctx.parent else ""
-        click.echo(f"Error: {e.format_message()}{hint}", err=True)
+        hint = f" (see '{e.ctx.command_path} --help')" if e.ctx is not None and e.ctx.parent else ""
+        click.echo(f"Error: {_one_line(e.format_message())}{hint}", err=True)
         return 2
     except click.exceptions.Abort:
         click.echo("Aborted.", err=True)
@@ -64,6 +79,15 @@ def main(argv=None) -> int:
         e.show()
         return e.exit_code
     except BrokenPipeError:  # pragma: no cover
+        return 1
+    except RecursionError as e:
+        click.echo(f"Error: input nested too deeply ({e})", err=True)
+        return 2
+    except Exception as e:  # a failure of flexarm itself: one line, not a traceback
+        if os.environ.get("FLEXARM_TRACEBACK"):
+            raise
+        click.echo(f"Error: {type(e).__name__}: {_one_line(e)} (an unexpected failure; FLEXARM_TRACEBACK=1 "
+                   "shows where)", err=True)
         return 1
     # a command that raises click.exceptions.Exit(code) (e.g. reproduce after a failed step) returns its code here
     return rv if isinstance(rv, int) and not isinstance(rv, bool) else 0

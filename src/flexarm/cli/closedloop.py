@@ -3,14 +3,28 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import click
 
-from ..fileio import save_figure, write_json
-from ..validation import InputError, check_count
-from ._common import KType, arm_options, emit, warn
+from ..fileio import FIGURE_SUFFIXES, save_figure, write_json
+from ..ranges import KI_RANGE, PAIRS_RANGE, POINTS_RANGE, RADIUS_RANGE
+from ..validation import InputError
+from ._common import (
+    KType,
+    NumberList,
+    arm_options,
+    emit,
+    force_option,
+    number_option,
+    output_path,
+    status,
+    warn,
+    within_budget,
+    wrote,
+)
 from .rootlocus import rootlocus_group
+
+_K_HELP = "Range: [-1e6, 1)."
 
 
 def register(group: click.Group) -> None:
@@ -18,12 +32,6 @@ def register(group: click.Group) -> None:
     group.add_command(design_cmd)
     group.add_command(baseline_cmd)
     rootlocus_group.add_command(gain_cmd)
-
-
-def _ki(value):
-    from ..control.regime import check_ki
-
-    return check_ki(value)
 
 
 def _warn_k(k):
@@ -34,33 +42,35 @@ def _warn_k(k):
         warn(msg)
 
 
-def _ints(values, name):
+def _flat(values) -> list:
     out = []
     for v in values:
-        for part in str(v).split(","):
-            if part.strip():
-                out.append(check_count(name, part.strip(), maximum=2000))
-    return out
+        out.extend(v if isinstance(v, tuple) else (v,))
+    return list(dict.fromkeys(out))
 
 
-@click.command("closedloop")
-@click.option("--k", type=KType(), required=True, help="Output weight k of Eq. (18) (k < 1/2 for a passive loop).")
-@click.option("--ki", "ki", type=str, required=True, help="Integral gain k_I > 0 of Eq. (28) (dimensionless).")
-@click.option("--radius", type=float, default=2000.0, show_default=True, help="List the poles with |s_hat| <= R.")
+@click.command("closedloop", short_help="Exact closed-loop poles of Eq. (29), counted, and the stability degree.")
+@click.option("--k", type=KType(), required=True,
+              help=f"Output weight k of Eq. (18) (k < 1/2 for a passive loop). {_K_HELP}")
+@number_option("--ki", "ki", rng=KI_RANGE, required=True, help="Integral gain k_I of Eq. (28) (dimensionless).")
+@number_option("--radius", rng=RADIUS_RANGE, default=2000.0, help="List the poles with |s_hat| <= R.")
 @click.option("--out", "out", type=click.Path(dir_okay=False), default=None, help="Also write the JSON to this file.")
+@force_option
 @arm_options
-def closedloop_cmd(k, ki, radius, out, arm, as_json):
+def closedloop_cmd(k, ki, radius, out, force, arm, as_json):
     """Exact closed-loop poles of 1 + (k_I l/s_hat) G_yu = 0 (Eq. 29), with the argument-principle count.
 
     Units: s_hat = T s, T = sqrt(rho l^4/EI); u(t) = (k_I l/T) * integral of (y_d - y) dt.
     """
+    from ..control.cost import closed_loop_cost
     from ..control.poles import closed_loop_poles
 
-    ki = _ki(ki)
-    if not (math.isfinite(radius) and radius > 0):
-        raise InputError(f"radius must be a finite number > 0, got {radius!r}")
+    output_path(out, "--out")
+    cost = within_budget(closed_loop_cost(k, ki, radius, arm=arm), force=force,
+                         hint="lower --ki, --radius or |k| (the odd modes' loop gain is k_I (1 - 2k))")
     _warn_k(k)
-    cl = closed_loop_poles(k, ki, radius=radius, arm=arm)
+    with status(cost, "computing the closed-loop poles"):
+        cl = closed_loop_poles(k, ki, radius=radius, arm=arm)
     d = cl.to_dict()
     if out:
         write_json(out, d)
@@ -68,67 +78,100 @@ def closedloop_cmd(k, ki, radius, out, arm, as_json):
         emit(d)
     else:  # the regime warning went to stderr (_warn_k): the table alone on stdout
         click.echo(str(dataclasses.replace(cl, warnings=[])))
+    wrote(out, as_json=as_json)
 
 
-@click.command("design-ki")
-@click.option("--k", type=KType(), required=True, help="Output weight k (< 1/2).")
-@click.option("--modes", "modes", multiple=True, default=("1,2,4,6",), show_default=True,
-              help="Truncation orders N (repeatable or comma-separated).")
+@click.command("design-ki", short_help="The k_I that maximises the stability degree, exact and truncated; what 7.533 "
+                                       "is.")
+@click.option("--k", type=KType(), required=True, help=f"Output weight k (< 1/2). {_K_HELP}")
+@click.option("--modes", "modes", type=NumberList(PAIRS_RANGE), multiple=True, default=("1,2,4,6",),
+              show_default=True, help="Truncation orders N (repeatable or comma-separated). Range: integers in "
+                                      f"{PAIRS_RANGE.text()}.")
 @click.option("--kind", type=click.Choice(["pairs", "modes"]), default="pairs", show_default=True,
               help="Truncation: N pole-zero pairs (Eq. 25) or N modal terms (Eq. 26).")
-@click.option("--ki-min", type=float, default=0.1, show_default=True)
-@click.option("--ki-max", type=float, default=200.0, show_default=True)
+@number_option("--ki-min", rng=KI_RANGE, default=0.1, help="Lower end of the k_I search.")
+@number_option("--ki-max", rng=KI_RANGE, default=200.0, help="Upper end of the k_I search.")
+@force_option
 @arm_options
-def design_cmd(k, modes, kind, ki_min, ki_max, arm, as_json):
-    """The k_I maximising the stability degree (exact and N-pair truncations); what 7.533 is."""
+def design_cmd(k, modes, kind, ki_min, ki_max, force, arm, as_json):
+    """The k_I maximising the stability degree (exact and N-pair truncations); what the paper's 7.533 is."""
+    from ..control.cost import design_cost
     from ..control.design import design_ki
 
+    if not ki_min < ki_max:
+        raise InputError(f"--ki-min must be < --ki-max, got {ki_min:g} and {ki_max:g}", "--ki-min")
+    if k >= 0.5:  # no stabilising gain: say so before estimating anything
+        from ..control.regime import k_regime
+
+        raise InputError(f"--k {k:g} >= 1/2: {k_regime(k)[2]}; there is no stabilising k_I to design", "--k")
+    pairs = _flat(modes)
+    cost = within_budget(design_cost(k, pairs, (ki_min, ki_max), arm=arm), force=force,
+                         hint="lower --ki-max or the largest of --modes")
     _warn_k(k)
-    d = design_ki(k, pairs=_ints(modes, "modes"), kind=kind, ki_range=(ki_min, ki_max), arm=arm)
+    with status(cost, "designing k_I"):
+        d = design_ki(k, pairs=pairs, kind=kind, ki_range=(ki_min, ki_max), arm=arm)
     if as_json:
         emit(d.to_dict())
     else:  # the regime warning went to stderr (_warn_k)
         click.echo(str(dataclasses.replace(d, warnings=[])))
 
 
-@click.command("baseline")
-@click.option("--ki", "ki_values", type=str, multiple=True, help="Gains (repeatable); default 17 from 0.01 to 100.")
-@click.option("--radius", type=float, default=500.0, show_default=True)
+@click.command("baseline", short_help="Direct integral force feedback through G_lambda_tau (Eq. 16): unstable for "
+                                      "every gain.")
+@number_option("--ki", "ki_values", rng=KI_RANGE, multiple=True,
+               help="Gains (repeatable); default 17 from 0.01 to 100.")
+@number_option("--radius", rng=RADIUS_RANGE, default=500.0, help="List the poles with |s_hat| <= R.")
+@force_option
 @arm_options
-def baseline_cmd(ki_values, radius, arm, as_json):
+def baseline_cmd(ki_values, radius, force, arm, as_json):
     """Direct integral force feedback tau = (k_I l/s)(lambda_d - lambda) through G_lambda_tau (Eq. 16)."""
-    from ..control.baseline import baseline_study
+    import numpy as np
 
-    kis = [_ki(v) for v in ki_values] or None
-    b = baseline_study(kis, radius=radius, arm=arm)
+    from ..control.baseline import baseline_study
+    from ..control.cost import baseline_cost
+
+    kis = list(dict.fromkeys(ki_values)) or None
+    grid = np.geomspace(0.01, 100.0, 17) if kis is None else kis
+    cost = within_budget(baseline_cost(grid, radius, arm=arm), force=force, hint="lower --ki or --radius")
+    with status(cost, "computing the baseline loop"):
+        b = baseline_study(kis, radius=radius, arm=arm)
     if as_json:
         emit(b.to_dict())
     else:
         click.echo(str(b))
 
 
-@click.command("gain")
-@click.option("--k", type=KType(), default=0.4, show_default=True, help="Output weight k.")
+@click.command("gain", short_help="Fig. 4: the root locus in k_I, exact and N-pair truncations, with the stability "
+                                  "degree.")
+@click.option("--k", type=KType(), default=0.4, show_default=True, help=f"Output weight k. {_K_HELP}")
 @click.option("--out", "out", type=click.Path(dir_okay=False), required=True, help="Figure file (.png, .svg, .pdf).")
-@click.option("--ki-min", type=float, default=0.01, show_default=True)
-@click.option("--ki-max", type=float, default=1000.0, show_default=True)
-@click.option("--points", type=click.IntRange(2, 2000), default=61, show_default=True)
-@click.option("--pairs", "pairs", multiple=True, default=("1,2,6",), show_default=True,
-              help="Truncations to overlay (N pairs, repeatable or comma-separated).")
-@click.option("--radius", type=float, default=400.0, show_default=True)
+@number_option("--ki-min", rng=KI_RANGE, default=0.01, help="Smallest gain.")
+@number_option("--ki-max", rng=KI_RANGE, default=1000.0, help="Largest gain.")
+@number_option("--points", rng=POINTS_RANGE, default=61, help="Gains, log-spaced.")
+@click.option("--pairs", "pairs", type=NumberList(PAIRS_RANGE), multiple=True, default=("1,2,6",), show_default=True,
+              help=f"Truncations to overlay (N pairs, repeatable or comma-separated). Range: integers in "
+                   f"{PAIRS_RANGE.text()}.")
+@number_option("--radius", rng=RADIUS_RANGE, default=400.0, help="Exact poles drawn in |s_hat| <= R.")
+@force_option
 @arm_options
-def gain_cmd(k, out, ki_min, ki_max, points, pairs, radius, arm, as_json):
+def gain_cmd(k, out, ki_min, ki_max, points, pairs, radius, force, arm, as_json):
     """Fig. 4: root locus of the closed loop in k_I, exact and N-pair truncations, with the stability degree."""
     import numpy as np
 
+    from ..control.cost import locus_cost
     from ..control.locus import gain_root_locus
 
-    lo, hi = _ki(ki_min), _ki(ki_max)
-    if not lo < hi:
-        raise InputError(f"--ki-min must be < --ki-max, got {lo:g} and {hi:g}")
+    output_path(out, "--out", suffixes=FIGURE_SUFFIXES)
+    if not ki_min < ki_max:
+        raise InputError(f"--ki-min must be < --ki-max, got {ki_min:g} and {ki_max:g}", "--ki-min")
+    kis = np.geomspace(ki_min, ki_max, points)
+    npairs = _flat(pairs)
+    cost = within_budget(locus_cost(k, kis, npairs, radius, arm=arm), force=force,
+                         hint="lower --ki-max, --points, --radius or --pairs")
     _warn_k(k)
-    loc = gain_root_locus(k, np.geomspace(lo, hi, points), pairs=_ints(pairs, "pairs"), radius=radius, arm=arm)
-    fig = loc.figure()
+    with status(cost, "computing the root locus"):
+        loc = gain_root_locus(k, kis, pairs=npairs, radius=radius, arm=arm)
+        fig = loc.figure()
     save_figure(fig, out)
     if as_json:
         d = loc.to_dict()
@@ -136,4 +179,4 @@ def gain_cmd(k, out, ki_min, ki_max, points, pairs, radius, arm, as_json):
         emit(d)
     else:
         click.echo(loc.verdict())
-        click.echo(f"wrote {out}")
+    wrote(out, as_json=as_json)

@@ -4,8 +4,22 @@ from __future__ import annotations
 
 import click
 
-from ._common import KType, arm_options, emit
+from ..budget import Cost
+from ..fileio import FIGURE_SUFFIXES
+from ..ranges import BREAKAWAY_COUNT_RANGE, RADII_RANGE, RESIDUE_COUNT_RANGE, ZERO_PAIRS_RANGE
+from ._common import KType, arm_options, emit, force_option, number_option, output_path, within_budget, wrote
 from .rootlocus import rootlocus_group
+
+#: measured cost: seconds per breakaway, and per (m^2, k value) of the argument-principle counts
+MINPHASE_COST = {"per_breakaway": 6e-5, "per_radius2": 1e-4, "bytes_per_breakaway": 2000.0}
+
+
+def minphase_cost(count: int, radii: int) -> Cost:
+    """Estimated cost of ``flexarm minphase``: the breakaways and the zero counts on the regime grid."""
+    c = MINPHASE_COST
+    counts = c["per_radius2"] * len(REGIME_K) * sum(m * m for m in range(1, radii + 1))
+    return Cost(0.5 + c["per_breakaway"] * count + counts, c["bytes_per_breakaway"] * count,
+                f"{count} breakaways and zero counts up to radius m = {radii}")
 
 #: the regime grid of k (each regime of G_yu, its boundaries +- 1e-6) for the argument-principle counts
 REGIME_K = (-1000.0, -1.0, 0.0, 0.3, 0.5, "K-1e-6", "K+1e-6", 0.7, 0.95)
@@ -27,21 +41,24 @@ def _regime_counts(m: int) -> list[dict]:
     return out
 
 
-@click.command("minphase")
-@click.option("--count", type=click.IntRange(min=1, max=100_000), default=10, show_default=True,
-              help="Number of breakaways (double zeros with k < 1) to compute.")
+@click.command("minphase", short_help="Breakaways, the exact minimum-phase set of k and argument-principle zero "
+                                      "counts.")
+@number_option("--count", rng=BREAKAWAY_COUNT_RANGE, default=10,
+               help="Number of breakaways (double zeros with k < 1) to compute.")
 @click.option("--certified", is_flag=True, help="Add rigorous ball-arithmetic enclosures (python-flint arb).")
-@click.option("--radii", type=click.IntRange(min=0, max=50), default=6, show_default=True,
-              help="Argument-principle RHP zero counts in |beta| < c_2m for m = 1..RADII on the regime grid "
-                   "(0: skip).")
+@number_option("--radii", rng=RADII_RANGE, default=6,
+               help="Argument-principle RHP zero counts in |beta| < c_2m for m = 1..RADII on the regime grid "
+                    "(0: skip).")
+@force_option
 @arm_options
-def minphase_cmd(count, certified, radii, arm, as_json):
+def minphase_cmd(count, certified, radii, force, arm, as_json):
     """Breakaways, the exact minimum-phase set of k and the paper's claims (Sec. 2.2, Fig. 2, Table 1).
 
     The zeros of G_yu do not depend on the arm (Eq. 22 is dimensionless).
     """
     from ..analysis.minphase import minimum_phase_analysis, table1_revisited
 
+    within_budget(minphase_cost(count, radii), force=force, hint="lower --count or --radii")
     r = minimum_phase_analysis(count, certified=certified)
     d = r.to_dict()
     d["table1_revisited"] = table1_revisited()
@@ -52,11 +69,13 @@ def minphase_cmd(count, certified, radii, arm, as_json):
         return
     click.echo(str(r))
     if radii:
-        click.echo("\nRHP zeros in |s_hat| < c_2m^2 (argument principle, sector count / total - axis):")
+        click.echo(f"\nRHP zeros of G_yu in |s_hat| < c_2m^2, m = 1..{radii} (argument principle; each count "
+                   "checked as total - axis):")
+        click.echo(f"  {'k':<26} " + " ".join(f"{'m=' + str(m):>4}" for m in range(1, radii + 1)) + "   verdict")
         for row in d["zero_counts"]:
-            cells = " ".join(f"{c['rhp_sector']:>3}" for c in row["by_radius"])
+            cells = " ".join(f"{c['rhp_sector']:>4}" for c in row["by_radius"])
             ok = all(c["agree"] for c in row["by_radius"])
-            click.echo(f"  k = {row['k']:<22.16g} {cells}   {'agrees with the axis analysis' if ok else 'MISMATCH'}")
+            click.echo(f"  {row['k']:<26.16g} {cells}   {'agrees with the axis analysis' if ok else 'MISMATCH'}")
     bad = [e for e in d["table1_revisited"] if e["exact_verdict"] != "agrees"]
     click.echo("\nTable 1 entries the exact equation does not reproduce (with the 6-pair truncation):")
     for e in bad:
@@ -65,10 +84,9 @@ def minphase_cmd(count, certified, radii, arm, as_json):
         click.echo(f"  k = {e['k']}, n = {e['n']}: printed {e['paper_beta']:.3f}, exact {ex}, 6-pair {tr}")
 
 
-@click.command("passivity")
-@click.option("--k", "k", type=KType(), required=True, help="Output weight (finite, < 1).")
-@click.option("--count", type=click.IntRange(min=1, max=10_000), default=10, show_default=True,
-              help="Residues / interlacing checked for i = 1..COUNT.")
+@click.command("passivity", short_help="Is G_yu/s_hat passive at this k: residues, interlacing, a positive-real test.")
+@click.option("--k", "k", type=KType(), required=True, help="Output weight. Range: [-1e6, 1).")
+@number_option("--count", rng=RESIDUE_COUNT_RANGE, default=10, help="Residues / interlacing checked for i = 1..COUNT.")
 @arm_options
 def passivity_cmd(k, count, arm, as_json):
     """Is G_yu/s_hat passive (positive real) at this k? Residues, interlacing, PR test (Sec. 2.3)."""
@@ -81,9 +99,8 @@ def passivity_cmd(k, count, arm, as_json):
         click.echo(str(r))
 
 
-@click.command("zeros")
-@click.option("--pairs", type=click.IntRange(min=1, max=60), default=6, show_default=True,
-              help="Pole-zero pairs of the truncated Eq. (21).")
+@click.command("zeros", short_help="Fig. 2: the root locus of the zeros of G_yu in k, truncated and exact.")
+@number_option("--pairs", rng=ZERO_PAIRS_RANGE, default=6, help="Pole-zero pairs of the truncated Eq. (21).")
 @click.option("--exact", is_flag=True, help="Overlay the exact transcendental locus (Eq. 22).")
 @click.option("--out", "out", type=click.Path(dir_okay=False), default=None,
               help="Write the figure (.png, .svg or .pdf).")
@@ -93,8 +110,7 @@ def zeros_cmd(pairs, exact, out, arm, as_json):
     from ..analysis.minphase import fig2_figure, zeros_root_locus
     from ..fileio import save_figure
 
-    if out is not None and not out.lower().endswith((".png", ".svg", ".pdf")):
-        raise click.UsageError(f"--out must end in .png, .svg or .pdf, got {out!r}")
+    output_path(out, "--out", suffixes=FIGURE_SUFFIXES)
     loc = zeros_root_locus(pairs, exact)
     if out is not None:
         save_figure(fig2_figure(loc), out)
@@ -109,5 +125,4 @@ def zeros_cmd(pairs, exact, out, arm, as_json):
                 click.echo(f"{pairs}-pair breakaway: s_hat = +-{b['shat']:.6f}j at k = {b['k']:.6f}")
         for b in d["exact_breakaways"]:
             click.echo(f"exact breakaway:  s_hat = +-{b['shat']:.6f}j at k = {b['k']:.7f}")
-        if out is not None:
-            click.echo(f"figure written to {out}")
+    wrote(out, as_json=as_json)

@@ -4,10 +4,22 @@ from __future__ import annotations
 
 import click
 
+from ..budget import Cost
 from ..fileio import write_atomic
 from ..model.roots import FAMILIES, find_roots
 from ..model.tables import table1
-from ._common import KType, arm_options, emit
+from ..ranges import EPSILON_RANGE, ROOT_COUNT_RANGE, TABLE1_COUNT_RANGE
+from ._common import KType, arm_options, emit, force_option, number_option, output_path, within_budget, wrote
+
+#: measured cost of one root (find it, format it): seconds and bytes, text and JSON output
+ROOT_COST = {"text": (3e-6, 250.0), "json": (1.5e-5, 800.0)}
+
+
+def roots_cost(count: int, rows: int = 1, as_json: bool = False) -> Cost:
+    """Estimated cost of ``rows`` root families of ``count`` roots each, printed as text or JSON."""
+    sec, byt = ROOT_COST["json" if as_json else "text"]
+    n = count * rows
+    return Cost(0.2 + sec * n, byt * n, f"{n} roots{' as JSON' if as_json else ''}")
 
 
 def register(group: click.Group) -> None:
@@ -16,19 +28,24 @@ def register(group: click.Group) -> None:
     group.add_command(arm_cmd)
 
 
-@click.command("table1")
+@click.command("table1", short_help="Table 1: the zeros of G_yu, every printed entry checked against the exact roots.")
 @click.option("--k", "extra_k", type=KType(allow_minus_inf=True), multiple=True,
-              help="Extra k value (repeatable; k < 1 or -inf).")
-@click.option("--count", type=click.IntRange(min=1, max=100_000), default=6, show_default=True,
-              help="Number of columns (roots per k).")
+              help="Extra k value (repeatable). Range: [-1e6, 1) or -inf.")
+@number_option("--count", rng=TABLE1_COUNT_RANGE, default=6, help="Number of columns (roots per k).")
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False), default=None, help="Also write the table as CSV.")
+@force_option
 @arm_options
-def table1_cmd(extra_k, count, csv_path, arm, as_json):
+def table1_cmd(extra_k, count, csv_path, force, arm, as_json):
     """Table 1: the zeros omega_alpha_n(k) = beta_n^2 of G_yu, compared with the printed table.
 
     The roots do not depend on the arm (Eq. 22 is dimensionless); --params is
     accepted for uniformity.
     """
+    from .. import paper
+
+    output_path(csv_path, "--csv")
+    within_budget(roots_cost(count, len(paper.TABLE1) + len(extra_k), as_json or bool(csv_path)), force=force,
+                  hint="lower --count")
     t = table1(extra_k=extra_k, count=count)
     if csv_path:
         write_atomic(csv_path, t.to_csv())
@@ -36,17 +53,20 @@ def table1_cmd(extra_k, count, csv_path, arm, as_json):
         emit(t.to_dict())
     else:
         click.echo(str(t))
+    wrote(csv_path, as_json=as_json)
 
 
-@click.command("roots")
+@click.command("roots", short_help="A complete family of roots: output-zeros, force-zeros, clamped-pinned, pinned, "
+                                   "force-poles.")
 @click.argument("family", type=click.Choice(FAMILIES))
-@click.option("--count", type=click.IntRange(min=1, max=10_000_000), default=10, show_default=True,
-              help="Number of roots n = 1..N.")
-@click.option("--k", type=KType(allow_minus_inf=True), default=None, help="Output weight (output-zeros only).")
-@click.option("--epsilon", type=float, default=None,
-              help="Dimensionless hub inertia for force-poles (default: from the arm).")
+@number_option("--count", rng=ROOT_COUNT_RANGE, default=10, help="Number of roots n = 1..N.")
+@click.option("--k", type=KType(allow_minus_inf=True), default=None,
+              help="Output weight (output-zeros only). Range: [-1e6, 1) or -inf.")
+@number_option("--epsilon", rng=EPSILON_RANGE, default=None,
+               help="Dimensionless hub inertia for force-poles (default: from the arm).")
+@force_option
 @arm_options
-def roots_cmd(family, count, k, epsilon, arm, as_json):
+def roots_cmd(family, count, k, epsilon, force, arm, as_json):
     """Positive real roots of one family (complete, no root missed or repeated).
 
     FAMILY: output-zeros (N(beta,k)=0, needs --k), force-zeros (tan a + tanh a = 0),
@@ -56,6 +76,7 @@ def roots_cmd(family, count, k, epsilon, arm, as_json):
         raise click.UsageError("output-zeros needs --k (a real number < 1 or -inf)")
     if family == "force-poles" and epsilon is None:
         epsilon = arm.epsilon
+    within_budget(roots_cost(count, 1, as_json), force=force, hint="lower --count")
     rs = find_roots(family, count, k=k, epsilon=epsilon)
     if as_json:
         emit(rs.to_dict())
@@ -66,7 +87,7 @@ def roots_cmd(family, count, k, epsilon, arm, as_json):
                        "see --json 'not_real'.")
 
 
-@click.command("arm")
+@click.command("arm", short_help="The arm's parameters and the derived epsilon and T.")
 @arm_options
 def arm_cmd(arm, as_json):
     """Show the arm's parameters and derived epsilon = I_h/(rho l^3), T = sqrt(rho l^4/EI)."""

@@ -2,13 +2,30 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import click
 
-from ..fileio import save_figure, write_atomic
-from ..validation import InputError
-from ._common import KType, arm_options, console, emit, warn
+from ..fileio import FIGURE_SUFFIXES, save_figure, write_atomic
+from ..ranges import (
+    ANGLE_RANGE,
+    DT_RANGE,
+    ELEMENTS_RANGE,
+    FORCE_RANGE,
+    MODES_RANGE,
+    SIM_KI_RANGE,
+    T_END_RANGE,
+)
+from ._common import (
+    KType,
+    arm_options,
+    console,
+    emit,
+    force_option,
+    number_option,
+    output_path,
+    warn,
+    within_budget,
+    wrote,
+)
 
 #: above this many mode-samples (modes x samples x runs) a progress bar is shown
 PROGRESS_WORK = 2e7
@@ -16,14 +33,6 @@ PROGRESS_WORK = 2e7
 
 def register(group: click.Group) -> None:
     group.add_command(simulate_cmd)
-
-
-def _check_plot_path(path):
-    if path is None:
-        return
-    suffix = Path(path).suffix.lower()
-    if suffix not in (".png", ".svg", ".pdf"):
-        raise InputError(f"--plot file must end in .png, .svg or .pdf, got {str(path)!r}")
 
 
 def _progress_runner(work: float, enabled: bool):
@@ -47,34 +56,37 @@ def _progress_runner(work: float, enabled: bool):
     return bar()
 
 
-@click.command("simulate")
-@click.option("--k", type=KType(), default=0.4, show_default=True, help="Output weight k of Eq. (18), k < 1.")
-@click.option("--ki", type=float, default=7.533, show_default=True, help="Integral gain k_I of Eq. (28).")
-@click.option("--t-end", "t_end", type=float, default=2.0, show_default=True, help="Final time [s].")
+@click.command("simulate", short_help="Closed-loop time response (Figs. 5 and 6) with the modal, product or FE "
+                                      "engine.")
+@click.option("--k", type=KType(), default=0.4, show_default=True,
+              help="Output weight k of Eq. (18). Range: [-1e6, 1).")
+@number_option("--ki", rng=SIM_KI_RANGE, default=7.533, help="Integral gain k_I of Eq. (28) (0: open loop).")
+@number_option("--t-end", "t_end", rng=T_END_RANGE, default=2.0, help="Final time [s].")
 @click.option("--method", type=click.Choice(["modal", "product", "fem"]), default="modal", show_default=True,
               help="Engine: exact modal expansion, the paper's truncated products, or finite elements.")
-@click.option("--modes", type=int, default=128, show_default=True, help="Modes (modal) or pole-zero pairs (product).")
-@click.option("--elements", type=int, default=32, show_default=True, help="Finite elements (fem).")
+@number_option("--modes", rng=MODES_RANGE, default=128, help="Modes (modal) or pole-zero pairs (product).")
+@number_option("--elements", rng=ELEMENTS_RANGE, default=32, help="Finite elements (fem).")
 @click.option("--reference", default=None, metavar="EXPR|FILE",
               help="y_d(t) [N]: a formula in t (e.g. '1 - exp(-10*t)', the default) or a CSV file (t, y_d).")
-@click.option("--disturbance-theta", "delta_theta", type=float, default=0.0, show_default=True,
-              help="Fig. 6: initial joint-angle offset from the steady state [rad] (paper: -0.2).")
+@number_option("--disturbance-theta", "delta_theta", rng=ANGLE_RANGE, default=0.0,
+               help="Fig. 6: initial joint-angle offset from the steady state [rad] (paper: -0.2).")
 @click.option("--perturbation", type=click.Choice(["input-step", "bumpless", "smooth"]), default="input-step",
               show_default=True, help="Reading of the Fig. 6 offset (docs/simulation.md, section 6).")
-@click.option("--steady-lambda", "steady_lambda", type=float, default=None,
-              help="Start from the closed-loop steady state with this contact force [N].")
+@number_option("--steady-lambda", "steady_lambda", rng=FORCE_RANGE, default=None,
+               help="Start from the closed-loop steady state with this contact force [N].")
 @click.option("--disturbance", "disturbance", default=None, metavar="EXPR|FILE",
               help="Additive input disturbance d(t) [N m] at the plant input.")
-@click.option("--dt", type=float, default=None, help="Output step [s] (default min(1 ms, t_end/1000)).")
+@number_option("--dt", rng=DT_RANGE, default=None, help="Output step [s] (default min(1 ms, t_end/1000)).")
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False), default=None, help="Write the signals as CSV.")
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), default=None,
               help="Save the Fig. 5/6 three-panel figure (.png, .svg, .pdf).")
 @click.option("--compare", is_flag=True, help="Run all three engines on the case and print their largest differences.")
 @click.option("--no-error-estimate", "no_estimate", is_flag=True,
               help="Skip the runs at doubled/halved resolution (faster; no error estimate).")
+@force_option
 @arm_options
 def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, perturbation, steady_lambda,
-                 disturbance, dt, csv_path, plot_path, compare, no_estimate, arm, as_json):
+                 disturbance, dt, csv_path, plot_path, compare, no_estimate, force, arm, as_json):
     """Closed-loop time response: contact force, joint torque, root moment, joint angle.
 
     Defaults reproduce Fig. 5 (y_d = 1 - exp(-10 t), k = 0.4, k_I = 7.533, 0..2 s).
@@ -83,14 +95,21 @@ def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, 
     time, overshoot, peak torque, steady-state error), the contact-loss flag and the
     engine's error estimate (change when the resolution is doubled).
     """
-    from ..simulate import simulate, time_grid
+    from ..simulate import simulate, simulation_cost, time_grid
     from ..simulate.compare import compare_engines
 
-    _check_plot_path(plot_path)
+    output_path(csv_path, "--csv")
+    output_path(plot_path, "--plot", suffixes=FIGURE_SUFFIXES)
+    if (compare or method == "fem") and ki == 0:
+        raise click.UsageError("--ki 0 (the open loop) needs the modal or product engine, without --compare")
     times = time_grid(t_end, dt)  # checks t_end and dt first
     case = dict(k=k, ki=ki, arm=arm, reference=reference, modes=modes, elements=elements, t=times,
                 steady_lambda=steady_lambda, delta_theta=delta_theta, perturbation=perturbation,
                 disturbance=disturbance, estimate_error=not no_estimate)
+    cost = simulation_cost(method, modes=modes, elements=elements, samples=times.size,
+                           estimate_error=not no_estimate, compare=compare)
+    within_budget(cost, force=force, hint="lower --modes/--elements, raise --dt, shorten --t-end or pass "
+                                          "--no-error-estimate")
     runs = 3.5 if not no_estimate else 1.0
     work = (modes if method != "fem" else 4 * elements) * times.size * runs * (3 if compare else 1)
     with _progress_runner(work, not as_json) as prog:
@@ -127,3 +146,4 @@ def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, 
                 click.echo(f"  {pair:<15} " + "  ".join(f"{key} {v:.3e}" for key, v in diffs.items()))
     for w in res.warnings:
         warn(w)
+    wrote(csv_path, plot_path, as_json=as_json)

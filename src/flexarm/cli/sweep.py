@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import click
 
+from ..ranges import CHUNK_SIZE_RANGE, SAMPLES_RANGE, SEED_RANGE, WORKERS_RANGE
 from ..validation import InputError
-from ._common import arm_options, emit
+from ._common import arm_options, emit, force_option, number_option, output_path, within_budget
 
 #: CLI options for parameters: option name -> canonical parameter
 _PARAM_OPTIONS = {
@@ -36,40 +37,44 @@ def _param_options(func):
     return func
 
 
-@click.command("sweep")
+@click.command("sweep", short_help="Grid and Monte-Carlo studies of the exact closed loop, on Dask.")
 @click.option("--spec", "spec_path", type=click.Path(dir_okay=False), default=None,
               help="Study file (TOML, [sweep] table; see docs/robustness.md). CLI values override it.")
 @_param_options
-@click.option("--samples", type=int, default=None, help="Monte Carlo: number of samples (distributions from "
-              "--dist or the spec).")
-@click.option("--seed", type=int, default=None, help="Monte Carlo: seed (default 0).")
+@number_option("--samples", rng=SAMPLES_RANGE, default=None,
+               help="Monte Carlo: number of samples (distributions from --dist or the spec).")
+@number_option("--seed", rng=SEED_RANGE, default=None, help="Monte Carlo: seed (default 0).")
 @click.option("--dist", "dists", multiple=True, metavar="NAME=KIND:A:B",
               help="Monte-Carlo distribution, repeatable: normal:MEAN:STD[:LOW:HIGH], uniform:LOW:HIGH, "
                    "lognormal:MEDIAN:SIGMA, loguniform:LOW:HIGH.")
-@click.option("--chunk-size", type=int, default=None, help="Points per chunk (default from the study size).")
+@number_option("--chunk-size", rng=CHUNK_SIZE_RANGE, default=None, help="Points per chunk (default from the study "
+                                                                       "size).")
 @click.option("--metric", "metrics", multiple=True, help="Extra metric (repeatable): response "
               "(overshoot, settling time, peak torque from flexarm.simulate).")
 @click.option("--out", "out", type=click.Path(file_okay=False), default=None,
               help="Output directory: chunks (Parquet), manifest, results.parquet, summary.json, figures.")
 @click.option("--resume", is_flag=True, help="Continue the study in --out (same spec), computing missing chunks.")
 @click.option("--scheduler", default=None, metavar="ADDRESS", help="Existing Dask scheduler (used unchanged).")
-@click.option("--workers", type=int, default=None, help="Workers of the local cluster (default: the cores).")
+@number_option("--workers", rng=WORKERS_RANGE, default=None, help="Workers of the local cluster (default: the cores).")
 @click.option("--threads", "threads", is_flag=True, help="Local cluster: one in-process worker with threads "
               "(default: processes, measured faster for this workload).")
 @click.option("--serial", is_flag=True, help="No Dask: run the chunks in this process.")
 @click.option("--no-figures", is_flag=True, help="Do not write figures.")
 @click.option("--no-progress", is_flag=True, help="No progress bar on stderr.")
+@force_option
 @arm_options
 def sweep_cmd(spec_path, samples, seed, dists, chunk_size, metrics, out, resume, scheduler, workers, threads, serial,
-              no_figures, no_progress, arm, as_json, **param_ranges):
+              no_figures, no_progress, force, arm, as_json, **param_ranges):
     """Grid or Monte-Carlo study of the exact closed loop (stability degree over all modes) on Dask.
 
     Examples: `flexarm sweep --k 0.3:0.6:31 --ki 1:20:39 --out study`;
     `flexarm sweep --dist inertia_error_ratio=normal:0:0.02 --samples 10000 --seed 1 --out mc`.
     """
+    import os
+
     from ..model.arm import PAPER_ARM
     from ..study.runner import SweepError, run_study
-    from ..study.spec import load_spec
+    from ..study.spec import estimate_cost, load_spec
 
     ranges = {}
     for opt, canon in _PARAM_OPTIONS.items():
@@ -93,12 +98,14 @@ def sweep_cmd(spec_path, samples, seed, dists, chunk_size, metrics, out, resume,
     spec = load_spec(spec_path, arm=arm_given, overrides=overrides)
     if resume and out is None:
         raise InputError("--resume needs --out DIR (the study to continue)")
-    if workers is not None and workers < 1:
-        raise InputError(f"--workers must be an integer >= 1, got {workers}")
+    output_path(out, "--out", directory=True)
     if scheduler and (threads or workers):
         raise InputError("--scheduler uses an existing cluster unchanged: drop --workers/--threads")
     if serial and (scheduler or threads or workers):
         raise InputError("--serial runs without Dask: drop --scheduler/--workers/--threads")
+    cores = 1 if serial else (workers or os.cpu_count() or 1)
+    within_budget(estimate_cost(spec, workers=cores), force=force, study=True,
+                  hint="use fewer points or smaller gains (the study can be interrupted and resumed)")
     try:
         res = run_study(spec, out, executor="serial" if serial else "dask", scheduler=scheduler, workers=workers,
                         processes=False if threads else None, resume=resume, progress=not no_progress,
@@ -109,5 +116,10 @@ def sweep_cmd(spec_path, samples, seed, dists, chunk_size, metrics, out, resume,
         emit(res.summary())
     else:
         click.echo(str(res))
-        if out:
-            click.echo(f"wrote {out}/results.parquet, summary.json" + ("" if no_figures else ", figures/"))
+    if out:
+        click.echo(f"wrote {out}/results.parquet, summary.json" + ("" if no_figures else ", figures/"), err=as_json)
+    failed = res.failed_points
+    if failed:
+        click.echo(f"Error: {len(failed)} of {len(res)} points failed (their metrics are NaN, the reason is in the "
+                   f"'error' column and in summary.json): {failed[0]['error']}", err=True)
+        raise click.exceptions.Exit(1)

@@ -172,7 +172,8 @@ def baseline_study(ki_values=None, *, radius: float = 500.0, arm: Arm = PAPER_AR
         raise InputError("ki_values must not be empty")
     plant = LambdaTauPlant(arm)
     res = [closed_loop_poles(plant, x, radius=radius, arm=arm) for x in ki]
-    max_re = np.array([np.max(r.s_hat.real) for r in res])
+    # the largest real part in the disc (without poles in it, that of all poles: minus the stability degree)
+    max_re = np.array([np.max(r.s_hat.real) if len(r) else -r.stability_degree.value for r in res])
     unstable = np.array([int(2 * np.sum((r.s_hat.real > 0) & (r.s_hat.imag > 0)) + np.sum((r.s_hat.real > 0)
                                                                                           & (r.s_hat.imag == 0)))
                          for r in res])

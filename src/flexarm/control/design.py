@@ -20,7 +20,8 @@ from scipy.optimize import minimize_scalar
 
 from .. import paper
 from ..model.arm import PAPER_ARM, Arm
-from ..validation import InputError, check_count, check_k
+from ..ranges import PAIRS_RANGE
+from ..validation import InputError, check_k
 from .plant import truncated_plant
 from .regime import check_ki, k_regime
 from .stability import stability_degree
@@ -137,7 +138,7 @@ def design_ki(k: float, *, pairs=(1, 2, 4, 6), kind: str = "pairs", ki_range=(0.
     lo, hi = (check_ki(v) for v in ki_range)
     if not lo < hi:
         raise InputError(f"ki_range must be increasing, got {ki_range!r}")
-    pairs = [check_count("pairs", p, maximum=2000) for p in pairs]
+    pairs = [PAIRS_RANGE.check("pairs", p) for p in pairs]
     _, passive, msg = k_regime(k)
     warns = [msg] if msg else []
     if k >= 0.5:

@@ -16,7 +16,8 @@ import numpy as np
 
 from ..model.arm import PAPER_ARM, Arm
 from ..model.roots import output_zero_roots
-from ..validation import InputError, check_count, check_k, check_positive
+from ..ranges import PAIRS_RANGE, RADIUS_RANGE
+from ..validation import InputError, check_k
 from .plant import truncated_plant
 from .poles import closed_loop_poles
 from .regime import K_PASSIVE, check_ki
@@ -167,8 +168,8 @@ def gain_root_locus(k: float, ki_values=None, *, pairs=(1, 2, 6), radius: float 
     ki = np.sort(np.array([check_ki(x) for x in np.atleast_1d(ki_values)], dtype=float))
     if ki.size == 0:
         raise InputError("ki_values must not be empty")
-    radius = check_positive("radius", radius)
-    pairs = [check_count("pairs", N, maximum=2000) for N in pairs]
+    radius = RADIUS_RANGE.check("radius", radius)
+    pairs = [PAIRS_RANGE.check("pairs", N) for N in pairs]
     exact = [closed_loop_poles(k, x, radius=radius, arm=arm) for x in ki]
     sd = np.array([r.stability_degree.value for r in exact])
     trunc, tsd = {}, {}

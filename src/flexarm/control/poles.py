@@ -26,7 +26,8 @@ import numpy as np
 
 from ..analysis.contour import ContourError, circle, rectangle, winding_number
 from ..model.arm import PAPER_ARM, Arm
-from ..validation import check_count, check_positive
+from ..ranges import RADIUS_RANGE
+from ..validation import check_count
 from .continuation import PoleCountError, characteristic, mode_poles, newton, relative_residual
 from .highmodes import yu_asymptotic_decay, yu_mode_constants
 from .plant import YuPlant, as_plant
@@ -257,7 +258,7 @@ def closed_loop_poles(plant_or_k, ki: float, *, radius: float = 2000.0, arm: Arm
     """
     plant = as_plant(plant_or_k, arm)
     ki = check_ki(ki)
-    radius = check_positive("radius", radius)
+    radius = RADIUS_RANGE.check("radius", radius)
     T = getattr(getattr(plant, "arm", arm), "T", arm.T)
     msgs = _plant_warnings(plant)
     nmax = plant.mode_count(radius * 1.05 + 4.0 * ki * plant.length * 2.0 + 50.0) + 2

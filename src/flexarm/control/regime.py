@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 
-from ..validation import InputError, check_finite, check_k
+from ..validation import KI_RANGE, check_k
 
 __all__ = ["K_MINIMUM_PHASE", "K_PASSIVE", "check_ki", "k_regime"]
 
@@ -31,11 +31,8 @@ K_PASSIVE = 0.5
 
 
 def check_ki(ki) -> float:
-    """The integral gain k_I of Eq. (28): finite and > 0."""
-    x = check_finite("k_I", ki)
-    if x <= 0:
-        raise InputError(f"k_I must be > 0 (the integral gain of Eq. 28), got {ki!r}")
-    return x
+    """The integral gain k_I of Eq. (28): a number in :data:`flexarm.validation.KI_RANGE` (``[1e-6, 1e6]``)."""
+    return KI_RANGE.check("k_I", ki)
 
 
 def k_regime(k: float) -> tuple[bool, bool, str | None]:

@@ -11,18 +11,16 @@ Steps are registered in order in a :class:`StepList` (the study is
 records each step's wall time. A step that raises is marked ``"failed"`` with
 its error and traceback; the other steps still run and keep their results.
 :func:`write_report` writes ``index.html``, ``results.json``, ``tables/*.csv``
-and ``figures/*.png|svg`` into a temporary sibling directory and swaps it into
-place at the end, so an interrupted run never leaves a half-written report
-and never loses the previous one. A directory that exists, is not empty and
-was not written by a previous report (no :data:`MARKER` file, or files the
-previous report did not write) is refused, never overwritten.
+and ``figures/*.png|svg`` into a temporary sibling directory and moves them
+into place at the end, so an interrupted run never leaves a half-written
+report and never loses the previous one. It replaces only what the previous
+report wrote (the files its :data:`MARKER` lists): a directory that exists,
+is not empty and holds anything else -- a file, a sub-directory, a symbolic
+link -- is refused, naming it, and never touched.
 """
 
 from __future__ import annotations
 
-import csv
-import ctypes
-import ctypes.util
 import datetime as _dt
 import io
 import json
@@ -31,21 +29,19 @@ import multiprocessing
 import os
 import pickle
 import platform
-import re
 import shutil
-import sys
 import time
 import traceback
 import uuid
 import warnings
 from concurrent.futures import Future, ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
-from ..model.arm import PAPER_ARM, Arm
-from .claims import FINDING, VERDICTS, Claim
 from ..fileio import json_ready
+from ..model.arm import PAPER_ARM, Arm
 from ..validation import InputError
+from .claims import FINDING, VERDICTS, Claim
 from .step import Context, Plot, Step, StepRecord, StepResult, Table, _check_name
 
 __all__ = [
@@ -435,7 +431,7 @@ def run_report(arm: Arm = PAPER_ARM, *, quick: bool = False, certified: bool = F
 
 def _marker_files(out: Path) -> list | None:
     m = out / MARKER
-    if not m.is_file():
+    if m.is_symlink() or not m.is_file():
         return None
     try:
         data = json.loads(m.read_text(encoding="utf-8"))
@@ -447,14 +443,50 @@ def _marker_files(out: Path) -> list | None:
     return [str(f) for f in files]
 
 
+def _report_dirs(files) -> set:
+    """The sub-directories a report with these files creates (``tables``, ``figures``, ...)."""
+    out = set()
+    for f in files:
+        parts = Path(f).parts[:-1]
+        for i in range(1, len(parts) + 1):
+            out.add(str(Path(*parts[:i])))
+    return out
+
+
+def _foreign_entries(out: Path, files) -> list:
+    """What in ``out`` the previous report did not write: files, sub-directories, symbolic links, others.
+
+    Returns ``[(relative path, what)]``; a listed file that is now a link or a directory counts too.
+    """
+    known = set(files) | {MARKER}
+    dirs = _report_dirs(files)
+    found = []
+    for root, dnames, fnames in os.walk(out, followlinks=False):
+        for name in sorted(dnames) + sorted(fnames):
+            p = Path(root) / name
+            rel = str(p.relative_to(out))
+            if p.is_symlink():
+                found.append((rel, "a symbolic link"))
+            elif p.is_dir():
+                if rel not in dirs:
+                    found.append((rel, "a directory"))
+            elif not p.is_file():
+                found.append((rel, "a special file"))
+            elif rel not in known:
+                found.append((rel, "a file"))
+        dnames[:] = [d for d in dnames if not (Path(root) / d).is_symlink()]
+    return found
+
+
 def check_out_dir(out) -> Path:
     """Check that ``out`` may be (re)written; raise :class:`InputError` otherwise.
 
     Allowed: a path that does not exist, an empty directory, or a directory
-    written by a previous report (its :data:`MARKER` lists every file in it).
-    Refused: a file, a non-empty directory without the marker, a report
-    directory holding files the report did not write, the current directory
-    or one of its parents.
+    written by a previous report holding nothing else (its :data:`MARKER` lists
+    every file it wrote). Refused, naming the path: a file, a symbolic link, a
+    non-empty directory without the marker, a report directory holding any
+    file, sub-directory, symbolic link or special file the report did not
+    write, the current directory or one of its parents. Nothing is touched.
     """
     out = Path(out)
     label = str(out)
@@ -468,47 +500,38 @@ def check_out_dir(out) -> Path:
         if res == cwd or res in cwd.parents:
             raise InputError(f"--out {label!r} is the current directory or contains it; choose a subdirectory "
                              "such as 'report'")
-        entries = list(out.iterdir())
+        try:
+            entries = list(out.iterdir())
+        except OSError as e:
+            raise InputError(f"--out {label!r} cannot be read: {e.strerror or e}") from None
         if not entries:
             return out
         files = _marker_files(out)
         if files is None:
             raise InputError(f"--out {label!r} is an existing directory that is not a flexarm report (no valid "
                              f"{MARKER} marker); refusing to overwrite it: choose a new or empty directory")
-        known = set(files) | {MARKER}
-        extra = sorted(str(p.relative_to(out)) for p in out.rglob("*")
-                       if not p.is_dir() and str(p.relative_to(out)) not in known)
+        extra = _foreign_entries(out, files)
         if extra:
-            shown = ", ".join(extra[:5]) + (" ..." if len(extra) > 5 else "")
-            raise InputError(f"--out {label!r} holds files that the previous report did not write ({shown}); "
-                             "refusing to delete them: move them away or choose another directory")
+            shown = ", ".join(f"{what} {str(out / rel)!r}" for rel, what in extra[:5]) + \
+                (f" and {len(extra) - 5} more" if len(extra) > 5 else "")
+            raise InputError(f"--out {label!r} holds what the previous report did not write ({shown}); refusing "
+                             "to touch it: move it away or choose another directory")
     return out
 
 
-def _exchange(a: Path, b: Path) -> bool:
-    """Atomically exchange two directories (Linux renameat2 RENAME_EXCHANGE); False if unsupported."""
-    if not sys.platform.startswith("linux"):
-        return False
-    try:
-        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
-        fn = libc.renameat2
-    except (OSError, AttributeError):
-        return False
-    fn.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint]
-    at_fdcwd, rename_exchange = -100, 2
-    rc = fn(at_fdcwd, os.fsencode(str(a)), at_fdcwd, os.fsencode(str(b)), rename_exchange)
-    return rc == 0
-
-
 def write_report(report: Report, out) -> Path:
-    """Write the report into directory ``out``, replacing a previous report atomically.
+    """Write the report into directory ``out``, replacing only what a previous report wrote there.
 
     Layout: ``index.html``, ``results.json``, ``tables/<step>-<name>.csv``,
-    ``figures/<step>-<name>.png|svg`` and the :data:`MARKER` file. Everything
-    is written into a temporary sibling directory first; only when it is
-    complete does it take the place of ``out`` (an atomic exchange on Linux,
-    two renames elsewhere), so an interrupted run leaves the previous report
-    untouched.
+    ``figures/<step>-<name>.png|svg`` and the :data:`MARKER` file (the list of
+    files written). Everything is written into a temporary sibling directory
+    first, so an interrupted run leaves the previous report untouched. Then,
+    after :func:`check_out_dir` once more (anything that appeared in ``out``
+    meanwhile is refused, naming it, and nothing is replaced), the new files
+    are moved in one by one (``os.replace``), the previous report's files that
+    the new one does not have are removed, and the marker is rewritten -- no
+    other file, directory or link in ``out`` is ever removed. A new ``out`` is
+    renamed into place whole.
     """
     from .html import render_html
 
@@ -545,25 +568,46 @@ def write_report(report: Report, out) -> Path:
         marker = {"generator": "flexarm reproduce", "schema": SCHEMA, "created": report.created,
                   "files": sorted(files)}
         (stage / MARKER).write_text(json.dumps(marker, indent=2) + "\n", encoding="utf-8")
-        _swap_into_place(stage, out)
-    except BaseException:
-        shutil.rmtree(stage, ignore_errors=True)
-        raise
+        _commit(stage, out, marker)
+    except OSError as e:
+        raise InputError(f"cannot write the report in {str(out)!r}: {e.strerror or e}") from None
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)  # our own staging directory (empty after a commit)
     return out
 
 
-def _swap_into_place(stage: Path, out: Path) -> None:
+def _commit(stage: Path, out: Path, marker: dict) -> None:
+    """Move the staged report into ``out``: whole if ``out`` is new, else file by file (see :func:`write_report`)."""
     if not out.exists():
-        os.rename(stage, out)
-        return
-    if _exchange(stage, out):
-        shutil.rmtree(stage, ignore_errors=True)  # stage now holds the previous report
-        return
-    old = out.parent / f".{out.name}.old-{os.getpid()}-{uuid.uuid4().hex[:8]}"
-    os.rename(out, old)
-    try:
-        os.rename(stage, out)
-    except BaseException:
-        os.rename(old, out)
-        raise
-    shutil.rmtree(old, ignore_errors=True)
+        try:
+            os.rename(stage, out)
+            return
+        except OSError:  # created meanwhile: check it like any other
+            pass
+    check_out_dir(out)  # anything that appeared during the computation is refused, nothing is replaced
+    old = _marker_files(out) or []
+    new = list(marker["files"])
+    union = dict(marker, files=sorted(set(old) | set(new)))
+    # while files move, the marker lists the old and the new ones: an interruption leaves a directory that the next
+    # run recognises as a report
+    _write_marker(out, union)
+    for rel in sorted(_report_dirs(new)):
+        (out / rel).mkdir(exist_ok=True)
+    for rel in new:
+        os.replace(stage / rel, out / rel)
+    for rel in sorted(set(old) - set(new)):
+        p = out / rel
+        if p.is_file() and not p.is_symlink():
+            p.unlink()
+    for rel in sorted(_report_dirs(old) - _report_dirs(new), key=len, reverse=True):
+        try:
+            (out / rel).rmdir()  # only if empty
+        except OSError:
+            pass
+    _write_marker(out, marker)
+
+
+def _write_marker(out: Path, marker: dict) -> None:
+    tmp = out / f".{MARKER}.tmp-{os.getpid()}"
+    tmp.write_text(json.dumps(marker, indent=2) + "\n", encoding="utf-8")
+    os.replace(tmp, out / MARKER)

@@ -34,7 +34,19 @@ import numpy as np
 
 from ..model.arm import PAPER_ARM, Arm
 from ..model.static import static_solution
-from ..validation import InputError, check_count, check_finite, check_k
+from ..ranges import (
+    ANGLE_RANGE,
+    DT_RANGE,
+    ELEMENTS_RANGE,
+    FORCE_RANGE,
+    MAX_SAMPLES,
+    MODES_RANGE,
+    MOMENT_RANGE,
+    SIM_KI_RANGE,
+    T_END_RANGE,
+)
+from ..validation import KI_RANGE, InputError, NotFiniteError, check_finite, check_k
+from .cost import simulation_cost
 from .engine import closed_loop_response
 from .initial import READINGS, InitialState, modal_initial
 from .metrics import contact_check, peak, step_metrics
@@ -72,32 +84,30 @@ __all__ = [
     "ramp",
     "samples",
     "simulate",
+    "simulation_cost",
     "sinusoid",
     "step",
     "time_grid",
 ]
 
 METHODS = ("modal", "product", "fem")
-MAX_MODES = 10_000
-MAX_SAMPLES = 5_000_000
+MAX_MODES = int(MODES_RANGE.hi)
 _ESTIMATED = ("lambda", "y", "u", "tau", "theta", "shear", "theta_dot", "theta_ddot")
 
 
 def time_grid(t_end, dt=None) -> np.ndarray:
     """Output times 0..t_end [s] with step <= dt (default min(1 ms, t_end/1000)), t_end included."""
-    t_end = check_finite("t_end", t_end)
-    if t_end <= 0:
-        raise InputError(f"t_end must be > 0 s, got {t_end:g}")
+    t_end = T_END_RANGE.check("t_end", t_end)
     if dt is None:
         dt = min(1e-3, t_end / 1000)
-    dt = check_finite("dt", dt)
-    if dt <= 0:
-        raise InputError(f"dt must be > 0 s, got {dt:g}")
+    dt = DT_RANGE.check("dt", dt)
     if dt > t_end:
-        raise InputError(f"dt must be <= t_end = {t_end:g} s, got {dt:g}")
-    n = math.ceil(t_end / dt - 1e-9)
-    if n + 1 > MAX_SAMPLES:
-        raise InputError(f"t_end/dt = {t_end / dt:.3g} gives more than {MAX_SAMPLES} samples; increase dt")
+        raise InputError(f"dt must be <= t_end = {t_end:g} s, got {dt:g}", "dt")
+    ratio = t_end / dt
+    if ratio + 1 > MAX_SAMPLES:
+        raise InputError(f"dt = {dt:g} s gives t_end/dt = {ratio:.3g} samples, more than {MAX_SAMPLES}; increase dt "
+                         "or shorten t_end", "dt")
+    n = math.ceil(ratio - 1e-9)
     return np.linspace(0.0, t_end, n + 1)
 
 
@@ -115,11 +125,35 @@ def _check_times(t):
 
 
 def _check_ki(ki, method):
-    x = check_finite("ki", ki)
-    if x < 0 or (method == "fem" and x == 0):
-        need = "> 0" if method == "fem" else ">= 0 (0 = open loop)"
-        raise InputError(f"ki must be {need}, got {ki!r}")
-    return x
+    if method == "fem":
+        return KI_RANGE.check("ki", ki)
+    return SIM_KI_RANGE.check("ki", ki)
+
+
+def _check_input(ref, times, name: str, rng) -> None:
+    """Every sample of a reference/disturbance on the output grid finite and in ``rng``, before any work."""
+    with np.errstate(all="ignore"):
+        v = np.asarray(ref(times), dtype=float)
+    bad = ~np.isfinite(v) | (v < rng.lo) | (v > rng.hi)
+    if np.any(bad):
+        i = int(np.argmax(bad))
+        raise InputError(f"{name} is {v[i]:.4g} {rng.unit} at t = {times[i]:.6g} s, outside {rng.text()} "
+                         f"{rng.unit} ({rng.why})", name)
+
+
+def _check_output(res, method: str, ki: float) -> None:
+    """A result that is not finite is an error naming the signal, when and why -- never data."""
+    for key in ("lambda", "tau", "theta", "y", "u", "shear", "theta_dot", "theta_ddot", "vxx0"):
+        v = np.asarray(res[key], dtype=float)
+        ok = np.isfinite(v)
+        if not np.all(ok):
+            i = int(np.argmin(ok))
+            t = float(res["t"][i])
+            sd = res.get("info", {}).get("stability_degree")
+            why = (f"the closed loop is unstable (growth rate {-sd:.4g} 1/s), so the response grows without bound"
+                   if sd is not None and sd < 0 else "the response or its input grows beyond floating point")
+            raise NotFiniteError(f"{key}(t) is not finite from t = {t:.6g} s ({method} engine): {why}; shorten "
+                                 "--t-end or change the input", key)
 
 
 def _positions(x, arm):
@@ -253,17 +287,17 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
     k = check_k(k)
     ki = _check_ki(ki, method)
     times = _check_times(t) if t is not None else time_grid(t_end, dt)
-    N = check_count("modes", modes, maximum=MAX_MODES)
-    E = check_count("elements", elements)
+    N = MODES_RANGE.check("modes", modes)
+    E = ELEMENTS_RANGE.check("elements", elements)
     if perturbation not in READINGS:
         raise InputError(f"perturbation must be one of {', '.join(READINGS)}, got {perturbation!r}")
-    dth = check_finite("delta_theta", delta_theta)
+    dth = ANGLE_RANGE.check("delta_theta", delta_theta)
     dI = check_finite("residual_inertia", residual_inertia)
     if dI != 0.0 and method != "fem":
         raise InputError("residual_inertia is modelled by the fem engine only (the transfer-function engines "
                          "assume the control law cancels the hub inertia exactly)")
     if steady_lambda is not None:
-        steady_lambda = check_finite("steady_lambda", steady_lambda)
+        steady_lambda = FORCE_RANGE.check("steady_lambda", steady_lambda)
     xs = _positions(x, arm)
     if xs is not None and method == "product":
         raise InputError("v(x, t) is not available from the product engine (the paper gives no product form "
@@ -285,6 +319,9 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
         ref = ref.sampled(times)
     if isinstance(dist, FunctionReference):
         dist = dist.sampled(times)
+    _check_input(ref, times, "reference", FORCE_RANGE)
+    if dist is not None:
+        _check_input(dist, times, "disturbance", MOMENT_RANGE)
 
     weights = [1.0, 2.0, 0.5] if estimate_error else [1.0]
     total = sum(weights)
@@ -335,7 +372,10 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
     lost_all = None
     if runs is not None:
         lost_all = [contact_check(r["t"], r["lambda"])["lost"] for r in runs if r is not None]
-    return _finish(method, arm, k, ki, ref, dist, main, resolution, est, cl_info, opts, xs, lost_all)
+    res = _finish(method, arm, k, ki, ref, dist, main, resolution, est, cl_info, opts, xs, lost_all)
+    _check_output({key: res[key] for key in ("t", "lambda", "tau", "theta", "y", "u", "shear", "theta_dot",
+                                             "theta_ddot", "vxx0")} | {"info": res.info}, method, ki)
+    return res
 
 
 def _finish(method, arm, k, ki, ref, dist, out, resolution, est, cl_info, opts, xs, lost_all=None):

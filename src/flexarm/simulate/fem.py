@@ -60,8 +60,11 @@ from ..validation import InputError, check_count, check_finite, check_k, check_p
 __all__ = [
     "FEModel",
     "MAX_ELEMENTS",
+    "POLE_RESOLUTION",
     "assemble",
+    "check_resolved",
     "closed_loop_matrices",
+    "fe_stable",
     "fe_closed_loop_poles",
     "fe_eigenvalues",
     "fe_transfer_function",
@@ -311,10 +314,51 @@ def _phi1(Z):
 # X_dyn(t_k + h) = e^{Ah} X_dyn(t_k) - phi1(Ah) P (r_{k+1} - r_k), exact. The outputs are
 # Dqs r + C X_dyn with Dqs = (static gain)/g0 on y_d (exact statics, no cancellation).
 
-def _propagate_diag(sys, X0, tb, R):
+#: relative size of the real part of a pole that floating point cannot tell from zero (|Re p| <= tol |p|)
+POLE_RESOLUTION = 1e-12
+
+
+def check_resolved(poles, elements: int) -> None:
+    """Refuse an FE model whose unresolved element modes would dominate the response.
+
+    The element modes above ``s_hat = (pi E / 2)^2`` (mode numbers beyond E/2) approximate no mode
+    of the beam, and their decay rates are small against ``|s_hat|``: with many elements the
+    computed eigenvalues of the closed loop put some of them in Re s > 0 by far more than
+    rounding (at 1024 elements Re s_hat = +4.7 at |s_hat| = 4e7 for the paper's loop, whose exact
+    stability degree is 0.934), and the propagated response grows without bound. Refused, with
+    :class:`InputError` naming ``elements``: an unresolved mode with Re s_hat above
+    :data:`POLE_RESOLUTION` ``|s_hat|`` when every resolved mode decays, or growing more than
+    twice as fast as the fastest resolved one when the loop itself is unstable.
+    """
+    lam = np.asarray(poles, dtype=complex)
+    w_res = (math.pi * elements / 2.0) ** 2
+    resolved = np.abs(lam.imag) <= w_res
+    top = float(np.max(lam.real[resolved])) if np.any(resolved) else -math.inf
+    un = np.flatnonzero(~resolved)
+    if un.size == 0:
+        return
+    excess = lam.real[un] - (0.0 if top < 0 else 2.0 * top) - POLE_RESOLUTION * np.abs(lam[un])
+    if np.any(excess > 0):
+        j = un[int(np.argmax(excess))]
+        raise InputError(f"elements = {elements}: the FE model's element modes above |s_hat| = {w_res:.3g} (mode "
+                         f"numbers beyond E/2) are not resolved in floating point: a computed pole at |s_hat| = "
+                         f"{abs(lam[j]):.3g} has Re s_hat = {lam[j].real:+.3g} while every resolved mode has Re "
+                         f"s_hat <= {top:+.3g}, so the response would be wrong; use fewer elements (512 or less) or "
+                         "the modal engine", "elements")
+
+
+def fe_stable(poles) -> bool:
+    """Every pole in Re s < 0, counting ``|Re p| <= POLE_RESOLUTION |p|`` as not resolved (not unstable)."""
+    lam = np.asarray(poles, dtype=complex)
+    return bool(np.all(lam.real < POLE_RESOLUTION * np.abs(lam)))
+
+
+def _propagate_diag(sys, X0, tb, R, elements=None):
     """Exact propagation of X_dyn in the eigenbasis of A. Returns outputs and diagnostics."""
     A, P, C, Dqs = sys["A"], sys["P"], sys["C"], sys["Dqs"]
     lam, V = sla.eig(A)
+    if elements is not None:
+        check_resolved(lam, elements)
     Vinv = sla.inv(V)
     cond = float(np.linalg.norm(V, 1) * np.linalg.norm(Vinv, 1))
     if not np.isfinite(cond) or cond > _COND_LIMIT:
@@ -609,12 +653,13 @@ def _run(arm, k, ki, t, yd, d, E, lam_ss, dth, dI, xb, propagator):
 
     out, diag = (None, {})
     if propagator in ("auto", "diag"):
-        out, diag = _propagate_diag(sys, X0, tb, R)
+        out, diag = _propagate_diag(sys, X0, tb, R, elements=E)
         if out is None and propagator == "diag":
             raise RuntimeError(f"closed-loop eigenvectors ill-conditioned (cond {diag['eigvec_cond']:.3g}); "
                                "use propagator='expm' or change elements")
     method = "diag"
     if out is None:
+        check_resolved(np.linalg.eigvals(sys["A"]), E)
         out, d2 = _propagate_expm(sys, X0, tb, R)
         diag.update(d2)
         method = "expm"
@@ -648,7 +693,8 @@ def _run(arm, k, ki, t, yd, d, E, lam_ss, dth, dI, xb, propagator):
         "eigvec_cond": diag.get("eigvec_cond"),
         "eig_residual": diag.get("eig_residual"),
         "max_real_pole": float(np.max(poles.real) / T),
-        "stable": bool(np.max(poles.real) < 0),
+        "stable": fe_stable(poles),
+        "pole_resolution": POLE_RESOLUTION,
         "spatial_order": SPATIAL_ORDER,
         "error_estimate": None,
     }

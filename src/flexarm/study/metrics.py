@@ -20,11 +20,14 @@ import numpy as np
 from ..model.arm import Arm
 from ..validation import InputError, check_count, check_finite
 
-__all__ = ["BASE_METRICS", "METRICS", "Metric", "evaluate_point", "metric_columns", "register_metric", "step_metrics"]
+__all__ = ["BASE_METRICS", "ERROR_COLUMN", "METRICS", "Metric", "evaluate_point", "metric_columns", "register_metric",
+           "step_metrics"]
 
 #: the exact metrics of every point, in the table's column order
 BASE_METRICS = ("minimum_phase", "passive", "stability_degree", "stability_degree_per_s", "stable", "attained",
                 "limited_by", "k_eff", "gain", "T")
+#: the last column of a result table: why a point failed ("" for the points that did not)
+ERROR_COLUMN = "error"
 
 
 @dataclass(frozen=True)
@@ -238,8 +241,8 @@ register_metric(Metric("response", ("overshoot", "settling_time", "peak_torque")
 
 
 def metric_columns(metrics) -> tuple:
-    """The metric columns of a result table: :data:`BASE_METRICS`, then those of each extra metric."""
+    """The metric columns of a result table: :data:`BASE_METRICS`, those of each extra metric, :data:`ERROR_COLUMN`."""
     cols = list(BASE_METRICS)
     for m in metrics:
         cols += list(METRICS[m].columns)
-    return tuple(cols)
+    return tuple(cols) + (ERROR_COLUMN,)

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import InputError, check_finite
+from ..ranges import ARM_RANGES, DELAY_RANGE, GAIN_RANGE, INERTIA_RATIO_RANGE, K_RANGE, KI_RANGE
+from ..validation import InputError, Range, parse_finite
 
 __all__ = [
     "ARM_PARAMS",
@@ -46,6 +47,11 @@ class Param:
     hi_open: bool
     default: float | None  # None: from the arm
 
+    @classmethod
+    def of(cls, name: str, unit: str, description: str, rng: Range, default: float | None) -> Param:
+        """The parameter with the valid range of :mod:`flexarm.ranges` (the same as the API's and the CLI's)."""
+        return cls(name, unit, description, rng.lo, rng.hi, rng.lo_open, rng.hi_open, default)
+
     def allowed(self) -> str:
         a = "(" if self.lo_open else "["
         b = ")" if self.hi_open else "]"
@@ -62,17 +68,17 @@ class Param:
 _INF = math.inf
 #: every parameter a study can vary or fix, by canonical name
 PARAMETERS: dict[str, Param] = {p.name: p for p in [
-    Param("k", "", "output weight of Eq. (18)", -_INF, 1.0, True, True, 0.4),
-    Param("ki", "", "integral gain k_I of Eq. (28)", 0.0, _INF, True, True, 7.533),
-    Param("rho", "kg/m", "mass per unit length", 0.0, _INF, True, True, None),
-    Param("length", "m", "link length l", 0.0, _INF, True, True, None),
-    Param("EI", "N m^2", "bending stiffness", 0.0, _INF, True, True, None),
-    Param("hub_inertia", "kg m^2", "hub inertia I_h", 0.0, _INF, True, True, None),
+    Param.of("k", "", "output weight of Eq. (18)", K_RANGE, 0.4),
+    Param.of("ki", "", "integral gain k_I of Eq. (28)", KI_RANGE, 7.533),
+    Param.of("rho", "kg/m", "mass per unit length", ARM_RANGES["rho"], None),
+    Param.of("length", "m", "link length l", ARM_RANGES["length"], None),
+    Param.of("EI", "N m^2", "bending stiffness", ARM_RANGES["EI"], None),
+    Param.of("hub_inertia", "kg m^2", "hub inertia I_h", ARM_RANGES["hub_inertia"], None),
     Param("delta_inertia", "kg m^2", "residual hub inertia I_h - I_h_hat (<= I_h)", -_INF, _INF, True, True, 0.0),
-    Param("inertia_error_ratio", "", "(I_h - I_h_hat)/I_h", -_INF, 1.0, True, False, 0.0),
-    Param("g_lambda", "", "contact-force sensor gain", 0.0, _INF, True, True, 1.0),
-    Param("g_shear", "", "root-shear sensor gain", 0.0, _INF, True, True, 1.0),
-    Param("delay", "s", "loop delay tau_d", 0.0, _INF, False, True, 0.0),
+    Param.of("inertia_error_ratio", "", "(I_h - I_h_hat)/I_h", INERTIA_RATIO_RANGE, 0.0),
+    Param.of("g_lambda", "", "contact-force sensor gain", GAIN_RANGE, 1.0),
+    Param.of("g_shear", "", "root-shear sensor gain", GAIN_RANGE, 1.0),
+    Param.of("delay", "s", "loop delay tau_d", DELAY_RANGE, 0.0),
     Param("damping", "", "Kelvin-Voigt damping, damping ratio of mode 1", 0.0, 0.05, False, False, 0.0),
 ]}
 _ALIASES = {"l": "length", "I_h": "hub_inertia", "Ih": "hub_inertia", "i_h": "hub_inertia", "ei": "EI",
@@ -133,7 +139,7 @@ def parse_range(name: str, text) -> Axis:
     if isinstance(text, (list, tuple)):
         if len(text) == 0:
             raise InputError(f"{name}: empty list of values")
-        return check_axis(Axis(name, tuple(check_finite(name, v) for v in text), "list"))
+        return check_axis(Axis(name, tuple(parse_finite(name, v) for v in text), "list"))
     if isinstance(text, dict):
         keys = set(text)
         if not {"start", "stop", "count"} <= keys or keys - {"start", "stop", "count", "spacing"}:
@@ -146,7 +152,7 @@ def parse_range(name: str, text) -> Axis:
         parts = [p.strip() for p in s.split(":")]
         if len(parts) not in (3, 4) or (len(parts) == 4 and parts[3] not in ("log", "linear", "lin")):
             raise InputError(f"{name}: a range is start:stop:count[:log], got {s!r}")
-        a, b = check_finite(f"{name} start", parts[0]), check_finite(f"{name} stop", parts[1])
+        a, b = parse_finite(f"{name} start", parts[0]), parse_finite(f"{name} stop", parts[1])
         try:
             n = int(parts[2])
             if str(n) != parts[2].lstrip("+"):
@@ -168,7 +174,7 @@ def parse_range(name: str, text) -> Axis:
     parts = [p.strip() for p in s.split(",")]
     if any(not p for p in parts):
         raise InputError(f"{name}: empty value in the list {s!r}")
-    return check_axis(Axis(name, tuple(check_finite(name, p) for p in parts), "list"))
+    return check_axis(Axis(name, tuple(parse_finite(name, p) for p in parts), "list"))
 
 
 def check_axis(ax: Axis) -> Axis:
@@ -180,7 +186,7 @@ def check_axis(ax: Axis) -> Axis:
     ok = p.contains(ax.values)
     if not np.all(ok):
         bad = ax.values[int(np.argmin(ok))]
-        what = "a non-positive value" if p.lo == 0 and p.lo_open and bad <= 0 else "a value"
+        what = "a non-positive value" if p.lo >= 0 and bad <= 0 and (p.lo > 0 or p.lo_open) else "a value"
         raise InputError(f"{ax.name}: the range contains {what} {bad:g} outside the allowed {p.allowed()}"
                          + (f" [{p.unit}]" if p.unit else ""))
     return ax
@@ -254,7 +260,7 @@ def parse_distribution(name: str, spec) -> Distribution:
         if kind not in _DISTS or len(parts) not in ((3, 5) if kind == "normal" else (3,)):
             raise InputError(f"{name}: a distribution is normal:MEAN:STD[:LOW:HIGH], uniform:LOW:HIGH, "
                              f"lognormal:MEDIAN:SIGMA or loguniform:LOW:HIGH, got {spec!r}")
-        vals = [check_finite(name, v) for v in parts[1:]]
+        vals = [parse_finite(name, v) for v in parts[1:]]
         d = {"dist": kind, _DISTS[kind][0]: vals[0], _DISTS[kind][1]: vals[1]}
         if len(vals) == 4:
             d.update(low=vals[2], high=vals[3])
@@ -269,9 +275,9 @@ def parse_distribution(name: str, spec) -> Distribution:
     if extra or ka not in spec or kb not in spec:
         raise InputError(f"{name}: {kind} needs {ka} and {kb}" + (" (optional low, high)" if kind == "normal" else "")
                          + f", got {sorted(spec)}")
-    a, b = check_finite(f"{name} {ka}", spec[ka]), check_finite(f"{name} {kb}", spec[kb])
-    low = check_finite(f"{name} low", spec.get("low", -1e308)) if "low" in spec else -math.inf
-    high = check_finite(f"{name} high", spec.get("high", 1e308)) if "high" in spec else math.inf
+    a, b = parse_finite(f"{name} {ka}", spec[ka]), parse_finite(f"{name} {kb}", spec[kb])
+    low = parse_finite(f"{name} low", spec.get("low", -1e308)) if "low" in spec else -math.inf
+    high = parse_finite(f"{name} high", spec.get("high", 1e308)) if "high" in spec else math.inf
     if kind in ("normal", "lognormal") and b <= 0:
         raise InputError(f"{name}: {kb} must be > 0, got {b:g}")
     if kind in ("uniform", "loguniform") and not a < b:
@@ -285,24 +291,27 @@ def parse_distribution(name: str, spec) -> Distribution:
     dist = Distribution(name, kind, a, b, low, high)
     p = PARAMETERS[name]
     lo, hi = dist.support()
-    if lo == -math.inf:
-        ok_lo = p.lo == -math.inf
-    elif p.lo_open:
-        ok_lo = lo > p.lo or (lo == p.lo and kind == "lognormal")  # lognormal never reaches 0
+    # only positivity (and non-negativity) is required of the support; the other bounds (k < 1, dI <= I_h,
+    # the ends of the ranges) are checked on the drawn samples
+    if p.lo < 0:
+        ok_lo = True
+    elif lo == -math.inf:
+        ok_lo = False
+    elif kind == "lognormal":
+        ok_lo = True  # never reaches 0
     else:
-        ok_lo = lo >= p.lo
-    if p.lo != 0:  # only positivity (and non-negativity) is required of the support; other bounds
-        ok_lo = True  # (k < 1, dI <= I_h, ratio <= 1, damping <= 0.05) are checked on the drawn samples
+        ok_lo = lo > 0 if (p.lo > 0 or p.lo_open) else lo >= 0
     if hi == math.inf:
         ok_hi = p.hi == math.inf
     else:
         ok_hi = hi < p.hi if p.hi_open else hi <= p.hi
     ok_hi = ok_hi or math.isinf(hi)
     if not (ok_lo and ok_hi):
-        what = "non-positive values" if (p.lo == 0 and p.lo_open and not ok_lo) else \
-            f"values outside the allowed {p.allowed()}"
+        positive = p.lo > 0 or (p.lo == 0 and p.lo_open)
+        what = "non-positive values" if (positive and not ok_lo) else ("negative values" if not ok_lo else
+                                                                       f"values outside the allowed {p.allowed()}")
         hint = " (use lognormal, uniform with low > 0, or a normal truncated with low > 0)" if not ok_lo and \
-            p.lo == 0 else " (truncate the normal with low/high, or use uniform)"
+            positive else " (truncate the normal with low/high, or use uniform)"
         raise InputError(f"{name}: {what} are possible under {kind}({_DISTS[kind][0]}={a:g}, "
                          f"{_DISTS[kind][1]}={b:g}" + (f", low={low:g}, high={high:g}" if kind == "normal" and
                                                        (math.isfinite(low) or math.isfinite(high)) else "")

@@ -18,7 +18,7 @@ import numpy as np
 from ..fileio import save_figure
 from ..validation import InputError, check_count
 from .figures import curve_figure, heatmap_figure, histogram_figure, stable_region_figure
-from .metrics import METRICS
+from .metrics import ERROR_COLUMN, METRICS
 from .params import COLUMNS, canonical_name
 from .spec import StudySpec
 
@@ -74,17 +74,36 @@ class SweepResult:
     def complete(self) -> bool:
         return not self.failures and len(self) == self.spec.n_points
 
+    @property
+    def failed_mask(self) -> np.ndarray:
+        """True for the computed points whose evaluation failed (their reason is in the ``error`` column)."""
+        err = self.table.get(ERROR_COLUMN)
+        if err is None or len(err) == 0:
+            return np.zeros(len(self), dtype=bool)
+        return np.array([bool(e) for e in err], dtype=bool)
+
+    @property
+    def failed_points(self) -> list:
+        """``[{"point", "error"}]`` for every point whose evaluation failed."""
+        m = self.failed_mask
+        return [{"point": int(p), "error": str(e)} for p, e in zip(self.table["point"][m], self.table[ERROR_COLUMN][m],
+                                                                    strict=True)]
+
     def column(self, name) -> np.ndarray:
         if name not in self.table:
             name = canonical_name(name)
         return self.table[name]
 
     def failure_probability(self, confidence: float = 0.95) -> dict:
-        """Fraction of points that are not stable, with the Wilson interval (Monte-Carlo estimate)."""
-        n = len(self)
+        """Fraction of points that are not stable, with the Wilson interval (Monte-Carlo estimate).
+
+        Points whose evaluation failed are left out (``n`` counts the evaluated ones).
+        """
+        ok = ~self.failed_mask
+        n = int(np.sum(ok))
         if n == 0:
             return {"n": 0}
-        f = int(np.sum(~self.table["stable"].astype(bool)))
+        f = int(np.sum(~self.table["stable"].astype(bool)[ok]))
         p, lo, hi = wilson_interval(f, n, confidence)
         return {"n": n, "failures": f, "probability": p, "ci_low": lo, "ci_high": hi, "confidence": confidence,
                 "method": "Wilson score interval", "failure": "stability degree <= 0 (not exponentially stable)"}
@@ -96,35 +115,42 @@ class SweepResult:
         mets = ["minimum_phase", "passive", "stability_degree", "stability_degree_per_s", "stable", "limited_by"]
         mets += [c for m in self.spec.metrics for c in METRICS[m].columns]
         n = len(self) if limit is None else min(limit, len(self))
+        failed = self.failed_mask
         out = []
         for i in range(n):
             row = {"point": int(self.table["point"][i])}
             for k in names + mets:
                 v = self.table[k][i]
                 row[k] = v.item() if hasattr(v, "item") else v
+            if failed[i]:
+                row[ERROR_COLUMN] = str(self.table[ERROR_COLUMN][i])
             out.append(row)
         return out
 
     def summary(self, points_limit: int = 200) -> dict:
-        sd = np.asarray(self.table["stability_degree"], dtype=float)
+        ok = ~self.failed_mask
+        sd = np.asarray(self.table["stability_degree"], dtype=float)[ok]
+        fp = self.failed_points
         d = {"study": self.spec.describe(), "spec_hash": self.spec_hash, "kind": self.spec.kind,
              "n_points": self.spec.n_points, "n_done": len(self), "n_chunks": self.spec.n_chunks,
-             "complete": self.complete, "failures": list(self.failures), "info": dict(self.info),
+             "complete": self.complete, "failures": list(self.failures), "n_failed_points": len(fp),
+             "failed_points": fp[:20], "info": dict(self.info),
              "units": "stability_degree in 1/T (s_hat = T s), stability_degree_per_s in 1/s",
              "parameters": {p: {"min": float(np.min(self.table[p])), "max": float(np.max(self.table[p]))}
                             for p in self.spec.varied} if len(self) else {},
              "fixed": dict(self.spec.fixed)}
-        if len(self):
-            stable = self.table["stable"].astype(bool)
+        if sd.size:
+            stable = self.table["stable"].astype(bool)[ok]
             d["metrics"] = {
+                "evaluated": int(sd.size),
                 "stable_fraction": float(np.mean(stable)),
-                "minimum_phase_fraction": float(np.mean(self.table["minimum_phase"].astype(bool))),
-                "passive_fraction": float(np.mean(self.table["passive"].astype(bool))),
+                "minimum_phase_fraction": float(np.mean(self.table["minimum_phase"].astype(bool)[ok])),
+                "passive_fraction": float(np.mean(self.table["passive"].astype(bool)[ok])),
                 "stability_degree": {"min": float(np.min(sd)), "max": float(np.max(sd)), "mean": float(np.mean(sd)),
                                      "quantiles": {q: float(np.quantile(sd, float(q))) for q in
                                                    ("0.01", "0.05", "0.5", "0.95", "0.99")}},
             }
-            i = int(np.argmax(sd))
+            i = int(np.flatnonzero(ok)[int(np.argmax(sd))])
             d["best"] = self.points()[i] if len(self) <= points_limit else {
                 k: (self.table[k][i].item() if hasattr(self.table[k][i], "item") else self.table[k][i])
                 for k in ("point",) + COLUMNS + ("stability_degree",)}
@@ -163,6 +189,10 @@ class SweepResult:
                          f"{100 * f['confidence']:.0f} % CI [{f['ci_low']:.4g}, {f['ci_high']:.4g}] ({f['method']})")
         for e in self.failures[:5]:
             lines.append(f"  FAILED: {e}")
+        fp = self.failed_points
+        if fp:
+            lines.append(f"  {len(fp)} of {len(self)} points failed (NaN metrics; the reason is in the 'error' "
+                         f"column): {fp[0]['error']}" + (" ..." if len(fp) > 1 else ""))
         return "\n".join(lines)
 
     # -- figures ---------------------------------------------------------------

@@ -5,13 +5,16 @@ chunk is one task (:func:`run_chunk`, which evaluates its points with
 :func:`flexarm.study.metrics.evaluate_point`) on a Dask cluster -- a local one sized to the machine
 (processes, :data:`DEFAULT_PROCESSES`) or an existing one (``scheduler=ADDRESS``) -- or in this
 process (``executor="serial"``). The driver writes each finished chunk into the output directory
-(:mod:`flexarm.study.store`), so ``resume=True`` computes only the missing ones. A failing point
-raises :class:`SweepPointError` naming it; the study then ends with :class:`SweepError`, keeping
-the other chunks.
+(:mod:`flexarm.study.store`), so ``resume=True`` computes only the missing ones; the study
+directory is locked for the whole run (:func:`flexarm.study.store.locked_study`). A point whose
+evaluation fails is recorded as failed -- its metrics NaN, the reason in the ``error`` column --
+and its chunk completes (:func:`run_chunk`); a chunk that fails as a whole (a lost worker) ends
+the study with :class:`SweepError`, keeping the other chunks, and ``resume=True`` retries it.
 """
 
 from __future__ import annotations
 
+import math
 import os
 import time
 import uuid
@@ -21,11 +24,11 @@ import numpy as np
 
 from ..fileio import write_atomic, write_json
 from ..validation import InputError, check_count
-from .metrics import evaluate_point, metric_columns
+from .metrics import ERROR_COLUMN, evaluate_point, metric_columns
 from .params import COLUMNS
 from .result import SweepResult
 from .spec import StudySpec
-from .store import chunk_path, concat_tables, parquet_bytes, prepare_out, write_manifest
+from .store import concat_tables, locked_study, parquet_bytes, prepare_out, write_chunk, write_manifest
 
 __all__ = ["DEFAULT_PROCESSES", "SweepError", "SweepPointError", "run_chunk", "run_study"]
 
@@ -49,28 +52,43 @@ def _varied_repr(point: dict, names) -> str:
     return "{" + ", ".join(f"{n}={point[n]:.6g}" for n in names) + "}"
 
 
+def _failed_row(metrics, reason: str) -> dict:
+    """The metrics of a point whose evaluation failed: NaN numbers, False flags, the reason."""
+    row = {}
+    for c in metric_columns(metrics):
+        row[c] = math.nan
+    row.update(minimum_phase=False, passive=False, stable=False, attained=False, limited_by="failed")
+    row[ERROR_COLUMN] = reason
+    return row
+
+
 def run_chunk(chunk: int, start: int, columns: dict, metrics=(), options=None, varied=()) -> dict:
     """Evaluate the points of one chunk (a Dask task): returns the result columns.
 
     ``columns`` holds the parameter values of the chunk's points (indices
-    ``start ..``). A failing point raises :class:`SweepPointError` naming it.
+    ``start ..``). A point whose evaluation raises is recorded, not skipped:
+    NaN metrics and, in the ``error`` column, the chunk, the point, its
+    parameters and the exception (empty for the points that succeeded).
     """
     n = len(next(iter(columns.values())))
     rows = []
     for i in range(n):
         point = {name: float(columns[name][i]) for name in COLUMNS}
         try:
-            rows.append(evaluate_point(point, metrics, options))
-        except Exception as e:  # reported with the point, never swallowed
+            row = dict(evaluate_point(point, metrics, options))
+            row[ERROR_COLUMN] = ""
+        except Exception as e:  # recorded with the point and its reason, never swallowed
             names = tuple(varied) or ("k", "ki")
-            raise SweepPointError(f"chunk {chunk}, point {start + i} {_varied_repr(point, names)}: "
-                                  f"{type(e).__name__}: {e}", chunk, start + i, point) from e
+            row = _failed_row(metrics, f"chunk {chunk}, point {start + i} {_varied_repr(point, names)}: "
+                                       f"{type(e).__name__}: {e}")
+        rows.append(row)
     out = {"point": np.arange(start, start + n, dtype=np.int64), "chunk": np.full(n, chunk, dtype=np.int32)}
     for name in COLUMNS:
         out[name] = np.asarray(columns[name], dtype=float)
     for c in metric_columns(metrics):
         vals = [r[c] for r in rows]
-        out[c] = np.array(vals, dtype=object if isinstance(vals[0] if vals else 0.0, str) else None)
+        text = any(isinstance(v, str) for v in vals)
+        out[c] = np.array([str(v) for v in vals] if text else vals, dtype=object if text else None)
     return out
 
 
@@ -103,6 +121,7 @@ def _make_client(scheduler, workers, processes):
 DEFAULT_PROCESSES = True
 
 
+@locked_study
 def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: str | None = None,
               workers: int | None = None, processes: bool | None = None, resume: bool = False,
               progress: bool = False, client=None, figures: bool = True) -> SweepResult:
@@ -131,8 +150,12 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
     Raises
     ------
     SweepError
-        When chunks failed: the message names the first failing point; the
-        finished chunks are kept (``out``) and ``--resume`` retries the rest.
+        When chunks failed as a whole (a lost worker): the finished chunks are
+        kept (``out``) and ``--resume`` retries the rest. Points that failed
+        inside a chunk are in the result (``error`` column,
+        :attr:`~flexarm.study.result.SweepResult.failed_points`), not raised.
+    InputError
+        When ``out`` holds another study, or another process is writing into it.
     """
     if not isinstance(spec, StudySpec):
         raise InputError(f"spec must be a StudySpec, got {type(spec).__name__}")
@@ -162,7 +185,7 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
     def finish(c, table):
         results[c] = table
         if outp is not None:
-            write_atomic(chunk_path(outp, c), parquet_bytes(table))
+            write_chunk(outp, c, table, h)
         points_done[0] += len(table["point"])
         if prog is not None:
             el = time.perf_counter() - t0

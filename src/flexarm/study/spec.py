@@ -21,7 +21,8 @@ import numpy as np
 
 from ..fileio import json_ready
 from ..model.arm import PAPER_ARM, Arm
-from ..validation import InputError, check_count, check_finite, read_toml
+from ..ranges import CHUNK_SIZE_RANGE, SAMPLES_RANGE, SEED_RANGE
+from ..validation import InputError, parse_finite, read_toml
 from .metrics import METRICS
 from .params import (
     ARM_PARAMS,
@@ -35,7 +36,7 @@ from .params import (
     parse_range,
 )
 
-__all__ = ["StudySpec", "load_spec", "make_spec"]
+__all__ = ["StudySpec", "estimate_cost", "load_spec", "make_spec"]
 
 
 @dataclass(frozen=True)
@@ -146,7 +147,7 @@ def _default_chunk_size(n: int) -> int:
 def make_spec(*, kind: str = "grid", ranges: dict | None = None, fixed: dict | None = None,
               distributions: dict | None = None, samples: int | None = None, seed: int = 0,
               arm: Arm = PAPER_ARM, chunk_size: int | None = None, metrics=(), response: dict | None = None,
-              max_points: int = 10_000_000) -> StudySpec:
+              max_points: int = int(SAMPLES_RANGE.hi)) -> StudySpec:
     """Build and validate a :class:`StudySpec` (everything is checked here, before any work).
 
     Parameters
@@ -172,7 +173,7 @@ def make_spec(*, kind: str = "grid", ranges: dict | None = None, fixed: dict | N
     axes, fx = [], {}
     for name, v in (fixed or {}).items():
         c = canonical_name(name)
-        fx[c] = float(check_axis(Axis(c, (check_finite(c, v),), "list")).values[0])
+        fx[c] = float(check_axis(Axis(c, (parse_finite(c, v),), "list")).values[0])
     for name, v in (ranges or {}).items():
         ax = v if isinstance(v, Axis) else parse_range(name, v)
         if len(ax.values) == 1 and ax.spacing == "list":
@@ -204,14 +205,12 @@ def make_spec(*, kind: str = "grid", ranges: dict | None = None, fixed: dict | N
             raise InputError("a Monte-Carlo study needs at least one distribution ([sweep.distributions] or --dist)")
         if samples is None:
             raise InputError("a Monte-Carlo study needs samples >= 1 (--samples N)")
-        samples_ = check_count("samples", samples, maximum=max_points)
-        if isinstance(seed, bool) or int(seed) != seed or int(seed) < 0:
-            raise InputError(f"seed must be an integer >= 0, got {seed!r}")
-        seed_ = int(seed)
+        samples_ = SAMPLES_RANGE.with_hi(max_points).check("samples", samples)
+        seed_ = SEED_RANGE.check("seed", seed)
         n = samples_
     if n > max_points:
-        raise InputError(f"the study has {n} points, more than the limit {max_points}")
-    cs = _default_chunk_size(n) if chunk_size is None else check_count("chunk_size", chunk_size, maximum=100_000)
+        raise InputError(f"the study has {n} points, more than the limit {max_points} ({SAMPLES_RANGE.why})")
+    cs = _default_chunk_size(n) if chunk_size is None else CHUNK_SIZE_RANGE.check("chunk_size", chunk_size)
     mets = tuple(dict.fromkeys(str(m) for m in metrics))
     for m in mets:
         if m not in METRICS:
@@ -325,3 +324,46 @@ def load_spec(path, *, arm: Arm | None = None, overrides: dict | None = None) ->
                      chunk_size=o.get("chunk_size", sw.get("chunk_size")),
                      metrics=o.get("metrics") or sw.get("metrics", ()), response=o.get("response") or
                      sw.get("response", {}))
+
+
+#: bytes per point of a study held in memory (the parameter table, the results, the manifest's values)
+STUDY_BYTES_PER_POINT = 400.0
+
+
+def estimate_cost(spec: StudySpec, *, workers: int = 1):
+    """Estimated cost of running ``spec`` on ``workers`` cores: a :class:`flexarm.budget.Cost` (wall seconds).
+
+    Each point costs one exact stability degree (:func:`flexarm.control.cost.stability_degree_cost`, at the
+    point's k and k_I; three times that under implementation errors, whose plants are solved without the
+    high-mode asymptotics of G_yu) plus, with the response metric, one simulation
+    (:func:`flexarm.simulate.cost.simulation_cost`). The cost is estimated on up to 64 points spread over
+    the study and scaled to all of them.
+    """
+    from ..budget import Cost
+    from ..control.cost import stability_degree_cost
+    from ..simulate.cost import simulation_cost
+
+    cols = spec.points()
+    n = spec.n_points
+    idx = np.unique(np.linspace(0, n - 1, min(n, 64)).astype(int))
+    nominal = ((cols["delta_inertia"] == 0) & (cols["g_lambda"] == 1) & (cols["g_shear"] == 1)
+               & (cols["delay"] == 0) & (cols["damping"] == 0))
+    per, peak = [], 0.0
+    for i in idx:
+        g = (1.0 - cols["k"][i]) * cols["g_shear"][i] + cols["k"][i] * cols["g_lambda"][i]
+        c = stability_degree_cost(float(cols["k"][i]), float(min(max(cols["ki"][i] * g, 1e-6), 1e6)))
+        sec = c.seconds * (1.0 if nominal[i] else 3.0)
+        peak = max(peak, c.bytes)
+        per.append(sec)
+    seconds = float(np.mean(per)) * n if per else 0.0
+    if "response" in spec.metrics:
+        opts = spec.response
+        engine = opts.get("engine") or "modal"
+        sim = simulation_cost("fem" if engine == "fe" else "modal", modes=int(opts.get("modes", 128)),
+                              elements=int(opts.get("elements", 16)), samples=int(opts.get("samples", 2001)),
+                              estimate_error=False)
+        seconds += sim.seconds * n
+        peak = max(peak, sim.bytes)
+    workers = max(int(workers), 1)
+    what = f"{n} points on {workers} worker{'s' if workers > 1 else ''}"
+    return Cost(seconds / workers, STUDY_BYTES_PER_POINT * n + peak * workers, what)

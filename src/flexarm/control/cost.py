@@ -1,0 +1,183 @@
+r"""The cost of the closed-loop computations (time and memory), estimated from their inputs before they run.
+
+What the pole finder does is known before it starts (:mod:`flexarm.control.continuation`,
+:mod:`flexarm.control.stability`): the stability degree solves the integrator and the modes
+``1..n`` up to where the asymptotic tail bound takes over (:func:`modes_solved`); among them the
+*hard* modes -- whose first-order shift ``k_I l |r_n/p_n|`` is not small against the spacing of
+the open-loop poles (:func:`flexarm.control.continuation.classify_modes`) -- are continued in
+k_I together, the others solved by Newton. The continuation of ``m`` roots costs
+``O(steps (m + m^2))`` time and ``O(m^2)`` memory (the pairwise distances that keep roots from
+merging), so :func:`stability_degree_cost` and :func:`closed_loop_cost` count the hard modes and
+turn the counts into a :class:`flexarm.budget.Cost` with constants measured on the development
+machine (:data:`COST_CONSTANTS`, on the high side). The gain of the odd modes is
+``k_I (1 - 2k)``, so a large ``|k|`` costs like a large k_I. The ranges of the inputs are in
+:mod:`flexarm.ranges`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..budget import Cost
+from ..model.arm import PAPER_ARM, Arm
+from ..ranges import RADIUS_RANGE
+from ..validation import check_k, check_ki
+from .continuation import classify_modes
+from .highmodes import TAIL_NMAX, yu_tail_modes_needed
+from .plant import YuPlant
+
+__all__ = [
+    "COST_CONSTANTS",
+    "baseline_cost",
+    "closed_loop_cost",
+    "design_cost",
+    "locus_cost",
+    "modes_solved",
+    "stability_degree_cost",
+    "truncated_cost",
+]
+
+#: measured cost constants (2-core development machine, one core; upper side of repeated runs)
+COST_CONSTANTS = {
+    "steps": 700.0,         # continuation steps from k_I = 0 (measured 3..610)
+    "per_step": 3e-4,       # s per continuation step (interpreter overhead)
+    "per_root_step": 4e-6,  # s per tracked root and step (characteristic function, Newton corrector)
+    "per_pair_step": 4e-10,  # s per pair of tracked roots and step (the pairwise-distance check)
+    "pair_bytes": 40.0,     # bytes per pair of tracked roots (complex differences, their moduli)
+    "per_newton_mode": 2e-5,  # s per mode solved by Newton only
+    "per_contour_point": 2e-5,  # s per point of the argument-principle contour (with refinement)
+    "per_eig_state3": 8.2e-9,  # s per (2N+1)^3 of a truncated model's eigenproblem (measured N = 100, 300)
+    "base_seconds": 0.05,
+}
+
+
+def _continuation(m: int) -> Cost:
+    """Continuation of ``m`` roots (plus the integrator) from k_I = 0."""
+    c = COST_CONSTANTS
+    dim = 2 * m + 1
+    seconds = c["steps"] * (c["per_step"] + c["per_root_step"] * dim + c["per_pair_step"] * dim * dim)
+    return Cost(seconds, c["pair_bytes"] * dim * dim, f"continuation of {m} modes in k_I")
+
+
+def modes_solved(k: float, ki: float, n_start: int) -> int:
+    """How many modes the stability degree of G_yu solves exactly, starting from modes ``1..n_start``.
+
+    The tail bound of :func:`flexarm.control.highmodes.yu_tail` is valid from ``n pi >= 3 k_I``; beyond
+    ``n_start`` the modes up to :func:`~flexarm.control.highmodes.yu_tail_modes_needed` (at least twice
+    ``n_start``) are solved (:func:`flexarm.control.stability.stability_degree`). For k > 1/2 the odd
+    modes' infimum is a limit and no extra modes are solved.
+    """
+    if k > 0.5:
+        return n_start
+    need = yu_tail_modes_needed(k, ki, 0.0) if k < 0.5 else int(3 * ki / math.pi) + 2
+    need = max(need, int(math.ceil(3 * ki / math.pi)) + 2)
+    if need <= n_start:
+        return n_start
+    return int(min(max(need, 2 * n_start), TAIL_NMAX))
+
+
+def _hard_count(plant, ki: float, lo: int, hi: int) -> int:
+    """Modes in ``lo..hi`` that the pole finder continues (not solved by Newton from the guess alone)."""
+    if hi < lo:
+        return 0
+    total = 0
+    for a in range(lo, hi + 1, 200_000):
+        n = np.arange(a, min(a + 200_000, hi + 1))
+        _, _, easy = classify_modes(plant, ki, n)
+        total += int(np.sum(~easy))
+    return total
+
+
+def _groups_cost(plant, ki: float, n_start: int, n_total: int) -> Cost:
+    """Modes ``1..n_start`` with the integrator, then chunks of 50,000 (as the stability degree solves them)."""
+    c = COST_CONSTANTS
+    cost = _continuation(_hard_count(plant, ki, 1, n_start))
+    for lo in range(n_start + 1, n_total + 1, 50_000):
+        hi = min(lo + 49_999, n_total)
+        h = _hard_count(plant, ki, lo, hi)
+        if h:
+            cost = cost + _continuation(h)
+    newton = Cost(c["per_newton_mode"] * n_total, 64.0 * n_total, f"Newton on {n_total} modes")
+    return cost + newton + Cost(c["base_seconds"], 0.0, "")
+
+
+def stability_degree_cost(k: float, ki: float, *, arm: Arm = PAPER_ARM) -> Cost:
+    """Estimated cost of :func:`flexarm.control.stability.stability_degree` of G_yu at (k, k_I)."""
+    k, ki = check_k(k), check_ki(ki)
+    plant = YuPlant(k, arm)
+    n_base = max(plant.mode_count(max(200.0, 4.0 * ki * ki)), 2)
+    n = modes_solved(k, ki, n_base)
+    cost = _groups_cost(plant, ki, n_base, n)
+    return Cost(cost.seconds, cost.bytes, f"{cost.what}; {n} modes solved exactly")
+
+
+def closed_loop_cost(k: float, ki: float, radius: float = 2000.0, *, arm: Arm = PAPER_ARM) -> Cost:
+    """Estimated cost of :func:`flexarm.control.poles.closed_loop_poles` of G_yu (poles in the disc, the count,
+    the stability degree)."""
+    k, ki = check_k(k), check_ki(ki)
+    radius = RADIUS_RANGE.check("radius", radius)
+    plant = YuPlant(k, arm)
+    nmax = plant.mode_count(radius * 1.05 + 8.0 * ki * plant.length + 50.0) + 2
+    n = modes_solved(k, ki, nmax)
+    cost = _groups_cost(plant, ki, nmax, n)
+    points = max(512, 8 * (2 * nmax + 1))
+    contour = Cost(COST_CONSTANTS["per_contour_point"] * points * 4, 400.0 * points, f"{points}-point contour")
+    total = cost + contour
+    return Cost(total.seconds, total.bytes, f"{cost.what}; {n} modes solved exactly, {nmax} in the disc")
+
+
+def truncated_cost(pairs, evaluations: int) -> Cost:
+    """Estimated cost of ``evaluations`` closed-loop eigenproblems of each N-pair model in ``pairs``."""
+    c = COST_CONSTANTS
+    seconds = sum(c["per_eig_state3"] * (2 * int(N) + 1) ** 3 * evaluations for N in pairs)
+    big = max((int(N) for N in pairs), default=0)
+    return Cost(seconds, 16.0 * 6 * (2 * big + 1) ** 2, f"{evaluations} eigenproblems of the {big}-pair model")
+
+
+def design_cost(k: float, pairs, ki_range, *, arm: Arm = PAPER_ARM) -> Cost:
+    """Estimated cost of :func:`flexarm.control.design.design_ki`: a 41-point scan and ~30 Brent steps per model."""
+    lo, hi = (check_ki(v) for v in ki_range)
+    scan = np.geomspace(lo, hi, 41)
+    per = [stability_degree_cost(k, x, arm=arm) for x in scan]
+    seconds = sum(p.seconds for p in per) * 75.0 / 41.0 + per[-1].seconds * len(list(pairs))
+    exact = Cost(seconds, max(p.bytes for p in per), max(per, key=lambda p: p.seconds).what)
+    return exact + truncated_cost(pairs, 75)
+
+
+def locus_cost(k: float, ki_values, pairs, radius: float, *, arm: Arm = PAPER_ARM) -> Cost:
+    """Estimated cost of :func:`flexarm.control.locus.gain_root_locus` (one exact solve per gain)."""
+    kis = np.atleast_1d(np.asarray(ki_values, dtype=float))
+    # the cost grows with k_I: estimate on a few gains and interpolate on log k_I
+    probe = np.unique(np.geomspace(kis.min(), kis.max(), min(kis.size, 9)))
+    per = [closed_loop_cost(k, float(x), radius, arm=arm) for x in probe]
+    sec = np.interp(np.log(kis), np.log(probe), [p.seconds for p in per]) if probe.size > 1 else \
+        np.full(kis.size, per[0].seconds)
+    exact = Cost(float(np.sum(sec)), max(p.bytes for p in per), max(per, key=lambda p: p.seconds).what)
+    return exact + truncated_cost(pairs, kis.size)
+
+
+def _baseline_hard(ki: float, n: int, arm: Arm) -> int:
+    from .baseline import LambdaTauPlant
+
+    return _hard_count(LambdaTauPlant(arm), ki, 1, n)
+
+
+def baseline_cost(ki_values, radius: float, *, arm: Arm = PAPER_ARM) -> Cost:
+    """Estimated cost of :func:`flexarm.control.baseline.baseline_study` (G_lambda_tau has no tail bound: the
+    stability degree solves the modes up to ``|s_hat| <= max(200, 4 k_I^2)``, by Newton, their residues decaying)."""
+    radius = RADIUS_RANGE.check("radius", radius)
+    c = COST_CONSTANTS
+    total = Cost()
+    for ki in np.atleast_1d(np.asarray(ki_values, dtype=float)):
+        ki = check_ki(float(ki))
+        n_base = int(math.sqrt(max(200.0, 4.0 * ki * ki)) / math.pi) + 3
+        nmax = int(math.sqrt(radius * 1.05 + 8.0 * ki * arm.length + 50.0) / math.pi) + 3
+        n = max(n_base, nmax)
+        hard = _baseline_hard(ki, min(n, 2000), arm)  # the residues of G_lambda_tau decay: few hard modes
+        points = max(512, 8 * (2 * nmax + 1))
+        run = (_continuation(hard) + Cost(c["per_newton_mode"] * 2 * n + 2e-5 * n, 200.0 * n, f"{n} modes")
+               + Cost(c["per_contour_point"] * points * 4, 400.0 * points, f"{points}-point contour"))
+        total = total + run
+    return total

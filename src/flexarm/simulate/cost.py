@@ -1,0 +1,54 @@
+r"""The cost of a simulation (time and memory), estimated from its inputs before it runs.
+
+:func:`simulation_cost` from the engine, its resolution (modes or elements), the number of
+output times and the runs of the error estimate: the modal and product engines cost
+``O(N)`` to find the closed-loop modes and ``O(N n_t)`` to propagate them; the FE engine
+decomposes a dense ``(4E + 1)``-state matrix (``O(E^3)``) and propagates in its eigenbasis
+(``O(E n_t)``). The constants (:data:`COST_CONSTANTS`) were measured on the development
+machine, on the high side. The ranges of the inputs are in :mod:`flexarm.ranges`.
+"""
+
+from __future__ import annotations
+
+from ..budget import Cost
+
+__all__ = ["COST_CONSTANTS", "simulation_cost"]
+
+#: measured cost constants (one core of the development machine; upper side of repeated runs)
+COST_CONSTANTS = {
+    "start": 1.0,             # s: one run's fixed cost (static solution, references, result)
+    "per_mode": 4e-3,         # s per mode: closed-loop modes of the modal/product plant
+    "per_mode_sample": 4e-7,  # s per mode and output time: propagation
+    "fem_per_state3": 1.5e-8,  # s per (4E+2)^3: dense eigen-decomposition and inverse
+    "fem_per_state_sample": 5e-8,  # s per FE state and output time
+    "per_sample_bytes": 8.0 * 40,  # bytes per output time: the signals and their error estimate
+}
+
+
+def _run(method: str, modes: int, elements: int, nt: int) -> Cost:
+    c = COST_CONSTANTS
+    if method == "fem":
+        n = 4 * elements + 2
+        sec = c["start"] + c["fem_per_state3"] * n**3 + c["fem_per_state_sample"] * n * nt
+        return Cost(sec, 16.0 * 10 * n * n + c["per_sample_bytes"] * nt,
+                    f"eigen-decomposition of a {n - 1}-state FE model")
+    sec = c["start"] + c["per_mode"] * modes + c["per_mode_sample"] * modes * nt
+    return Cost(sec, 16.0 * 1_500_000 * 4 + c["per_sample_bytes"] * nt,
+                f"{modes} closed-loop modes at {nt} output times")
+
+
+def simulation_cost(method: str, *, modes: int = 128, elements: int = 32, samples: int = 2001,
+                    estimate_error: bool = True, compare: bool = False) -> Cost:
+    """Estimated cost of :func:`flexarm.simulate.simulate` (``compare``: all three engines, as ``--compare``)."""
+    methods = ("modal", "product", "fem") if compare else (method,)
+    total = Cost()
+    for m in methods:
+        main = _run(m, modes, elements, samples)
+        if estimate_error:
+            if m == "fem":
+                extra = _run(m, modes, max(1, elements // 2), samples) + _run(m, modes, max(1, elements // 4), samples)
+            else:
+                extra = _run(m, 2 * modes, elements, samples) + _run(m, max(1, modes // 2), elements, samples)
+            main = main + extra
+        total = total + main
+    return total
