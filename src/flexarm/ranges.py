@@ -28,6 +28,7 @@ __all__ = [
     "DT_RANGE",
     "ELEMENTS_RANGE",
     "EPSILON_RANGE",
+    "EXPORT_MODES_RANGE",
     "FORCE_RANGE",
     "GAIN_RANGE",
     "INERTIA_RATIO_RANGE",
@@ -98,6 +99,9 @@ RESIDUE_COUNT_RANGE = Range(1, 10_000, integer=True, why="residues and interlaci
 #: pole-zero pairs of the truncated Eq. (21) (flexarm rootlocus zeros)
 ZERO_PAIRS_RANGE = Range(1, 60, integer=True, why="the truncated polynomial's coefficients overflow beyond ~60 "
                                                   "pairs")
+
+#: modes of an exported state-space model (flexarm export)
+EXPORT_MODES_RANGE = Range(1, 2000, integer=True, why="a dense 2N-state matrix A; 2000 modes are 128 MB of doubles")
 
 # -- simulations (flexarm.simulate) -------------------------------------------------------------------------------
 

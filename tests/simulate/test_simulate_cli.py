@@ -74,8 +74,8 @@ def test_compare_with_fem(run_cli):
 
 
 @pytest.mark.parametrize("args, fragment", [
-    (["--t-end", "0"], "t_end must be > 0"),
-    (["--t-end", "-2"], "t_end must be > 0"),
+    (["--t-end", "0"], "--t-end must be > 0"),
+    (["--t-end", "-2"], "--t-end must be > 0"),
     (["--modes", "0"], "modes must be an integer >= 1"),
     (["--dt", "-1"], "dt must be > 0"),
     (["--ki", "-3"], "ki must be >= 0"),

@@ -29,6 +29,7 @@ COMMAND_MODULES = [
     "minphase",
     "simulate",
     "sweep",
+    "export",
 ]
 
 

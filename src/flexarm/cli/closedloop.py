@@ -49,7 +49,7 @@ def _flat(values) -> list:
     return list(dict.fromkeys(out))
 
 
-@click.command("closedloop", short_help="Exact closed-loop poles of Eq. (29), counted, and the stability degree.")
+@click.command("closedloop", short_help="Exact closed-loop poles (Eq. 29) and the stability degree.")
 @click.option("--k", type=KType(), required=True,
               help=f"Output weight k of Eq. (18) (k < 1/2 for a passive loop). {_K_HELP}")
 @number_option("--ki", "ki", rng=KI_RANGE, required=True, help="Integral gain k_I of Eq. (28) (dimensionless).")
@@ -81,8 +81,7 @@ def closedloop_cmd(k, ki, radius, out, force, arm, as_json):
     wrote(out, as_json=as_json)
 
 
-@click.command("design-ki", short_help="The k_I that maximises the stability degree, exact and truncated; what 7.533 "
-                                       "is.")
+@click.command("design-ki", short_help="The k_I that maximises the stability degree; what 7.533 is.")
 @click.option("--k", type=KType(), required=True, help=f"Output weight k (< 1/2). {_K_HELP}")
 @click.option("--modes", "modes", type=NumberList(PAIRS_RANGE), multiple=True, default=("1,2,4,6",),
               show_default=True, help="Truncation orders N (repeatable or comma-separated). Range: integers in "
@@ -116,8 +115,7 @@ def design_cmd(k, modes, kind, ki_min, ki_max, force, arm, as_json):
         click.echo(str(dataclasses.replace(d, warnings=[])))
 
 
-@click.command("baseline", short_help="Direct integral force feedback through G_lambda_tau (Eq. 16): unstable for "
-                                      "every gain.")
+@click.command("baseline", short_help="Integral control of the contact force itself (Eq. 16): unstable.")
 @number_option("--ki", "ki_values", rng=KI_RANGE, multiple=True,
                help="Gains (repeatable); default 17 from 0.01 to 100.")
 @number_option("--radius", rng=RADIUS_RANGE, default=500.0, help="List the poles with |s_hat| <= R.")
@@ -141,8 +139,7 @@ def baseline_cmd(ki_values, radius, force, arm, as_json):
         click.echo(str(b))
 
 
-@click.command("gain", short_help="Fig. 4: the root locus in k_I, exact and N-pair truncations, with the stability "
-                                  "degree.")
+@click.command("gain", short_help="Fig. 4: the root locus in k_I, exact and N-pair truncations.")
 @click.option("--k", type=KType(), default=0.4, show_default=True, help=f"Output weight k. {_K_HELP}")
 @click.option("--out", "out", type=click.Path(dir_okay=False), required=True, help="Figure file (.png, .svg, .pdf).")
 @number_option("--ki-min", rng=KI_RANGE, default=0.01, help="Smallest gain.")

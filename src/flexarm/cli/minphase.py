@@ -41,8 +41,7 @@ def _regime_counts(m: int) -> list[dict]:
     return out
 
 
-@click.command("minphase", short_help="Breakaways, the exact minimum-phase set of k and argument-principle zero "
-                                      "counts.")
+@click.command("minphase", short_help="Breakaways and the exact minimum-phase set of k (Sec. 2.2).")
 @number_option("--count", rng=BREAKAWAY_COUNT_RANGE, default=10,
                help="Number of breakaways (double zeros with k < 1) to compute.")
 @click.option("--certified", is_flag=True, help="Add rigorous ball-arithmetic enclosures (python-flint arb).")
@@ -84,7 +83,7 @@ def minphase_cmd(count, certified, radii, force, arm, as_json):
         click.echo(f"  k = {e['k']}, n = {e['n']}: printed {e['paper_beta']:.3f}, exact {ex}, 6-pair {tr}")
 
 
-@click.command("passivity", short_help="Is G_yu/s_hat passive at this k: residues, interlacing, a positive-real test.")
+@click.command("passivity", short_help="Is G_yu/s_hat passive? Residues and interlacing (Sec. 2.3).")
 @click.option("--k", "k", type=KType(), required=True, help="Output weight. Range: [-1e6, 1).")
 @number_option("--count", rng=RESIDUE_COUNT_RANGE, default=10, help="Residues / interlacing checked for i = 1..COUNT.")
 @arm_options
@@ -99,7 +98,7 @@ def passivity_cmd(k, count, arm, as_json):
         click.echo(str(r))
 
 
-@click.command("zeros", short_help="Fig. 2: the root locus of the zeros of G_yu in k, truncated and exact.")
+@click.command("zeros", short_help="Fig. 2: the root locus of the zeros of G_yu in k.")
 @number_option("--pairs", rng=ZERO_PAIRS_RANGE, default=6, help="Pole-zero pairs of the truncated Eq. (21).")
 @click.option("--exact", is_flag=True, help="Overlay the exact transcendental locus (Eq. 22).")
 @click.option("--out", "out", type=click.Path(dir_okay=False), default=None,

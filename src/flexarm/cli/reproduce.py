@@ -25,7 +25,7 @@ def _command_line(out_dir, params, quick, certified, robustness=False) -> str:
     return " ".join(parts)
 
 
-@click.command("reproduce")
+@click.command("reproduce", short_help="Reproduce and audit the paper as one HTML report.")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default="report", show_default=True,
               help="Report directory (created; a previous report there is replaced, any other directory is refused).")
 @click.option("--quick", is_flag=True, help="Smaller grids and fewer modes: the same claims and outputs, faster.")

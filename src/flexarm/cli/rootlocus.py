@@ -9,7 +9,7 @@ from __future__ import annotations
 import click
 
 
-@click.group("rootlocus")
+@click.group("rootlocus", short_help="Root loci: zeros in k (Fig. 2), poles in k_I (Fig. 4).")
 def rootlocus_group():
     """Root-locus figures: `zeros` (Fig. 2, k from -inf to 1) and `gain` (Fig. 4, k_I from 0 to inf)."""
 

@@ -28,7 +28,7 @@ def register(group: click.Group) -> None:
     group.add_command(arm_cmd)
 
 
-@click.command("table1", short_help="Table 1: the zeros of G_yu, every printed entry checked against the exact roots.")
+@click.command("table1", short_help="Table 1: every printed entry against the exact roots.")
 @click.option("--k", "extra_k", type=KType(allow_minus_inf=True), multiple=True,
               help="Extra k value (repeatable). Range: [-1e6, 1) or -inf.")
 @number_option("--count", rng=TABLE1_COUNT_RANGE, default=6, help="Number of columns (roots per k).")
@@ -56,8 +56,7 @@ def table1_cmd(extra_k, count, csv_path, force, arm, as_json):
     wrote(csv_path, as_json=as_json)
 
 
-@click.command("roots", short_help="A complete family of roots: output-zeros, force-zeros, clamped-pinned, pinned, "
-                                   "force-poles.")
+@click.command("roots", short_help="A complete family of roots: zeros and poles of the arm.")
 @click.argument("family", type=click.Choice(FAMILIES))
 @number_option("--count", rng=ROOT_COUNT_RANGE, default=10, help="Number of roots n = 1..N.")
 @click.option("--k", type=KType(allow_minus_inf=True), default=None,

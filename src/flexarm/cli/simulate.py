@@ -56,8 +56,7 @@ def _progress_runner(work: float, enabled: bool):
     return bar()
 
 
-@click.command("simulate", short_help="Closed-loop time response (Figs. 5 and 6) with the modal, product or FE "
-                                      "engine.")
+@click.command("simulate", short_help="Closed-loop time responses (Figs. 5, 6) with three engines.")
 @click.option("--k", type=KType(), default=0.4, show_default=True,
               help="Output weight k of Eq. (18). Range: [-1e6, 1).")
 @number_option("--ki", rng=SIM_KI_RANGE, default=7.533, help="Integral gain k_I of Eq. (28) (0: open loop).")

@@ -42,7 +42,7 @@ import numpy as np
 
 from ..model.arm import PAPER_ARM, Arm
 from ..model.transfer import G_yu
-from ..validation import InputError, check_count, check_k
+from ..validation import InputError, InputTypeError, check_count, check_k
 from .highmodes import TailBound, yu_asymptotic_pole, yu_tail, yu_tail_modes_needed
 from .regime import check_ki
 
@@ -262,5 +262,6 @@ def as_plant(plant_or_k, arm: Arm = PAPER_ARM):
     if isinstance(plant_or_k, (int, float, np.floating, np.integer)) and not isinstance(plant_or_k, bool):
         return YuPlant(float(plant_or_k), arm)
     if not hasattr(plant_or_k, "num_den"):
-        raise InputError(f"plant must be a number k (for G_yu) or an object with num_den(), got {plant_or_k!r}")
+        raise InputTypeError(f"k must be a number (the output weight of G_yu) or a plant with num_den(), got "
+                             f"{type(plant_or_k).__name__} {plant_or_k!r}", "k")
     return plant_or_k

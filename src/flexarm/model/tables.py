@@ -37,7 +37,7 @@ class Table1:
     Attributes
     ----------
     rows : list of RootSet
-        One per k (paper's k first, then the extra ones, sorted).
+        One per k, in increasing k (-inf first): the paper's and the extra ones.
     comparisons : list of dict
         One per printed entry: k, n, paper beta, computed beta, difference,
         verdict (``"agrees"``, ``"disagrees"``, ``"no real root"``) and reason.
@@ -98,9 +98,9 @@ class Table1:
 
     def __str__(self) -> str:
         count = max(len(r) for r in self.rows)
-        head = f"{'k':>8} | " + " ".join(f"{'omega_a' + str(n):>14}" for n in range(1, count + 1))
-        lines = ["Table 1: omega_alpha_n(k) = beta_n^2, shown as beta^2 (exact roots of Eq. 22)", head,
-                 "-" * len(head)]
+        head = f"{'k':>8} | " + " ".join(f"{'omega_a' + str(n):>13} " for n in range(1, count + 1))
+        lines = ["Table 1: omega_alpha_n(k) = beta_n^2, shown as beta^2 (exact roots of Eq. 22)", head.rstrip(),
+                 "-" * len(head.rstrip())]
         cmp = {(c["k"], c["n"]): c for c in self.comparisons}
         for r in self.rows:
             k = _kstr(r.parameter["k"])
@@ -109,9 +109,9 @@ class Table1:
                 b = r.beta[i]
                 cell = f"{b:.3f}^2" if np.isfinite(b) else "complex"
                 c = cmp.get((k, i + 1))
-                mark = "" if c is None else (" " if c["verdict"] == "agrees" else "*")
+                mark = "*" if c is not None and c["verdict"] != "agrees" else " "  # one column: cells align
                 cells.append(f"{cell + mark:>14}")
-            lines.append(f"{str(k):>8} | " + " ".join(cells))
+            lines.append((f"{str(k):>8} | " + " ".join(cells)).rstrip())
         lines.append("")
         lines.append(f"printed entries: {len(self.comparisons)}, agree: {self.n_agree}, "
                      f"disagree (*): {len(self.disagreements)}")
@@ -159,8 +159,9 @@ def table1(extra_k=(), count: int = 6) -> Table1:
     count = check_count("count", count, maximum=100_000)
     ks = list(paper.TABLE1)
     extra = sorted({check_k(k, allow_minus_inf=True) for k in extra_k} - set(ks))
-    rows = [output_zero_roots(count, k) for k in ks + extra]
+    rows = [output_zero_roots(count, k) for k in sorted(ks + extra)]
     comparisons = []
-    for r in rows[: len(ks)]:
-        comparisons += _compare(r, paper.TABLE1[r.parameter["k"]])
+    for r in rows:
+        if r.parameter["k"] in paper.TABLE1:
+            comparisons += _compare(r, paper.TABLE1[r.parameter["k"]])
     return Table1(rows, comparisons)

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import InputError, check_count, check_k
+from ..validation import InputError, InputTypeError, check_count, check_k
 from .arm import PAPER_ARM, Arm
 from .roots import RootSet, clamped_pinned_roots, force_pole_roots, force_zero_roots, output_zero_roots, pinned_roots
 from .special import REDUCED_SERIES, SERIES_RADIUS, beta_from_shat, force_pole_function, sin_scaled, sinh_scaled, terms
@@ -83,6 +83,28 @@ class ModalExpansion:
         return self.A0 + np.sum(self.A * s2 / (s2 + self.omega**2), axis=-1)
 
 
+def as_points(value, name: str = "s_hat", *, real: bool = False) -> np.ndarray:
+    """``value`` as a complex (or real) array of finite numbers, or an error naming ``name``.
+
+    Numbers and arrays of numbers only (the rule of :mod:`flexarm.validation`): None, strings, booleans and
+    objects raise :class:`~flexarm.validation.InputTypeError`; NaN and infinities raise
+    :class:`~flexarm.validation.InputError`.
+    """
+    a = np.asarray(value)
+    ok = a.dtype.kind in ("iuf" if real else "iufc")
+    if not ok:
+        what = "real numbers" if real else "complex numbers"
+        raise InputTypeError(f"{name} must be a number or an array of {what}, got {type(value).__name__} "
+                             f"{value!r}"[:300], name)
+    a = a.astype(float if real else complex)
+    finite = np.isfinite(a)
+    if not np.all(finite):
+        bad = a.ravel()[int(np.argmin(finite.ravel()))]
+        raise InputError(f"{name} must be finite, got {bad!r}" + (f" (in an array of {a.size})" if a.size > 1 else ""),
+                         name)
+    return a
+
+
 @dataclass(frozen=True)
 class ExactTF:
     """An exact transfer function of the arm, callable on dimensionless ``s_hat``.
@@ -106,8 +128,8 @@ class ExactTF:
 
     # -- evaluation ---------------------------------------------------------
     def __call__(self, shat):
-        """Closed-form value at complex ``s_hat`` (array_like, any shape)."""
-        shat = np.asarray(shat, dtype=complex)
+        """Closed-form value at complex ``s_hat`` (array_like, any shape; finite numbers)."""
+        shat = as_points(shat, "s_hat")
         t = terms(beta_from_shat(shat))
         scale = np.exp(-t.log_scale)
         l, EI, eps = self.arm.length, self.arm.EI, self.arm.epsilon
@@ -188,11 +210,11 @@ class ExactTF:
 
     def at_s(self, s):
         """Value at the physical Laplace variable ``s`` [1/s] (``s_hat = T s``)."""
-        return self(self.arm.T * np.asarray(s, dtype=complex))
+        return self(self.arm.T * as_points(s, "s"))
 
     def frequency_response(self, omega):
         """Complex response at physical angular frequencies ``omega`` [rad/s]."""
-        return self.at_s(1j * np.asarray(omega, dtype=float))
+        return self.at_s(1j * as_points(omega, "omega", real=True))
 
     @property
     def key(self) -> str:
@@ -258,7 +280,7 @@ class ExactTF:
         as ratios so that no partial product overflows.
         """
         pairs = check_count("pairs", pairs)
-        shat = np.asarray(shat, dtype=complex)
+        shat = as_points(shat, "s_hat")
         z = self.zero_z(pairs)
         p = self.poles(pairs).beta ** 4
         s2 = shat[..., None] ** 2

@@ -318,17 +318,19 @@ def _phi1(Z):
 POLE_RESOLUTION = 1e-12
 
 
-def check_resolved(poles, elements: int) -> None:
+def check_resolved(poles, elements: int, *, exact_stable: bool = True) -> None:
     """Refuse an FE model whose unresolved element modes would dominate the response.
 
     The element modes above ``s_hat = (pi E / 2)^2`` (mode numbers beyond E/2) approximate no mode
-    of the beam, and their decay rates are small against ``|s_hat|``: with many elements the
-    computed eigenvalues of the closed loop put some of them in Re s > 0 by far more than
-    rounding (at 1024 elements Re s_hat = +4.7 at |s_hat| = 4e7 for the paper's loop, whose exact
-    stability degree is 0.934), and the propagated response grows without bound. Refused, with
-    :class:`InputError` naming ``elements``: an unresolved mode with Re s_hat above
-    :data:`POLE_RESOLUTION` ``|s_hat|`` when every resolved mode decays, or growing more than
-    twice as fast as the fastest resolved one when the loop itself is unstable.
+    of the beam, and their decay rates are small against ``|s_hat|``. With many elements the
+    modal form of the FE model loses them to rounding: at 1024 elements the closed loop of the
+    paper (exact stability degree 0.934) gets poles with Re s_hat = +4.7 at |s_hat| = 4e7, and the
+    propagated response grows without bound. When the exact loop is exponentially stable
+    (``exact_stable``: k < 1/2 and no residual inertia), every resolved pole must decay and an
+    unresolved one with Re s_hat above :data:`POLE_RESOLUTION` ``|s_hat|`` is such an artifact;
+    when the loop itself is unstable, an unresolved mode that grows more than twice as fast as
+    the fastest resolved one is. Either is refused with :class:`InputError` naming ``elements``.
+    (With a residual hub inertia the exact loop's high modes grow: the check is left out.)
     """
     lam = np.asarray(poles, dtype=complex)
     w_res = (math.pi * elements / 2.0) ** 2
@@ -337,7 +339,12 @@ def check_resolved(poles, elements: int) -> None:
     un = np.flatnonzero(~resolved)
     if un.size == 0:
         return
-    excess = lam.real[un] - (0.0 if top < 0 else 2.0 * top) - POLE_RESOLUTION * np.abs(lam[un])
+    if exact_stable:
+        excess = lam.real[un] - POLE_RESOLUTION * np.abs(lam[un])
+    elif top > 0:
+        excess = lam.real[un] - 2.0 * top - POLE_RESOLUTION * np.abs(lam[un])
+    else:
+        return
     if np.any(excess > 0):
         j = un[int(np.argmax(excess))]
         raise InputError(f"elements = {elements}: the FE model's element modes above |s_hat| = {w_res:.3g} (mode "
@@ -353,12 +360,12 @@ def fe_stable(poles) -> bool:
     return bool(np.all(lam.real < POLE_RESOLUTION * np.abs(lam)))
 
 
-def _propagate_diag(sys, X0, tb, R, elements=None):
+def _propagate_diag(sys, X0, tb, R, check=None):
     """Exact propagation of X_dyn in the eigenbasis of A. Returns outputs and diagnostics."""
     A, P, C, Dqs = sys["A"], sys["P"], sys["C"], sys["Dqs"]
     lam, V = sla.eig(A)
-    if elements is not None:
-        check_resolved(lam, elements)
+    if check is not None:
+        check(lam)
     Vinv = sla.inv(V)
     cond = float(np.linalg.norm(V, 1) * np.linalg.norm(Vinv, 1))
     if not np.isfinite(cond) or cond > _COND_LIMIT:
@@ -652,14 +659,18 @@ def _run(arm, k, ki, t, yd, d, E, lam_ss, dth, dI, xb, propagator):
     tb = t / T
 
     out, diag = (None, {})
+
+    def check(lam):
+        check_resolved(lam, E, exact_stable=(dI == 0.0 and k < 0.5))
+
     if propagator in ("auto", "diag"):
-        out, diag = _propagate_diag(sys, X0, tb, R, elements=E)
+        out, diag = _propagate_diag(sys, X0, tb, R, check=check)
         if out is None and propagator == "diag":
             raise RuntimeError(f"closed-loop eigenvectors ill-conditioned (cond {diag['eigvec_cond']:.3g}); "
                                "use propagator='expm' or change elements")
     method = "diag"
     if out is None:
-        check_resolved(np.linalg.eigvals(sys["A"]), E)
+        check(np.linalg.eigvals(sys["A"]))
         out, d2 = _propagate_expm(sys, X0, tb, R)
         diag.update(d2)
         method = "expm"
