@@ -12,6 +12,7 @@ cost of the stability degree. Measured in one run (the machine is shared, so com
 
 from __future__ import annotations
 
+import logging
 import os
 import sys
 import time
@@ -46,8 +47,9 @@ def main():
     for label, processes in (("local cluster, 2 processes x 1 thread (default)", True),
                              ("local cluster, 1 in-process worker x 2 threads", False)):
         t0 = time.perf_counter()
-        cl = (LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) if processes
-              else LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None))
+        quiet = {"dashboard_address": ":0", "silence_logs": logging.ERROR}  # no INFO logs, no port warnings
+        cl = (LocalCluster(n_workers=2, threads_per_worker=1, processes=True, **quiet) if processes
+              else LocalCluster(n_workers=1, threads_per_worker=2, processes=False, **quiet))
         c = Client(cl, set_as_default=False)
         run_study(make_spec(ranges={"k": "0.1,0.2,0.3,0.4"}, chunk_size=1), client=c)  # warm the workers
         clusters[label] = (cl, c, time.perf_counter() - t0)

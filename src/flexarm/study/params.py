@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..ranges import ARM_RANGES, DELAY_RANGE, GAIN_RANGE, INERTIA_RATIO_RANGE, K_RANGE, KI_RANGE
-from ..validation import InputError, Range, parse_finite
+from ..validation import InputError, Range, format_number, parse_finite
 
 __all__ = [
     "ARM_PARAMS",
@@ -55,7 +55,7 @@ class Param:
     def allowed(self) -> str:
         a = "(" if self.lo_open else "["
         b = ")" if self.hi_open else "]"
-        return f"{a}{self.lo:g}, {self.hi:g}{b}"
+        return f"{a}{format_number(self.lo)}, {format_number(self.hi)}{b}"
 
     def contains(self, x) -> np.ndarray:
         x = np.asarray(x, dtype=float)
@@ -138,42 +138,43 @@ def parse_range(name: str, text) -> Axis:
         return check_axis(Axis(name, (float(text),), "list"))
     if isinstance(text, (list, tuple)):
         if len(text) == 0:
-            raise InputError(f"{name}: empty list of values")
+            raise InputError(f"{name}: empty list of values", name)
         return check_axis(Axis(name, tuple(parse_finite(name, v) for v in text), "list"))
     if isinstance(text, dict):
         keys = set(text)
         if not {"start", "stop", "count"} <= keys or keys - {"start", "stop", "count", "spacing"}:
-            raise InputError(f"{name}: a range table needs start, stop, count (and optional spacing), got {text!r}")
+            raise InputError(f"{name}: a range table needs start, stop, count (and optional spacing), got {text!r}",
+                             name)
         text = f"{text['start']}:{text['stop']}:{text['count']}" + (f":{text['spacing']}" if "spacing" in text else "")
     s = str(text).strip()
     if not s:
-        raise InputError(f"{name}: empty range (use start:stop:count, a,b,c or a number)")
+        raise InputError(f"{name}: empty range (use start:stop:count, a,b,c or a number)", name)
     if ":" in s:
         parts = [p.strip() for p in s.split(":")]
         if len(parts) not in (3, 4) or (len(parts) == 4 and parts[3] not in ("log", "linear", "lin")):
-            raise InputError(f"{name}: a range is start:stop:count[:log], got {s!r}")
+            raise InputError(f"{name}: a range is start:stop:count[:log], got {s!r}", name)
         a, b = parse_finite(f"{name} start", parts[0]), parse_finite(f"{name} stop", parts[1])
         try:
             n = int(parts[2])
             if str(n) != parts[2].lstrip("+"):
                 raise ValueError
         except ValueError:
-            raise InputError(f"{name}: count must be an integer >= 1, got {parts[2]!r} in {s!r}") from None
+            raise InputError(f"{name}: count must be an integer >= 1, got {parts[2]!r} in {s!r}", name) from None
         if n < 1:
-            raise InputError(f"{name}: empty range, count must be >= 1, got {n} in {s!r}")
+            raise InputError(f"{name}: empty range, count must be >= 1, got {n} in {s!r}", name)
         if n > 1 and a == b:
-            raise InputError(f"{name}: start = stop = {a:g} with count {n} repeats one point; use count 1")
+            raise InputError(f"{name}: start = stop = {a:g} with count {n} repeats one point; use count 1", name)
         log = len(parts) == 4 and parts[3] == "log"
         if log:
             if a == 0 or b == 0 or (a > 0) != (b > 0):
-                raise InputError(f"{name}: a log range needs nonzero ends of one sign, got {s!r}")
+                raise InputError(f"{name}: a log range needs nonzero ends of one sign, got {s!r}", name)
             vals = np.sign(a) * np.geomspace(abs(a), abs(b), n)
         else:
             vals = np.linspace(a, b, n)
         return check_axis(Axis(name, tuple(float(v) for v in vals), "log" if log else "linear"))
     parts = [p.strip() for p in s.split(",")]
     if any(not p for p in parts):
-        raise InputError(f"{name}: empty value in the list {s!r}")
+        raise InputError(f"{name}: empty value in the list {s!r}", name)
     return check_axis(Axis(name, tuple(parse_finite(name, p) for p in parts), "list"))
 
 
@@ -188,7 +189,7 @@ def check_axis(ax: Axis) -> Axis:
         bad = ax.values[int(np.argmin(ok))]
         what = "a non-positive value" if p.lo >= 0 and bad <= 0 and (p.lo > 0 or p.lo_open) else "a value"
         raise InputError(f"{ax.name}: the range contains {what} {bad:g} outside the allowed {p.allowed()}"
-                         + (f" [{p.unit}]" if p.unit else ""))
+                         + (f" [{p.unit}]" if p.unit else ""), ax.name)
     return ax
 
 

@@ -14,6 +14,7 @@ the study with :class:`SweepError`, keeping the other chunks, and ``resume=True`
 
 from __future__ import annotations
 
+import logging
 import math
 import os
 import time
@@ -110,10 +111,12 @@ def _make_client(scheduler, workers, processes):
     if scheduler:
         return Client(scheduler, set_as_default=False), None
     nw = workers or (os.cpu_count() or 1)
+    # quiet: no INFO logs, and the scheduler's HTTP server on a free port (never "port 8787 is already in use")
+    quiet = {"dashboard_address": ":0", "silence_logs": logging.ERROR}
     if processes:
-        cluster = LocalCluster(n_workers=nw, threads_per_worker=1, processes=True, dashboard_address=None)
+        cluster = LocalCluster(n_workers=nw, threads_per_worker=1, processes=True, **quiet)
     else:
-        cluster = LocalCluster(n_workers=1, threads_per_worker=nw, processes=False, dashboard_address=None)
+        cluster = LocalCluster(n_workers=1, threads_per_worker=nw, processes=False, **quiet)
     return Client(cluster, set_as_default=False), cluster
 
 
