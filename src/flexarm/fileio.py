@@ -92,9 +92,9 @@ def write_atomic(path, data: str | bytes) -> Path:
     Raises :class:`OutputError` (one line: the path and the reason) for any :class:`OSError`; the
     temporary file is removed and an existing ``path`` is left as it was.
     """
-    path = Path(path)
-    if str(path).strip() == "":
+    if path is None or str(path).strip() == "":
         raise OutputError("output file name is empty")
+    path = Path(path)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as e:

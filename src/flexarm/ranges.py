@@ -119,7 +119,8 @@ MODES_RANGE = Range(1, 10_000, integer=True, why="the closed-loop modes are foun
 ELEMENTS_RANGE = Range(1, 1024, integer=True, why="a dense (4E+1)-state eigen-decomposition; beyond ~600 elements "
                                                   "the element modes above E/2 are not resolved in floating point")
 #: k_I of a simulation (0: the open loop, modal and product engines)
-SIM_KI_RANGE = Range(0.0, KI_RANGE.hi, why="0 is the open loop (modal and product engines); above 1e6 as for k_I")
+SIM_KI_RANGE = Range(KI_RANGE.lo, KI_RANGE.hi, special=(0.0,), why="0 is the open loop (modal and product engines); "
+                                                                   "otherwise as for k_I: " + KI_RANGE.why)
 #: a contact force [N]: a steady start, every sample of y_d(t)
 FORCE_RANGE = Range(-1e9, 1e9, unit="N", why="the loop is linear in the force; beyond 1e9 N products of the "
                                             "computation could overflow")

@@ -248,7 +248,7 @@ class Range:
         if not math.isfinite(x) and math.isfinite(self.lo) and math.isfinite(self.hi):
             return InputError(f"{name} must be finite ({rng}){got}", name)
         kind = "an integer " if self.integer else ""
-        if x <= 0 < self.lo and not self.integer:
+        if x <= 0 < self.lo and not self.integer and 0.0 not in self.special:
             return InputError(f"{name} must be > 0 ({rng}){got}", name)
         if x < self.lo or (self.lo_open and x == self.lo):
             op = ">" if self.lo_open else ">="

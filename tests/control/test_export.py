@@ -51,3 +51,53 @@ def test_physical_time_scaling():
     assert Cp(1j * w) == pytest.approx(2.0 * PAPER_ARM.length / (T * 1j * w))
     with pytest.raises(InputError):
         to_statespace(0.4, 2, time="hours")
+
+
+def test_modal_statespace_any_output_without_python_control():
+    from flexarm.control.export import modal_statespace
+
+    T = PAPER_ARM.T
+    m = modal_statespace("y", 4, k=0.4)
+    w = np.sort(np.linalg.eigvals(m.A).imag)
+    np.testing.assert_allclose(w[w > 0], (np.arange(1, 5) * np.pi) ** 2 / T, rtol=1e-12)  # +-j (n pi)^2 / T
+    s = 2j / T
+    G = m.C @ np.linalg.solve(s * np.eye(8) - m.A, m.B) + m.D
+    assert G[0, 0] == pytest.approx(truncated_plant(0.4, 4, kind="modes")(2j), rel=1e-12)  # G_N(s) = G_N_hat(T s)
+    lam = modal_statespace("lambda", 3, time="dimensionless")
+    assert lam.time == "dimensionless" and lam.metadata()["output"] == "lambda" and lam.info["k"] is None
+    np.testing.assert_allclose(lam.D[0, 0] - lam.C @ np.linalg.solve(lam.A, lam.B), [[1 / PAPER_ARM.length]])
+    with pytest.raises(InputError, match="needs the output weight k"):
+        modal_statespace("y", 3)
+    with pytest.raises(InputError, match="kind 'modes'"):
+        modal_statespace("tau", 3, kind="pairs")
+    with pytest.raises(InputError, match="count must be an integer <= 2000"):
+        modal_statespace("y", 5000, k=0.4)
+
+
+@pytest.mark.parametrize("fmt", ["mat", "npz", "json"])
+def test_export_command_writes_a_loadable_model(run_cli, tmp_path, fmt):
+    import json
+
+    out = tmp_path / f"gyu.{fmt}"
+    code, stdout, err = run_cli("export", "--modes", "6", "--format", fmt, "--out", out)
+    assert code == 0, err
+    assert f"wrote {out}" in stdout
+    if fmt == "mat":
+        from scipy.io import loadmat
+
+        d = loadmat(out)
+        T = float(d["T"][0, 0])
+    elif fmt == "npz":
+        d = dict(np.load(out))
+        T = float(d["T"])
+    else:
+        d = {k: np.asarray(v) if k in "ABCD" else v for k, v in json.loads(out.read_text()).items()}
+        T = d["T"]
+    A, B, C, D = (np.asarray(d[k], dtype=float) for k in "ABCD")
+    assert A.shape == (12, 12) and B.shape == (12, 1) and C.shape == (1, 12) and D.shape == (1, 1)
+    assert T == pytest.approx(PAPER_ARM.T)
+    p = np.linalg.eigvals(A)
+    np.testing.assert_allclose(np.sort(p.imag[p.imag > 0]), (np.arange(1, 7) * np.pi) ** 2 / T, rtol=1e-12)
+    np.testing.assert_allclose(p.real, 0.0, atol=1e-9)
+    sys = control.ss(A, B, C, D)  # python-control takes it as it is
+    assert control.dcgain(sys) == pytest.approx(1 / PAPER_ARM.length, rel=1e-12)

@@ -25,7 +25,7 @@ from ..model.arm import PAPER_ARM, Arm
 from ..ranges import RADIUS_RANGE
 from ..validation import check_k, check_ki
 from .continuation import classify_modes
-from .highmodes import TAIL_NMAX, yu_tail_modes_needed
+from .highmodes import TAIL_NMAX, yu_tail, yu_tail_modes_needed
 from .plant import YuPlant
 
 __all__ = [
@@ -64,18 +64,21 @@ def _continuation(m: int) -> Cost:
 def modes_solved(k: float, ki: float, n_start: int) -> int:
     """How many modes the stability degree of G_yu solves exactly, starting from modes ``1..n_start``.
 
-    The tail bound of :func:`flexarm.control.highmodes.yu_tail` is valid from ``n pi >= 3 k_I``; beyond
-    ``n_start`` the modes up to :func:`~flexarm.control.highmodes.yu_tail_modes_needed` (at least twice
-    ``n_start``) are solved (:func:`flexarm.control.stability.stability_degree`). For k > 1/2 the odd
-    modes' infimum is a limit and no extra modes are solved.
+    The loop of :func:`flexarm.control.stability.stability_degree`, without solving anything: while the
+    tail bound of :func:`flexarm.control.highmodes.yu_tail` (valid from ``n pi >= 3 k_I``) is below the
+    best decay rate, the modes up to :func:`~flexarm.control.highmodes.yu_tail_modes_needed` (at least
+    twice as many) are solved. The best decay rate is not known before: 0 stands for it when k < 1/2
+    (it is positive), the odd modes' limit ``k_I (1 - 2k)`` when k > 1/2.
     """
-    if k > 0.5:
-        return n_start
-    need = yu_tail_modes_needed(k, ki, 0.0) if k < 0.5 else int(3 * ki / math.pi) + 2
-    need = max(need, int(math.ceil(3 * ki / math.pi)) + 2)
-    if need <= n_start:
-        return n_start
-    return int(min(max(need, 2 * n_start), TAIL_NMAX))
+    best = 0.0 if k <= 0.5 else ki * (1.0 - 2.0 * k)
+    nmax = n_start
+    for _ in range(40):
+        tail = yu_tail(k, ki, nmax + 1)
+        if tail.infimum >= best or not tail.attained or nmax >= TAIL_NMAX:
+            break
+        need = yu_tail_modes_needed(k, ki, best)
+        nmax = int(min(max(need, 2 * nmax), TAIL_NMAX))
+    return nmax
 
 
 def _hard_count(plant, ki: float, lo: int, hi: int) -> int:

@@ -355,7 +355,9 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
         cl = main["modes"]
         slow = cl.p[np.argmax(cl.p.real)]
         cl_info = {"stability_degree": -float(np.max(cl.p.real)) / arm.T, "slowest_pole": complex(slow) / arm.T,
-                   "root_checks": {k_: (float(v) if isinstance(v, (float, np.floating)) else v)
+                   # a check that does not apply (one root: no separation) is None, not inf
+                   "root_checks": {k_: ((float(v) if math.isfinite(v) else None)
+                                        if isinstance(v, (float, np.floating)) else v)
                                    for k_, v in cl.checks.items()},
                    "closed_loop_modes": int(np.sum(cl.weight))}
     if progress is not None:
