@@ -97,8 +97,9 @@ RADII_RANGE = Range(0, 50, integer=True, why="the contour |beta| = c_2m needs ~m
 #: residues checked by flexarm passivity
 RESIDUE_COUNT_RANGE = Range(1, 10_000, integer=True, why="residues and interlacing of the first poles and zeros")
 #: pole-zero pairs of the truncated Eq. (21) (flexarm rootlocus zeros)
-ZERO_PAIRS_RANGE = Range(1, 60, integer=True, why="the truncated polynomial's coefficients overflow beyond ~60 "
-                                                  "pairs")
+ZERO_PAIRS_RANGE = Range(1, 60, integer=True, why="the truncated Eq. (21) is solved as a polynomial of degree N "
+                                                  "(companion matrix), whose coefficients span more than floating "
+                                                  "point resolves beyond ~60 pairs")
 
 #: modes of an exported state-space model (flexarm export)
 EXPORT_MODES_RANGE = Range(1, 2000, integer=True, why="a dense 2N-state matrix A; 2000 modes are 128 MB of doubles")
@@ -138,10 +139,11 @@ GAIN_RANGE = Range(1e-3, 1e3, why="a sensor gain error; the loop gain k_I g must
 #: (I_h - I_h_hat)/I_h
 INERTIA_RATIO_RANGE = Range(-100.0, 1.0, why="the estimate I_h_hat = I_h (1 - ratio) between 0 and 101 I_h")
 #: the loop delay [s]
-DELAY_RANGE = Range(0.0, 10.0, unit="s", why="the exact solver verifies k_I g delay / T <= 0.5")
+DELAY_RANGE = Range(0.0, 10.0, unit="s", why="the exact solver verifies k_I g delay / T <= 0.5 (checked at every "
+                                              "point)")
 #: Monte-Carlo samples and grid points of one study
 SAMPLES_RANGE = Range(1, 1_000_000, integer=True, why="the manifest and the table of points are held in memory "
-                                                      "(~100 bytes a point)")
+                                                      "(~400 bytes a point)")
 #: points per chunk
 CHUNK_SIZE_RANGE = Range(1, 100_000, integer=True, why="one chunk is one task and one Parquet file")
 #: workers of the local Dask cluster
