@@ -1,4 +1,4 @@
-"""The shared input rules: numbers, ranges, the budget, safe output paths (flexarm.validation, ranges, budget, fileio)."""
+"""The shared input rules: numbers, ranges, the budget, safe output paths (validation, ranges, budget, fileio)."""
 
 from __future__ import annotations
 

@@ -252,7 +252,8 @@ class Range:
             return InputError(f"{name} must be > 0 ({rng}){got}", name)
         if x < self.lo or (self.lo_open and x == self.lo):
             op = ">" if self.lo_open else ">="
-            return InputError(f"{name} must be {kind}{op} {format_number(self.lo)} ({rng}){got}", name)
+            also = "".join(f"{format_number(v)} or " for v in self.special if v < self.lo)
+            return InputError(f"{name} must be {also}{kind}{op} {format_number(self.lo)} ({rng}){got}", name)
         if x > self.hi or (self.hi_open and x == self.hi):
             op = "<" if self.hi_open else "<="
             return InputError(f"{name} must be {kind}{op} {format_number(self.hi)} ({rng}){got}", name)

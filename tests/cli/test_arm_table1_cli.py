@@ -123,7 +123,8 @@ def test_cli_bad_params_file(run_cli, tmp_path):
     p = tmp_path / "arm.toml"
     p.write_text("EI = -3\n")
     code, _, err = run_cli("arm", "--params", p)
-    assert code == 2 and err.startswith("Error: EI must be > 0 (valid range [1e-12, 1e12] N m^2") and err.count("\n") == 1
+    assert code == 2 and err.startswith("Error: EI must be > 0 (valid range [1e-12, 1e12] N m^2")
+    assert err.count("\n") == 1
     p.write_text("EI = 3\n")
     code, out, _ = run_cli("arm", "--params", p, "--json")
     assert code == 0 and json.loads(out)["EI"] == 3.0

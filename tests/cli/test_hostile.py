@@ -188,6 +188,8 @@ def test_any_number_for_any_numeric_option(run_cli, tmp_path, small_budget, case
     (["simulate", "--plot", "{tmp}", "--no-error-estimate"], "--plot"),
     (["table1", "--csv", "/proc/no/x.csv"], "--csv '/proc/no/x.csv'"),
     (["sweep", "--k", "0.4", "--out", "/proc/x", "--serial"], "--out '/proc/x'"),
+    (["reproduce", "--quick", "--out", "/proc/no/report"], "--out '/proc/no/report': cannot write into '/proc'"),
+    (["reproduce", "--quick", "--out", ""], "is the current directory"),
     (["closedloop", "--k", "0.4", "--ki", "7.533", "--params", "/proc/self/mem"], "cannot be read"),
     (["arm", "--params", "/dev/zero"], "not a file"),
     (["rootlocus", "gain", "--k", "0.4"], "see 'flexarm rootlocus gain --help'"),

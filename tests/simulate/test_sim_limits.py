@@ -13,7 +13,7 @@ from flexarm.validation import InputError, NotFiniteError
 
 @pytest.mark.parametrize("kwargs, fragment", [
     ({"ki": 1e308}, "ki must be <= 1e6"),
-    ({"ki": 1e-320}, "ki must be >= 1e-6"),
+    ({"ki": 1e-320}, "ki must be 0 or >= 1e-6"),
     ({"t_end": 1e308}, "t_end must be <= 1e6"),
     ({"dt": 1e-320}, "dt must be >= 1e-9"),
     ({"t_end": 1.0, "dt": 1e-7}, "dt = 1e-07 s gives t_end/dt = 1e+07 samples"),

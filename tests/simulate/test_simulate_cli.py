@@ -78,7 +78,7 @@ def test_compare_with_fem(run_cli):
     (["--t-end", "-2"], "--t-end must be > 0"),
     (["--modes", "0"], "modes must be an integer >= 1"),
     (["--dt", "-1"], "dt must be > 0"),
-    (["--ki", "-3"], "--ki must be >= 1e-6"),
+    (["--ki", "-3"], "--ki must be 0 or >= 1e-6"),
     (["--reference", "exp(-x)"], "unknown name 'x'"),
     (["--plot", "fig.jpg"], "must end in .png, .svg or .pdf"),
 ])

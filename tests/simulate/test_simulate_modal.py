@@ -302,7 +302,7 @@ def test_user_initial_state_projection():
     ({"t_end": 0.0}, "t_end must be > 0"),
     ({"t_end": -1.0}, "t_end must be > 0"),
     ({"modes": 0}, "modes must be an integer >= 1"),
-    ({"ki": -1.0}, "ki must be >= 0"),
+    ({"ki": -1.0}, "ki must be 0 or >= 1e-6"),
     ({"k": 1.0}, "k must be < 1"),
     ({"method": "rk45"}, "method must be one of"),
     ({"dt": 0.0}, "dt must be > 0"),

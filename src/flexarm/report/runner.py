@@ -38,7 +38,7 @@ from concurrent.futures import Future, ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..fileio import json_ready
+from ..fileio import check_output_path, json_ready
 from ..model.arm import PAPER_ARM, Arm
 from ..validation import InputError
 from .claims import FINDING, VERDICTS, Claim
@@ -488,8 +488,12 @@ def check_out_dir(out) -> Path:
     file, sub-directory, symbolic link or special file the report did not
     write, the current directory or one of its parents. Nothing is touched.
     """
+    if str(out).strip() in ("", "."):
+        raise InputError(f"--out {str(out)!r} is the current directory; choose a subdirectory such as 'report'")
     out = Path(out)
     label = str(out)
+    if not (out.exists() or out.is_symlink()):
+        check_output_path(out, "--out", directory=True)  # a new directory: can it be created at all?
     if out.exists() or out.is_symlink():
         if out.is_symlink():
             raise InputError(f"--out {label!r} is a symbolic link; give the real directory")
