@@ -51,6 +51,10 @@ def _one_line(text: str) -> str:
     return " ".join(str(text).split())
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    click.echo(f"Warning: {_one_line(message)}", err=True)
+
+
 def main(argv=None) -> int:
     """Run the CLI; map :class:`InputError` and usage errors to exit code 2.
 
@@ -63,6 +67,7 @@ def main(argv=None) -> int:
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore", RuntimeWarning)
+            warnings.showwarning = _show_warning  # flexarm's own warnings: one line each
             rv = cli.main(args=argv, prog_name="flexarm", standalone_mode=False)
     except InputError as e:
         click.echo(f"Error: {_one_line(e)}", err=True)

@@ -152,8 +152,9 @@ def _precheck(outp: Path, resume: bool) -> None:
 def locked_study(func):
     """Decorate :func:`flexarm.study.runner.run_study`: hold the study directory's lock for the whole run.
 
-    Nothing is created in a directory the checks refuse; a directory this run created and left with
-    nothing but the lock file (the run failed before writing) is removed again.
+    Nothing is created in a directory the checks refuse. The lock file is never removed (removing it
+    would let a process that opened it before go on holding a lock nobody else sees); a directory
+    holding nothing but it counts as empty.
     """
     sig = inspect.signature(func)
 
@@ -165,35 +166,17 @@ def locked_study(func):
             return func(*args, **kwargs)
         outp = Path(out)
         _precheck(outp, bool(bound.arguments.get("resume", False)))
-        created = not outp.exists()
         try:
             outp.mkdir(parents=True, exist_ok=True)
         except OSError as e:
             raise InputError(f"--out {str(outp)!r}: cannot create the directory: {e.strerror or e}") from None
-        lock = StudyLock(outp)
-        try:
-            lock.acquire()
-        except BaseException:
-            if created and not _entries(outp):
-                (outp / LOCK_NAME).unlink(missing_ok=True)
-                _rmdir(outp)
-            raise
+        lock = StudyLock(outp).acquire()
         try:
             return func(*args, **kwargs)
         finally:
             lock.release()
-            if created and not _entries(outp):
-                (outp / LOCK_NAME).unlink(missing_ok=True)
-                _rmdir(outp)
 
     return wrapper
-
-
-def _rmdir(p: Path) -> None:
-    try:
-        p.rmdir()
-    except OSError:
-        pass
 
 
 def read_parquet(path) -> dict:
