@@ -42,6 +42,7 @@ def main():
     run_study(make_spec(ranges={"k": "0.1,0.2"}), executor="serial")  # imports, caches
     from distributed import Client, LocalCluster
 
+    logging.getLogger("distributed").setLevel(logging.ERROR)  # two clusters restore each other's levels on close
     cores = os.cpu_count() or 1
     clusters = {}
     for label, processes in (("local cluster, 2 processes x 1 thread (default)", True),
