@@ -19,7 +19,7 @@ COST_CONSTANTS = {
     "start": 1.0,             # s: one run's fixed cost (static solution, references, result)
     "per_mode": 4e-3,         # s per mode: closed-loop modes of the modal/product plant
     "per_mode_sample": 4e-7,  # s per mode and output time: propagation
-    "fem_per_state3": 1.5e-8,  # s per (4E+2)^3: dense eigen-decomposition and inverse
+    "fem_per_state3": 3e-8,   # s per (4E+2)^3: dense eigen-decomposition and inverse (measured 1.8-3.6e-8)
     "fem_per_state_sample": 5e-8,  # s per FE state and output time
     "per_sample_bytes": 8.0 * 40,  # bytes per output time: the signals and their error estimate
 }
@@ -49,6 +49,7 @@ def simulation_cost(method: str, *, modes: int = 128, elements: int = 32, sample
                 extra = _run(m, modes, max(1, elements // 2), samples) + _run(m, modes, max(1, elements // 4), samples)
             else:
                 extra = _run(m, 2 * modes, elements, samples) + _run(m, max(1, modes // 2), elements, samples)
-            main = main + extra
+            main = Cost(main.seconds + extra.seconds, max(main.bytes, extra.bytes),
+                        f"{main.what}, and the error estimate's runs")
         total = total + main
     return total
