@@ -79,8 +79,9 @@ def export_cmd(modes, fmt, out, output, k, kind, time, arm, as_json):
                              ".json", "--format")
     output_path(out, "--out")
     n = 2 * modes
-    within_budget(Cost(0.5 + 2e-8 * n * n * (20 if fmt == "json" else 1), 8.0 * n * n * (12 if fmt == "json" else 3),
-                       f"a {n}-state model as {fmt}"))
+    # measured: JSON 1.4e-6 s and ~140 bytes per matrix element (4000 states: 22 s, 2.2 GB), .mat/.npz ~50x less
+    per_s, per_b = (2e-6, 150.0) if fmt == "json" else (4e-8, 30.0)
+    within_budget(Cost(0.5 + per_s * n * n, per_b * n * n, f"a {n}-state model as {fmt}"))
     model = modal_statespace(output, modes, k=k if output == "y" else None, kind=kind, time=time, arm=arm)
     write_atomic(out, _encode(model, fmt))
     summary = {"file": str(out), "format": fmt, **model.metadata()}
