@@ -6,8 +6,9 @@ modes the pole finder will continue, the size of the matrices the simulation
 engines decompose, the number of roots or points -- and :func:`check_cost` refuses
 with :class:`BudgetError` (an :class:`~flexarm.validation.InputError`, exit code
 2) what would exceed the budget: :data:`MEMORY_LIMIT` bytes always, and
-:data:`TIME_LIMIT` seconds unless the user passes ``--force`` (parameter studies,
-which are resumable and show progress, have :data:`STUDY_TIME_LIMIT`). The
+:data:`TIME_LIMIT` seconds unless the user passes ``--force`` (parameter studies have
+their own :data:`STUDY_TIME_LIMIT`, also 60 s: a longer study, resumable and with progress,
+needs ``--force``). The
 estimators are next to the methods they estimate (:mod:`flexarm.control.limits`,
 :mod:`flexarm.simulate.limits`, :func:`flexarm.study.spec.estimate_cost`); their
 constants were measured on the 2-core development machine and err on the high side.
@@ -30,8 +31,8 @@ __all__ = ["BudgetError", "Cost", "MEMORY_LIMIT", "STUDY_TIME_LIMIT", "TIME_LIMI
 MEMORY_LIMIT = 8e9
 #: the longest estimated run of an interactive command [s] without ``--force``
 TIME_LIMIT = 60.0
-#: the longest estimated parameter study [s] without ``--force`` (studies are resumable, with progress)
-STUDY_TIME_LIMIT = 4 * 3600.0
+#: the longest estimated parameter study [s] without ``--force`` (a longer one is resumable, with progress: --force)
+STUDY_TIME_LIMIT = 60.0
 
 
 class BudgetError(InputError):

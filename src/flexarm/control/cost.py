@@ -41,7 +41,8 @@ __all__ = [
 
 #: measured cost constants (2-core development machine, one core; upper side of repeated runs)
 COST_CONSTANTS = {
-    "steps": 700.0,         # continuation steps from k_I = 0 (measured 3..610)
+    "steps_per_decade": 180.0,  # continuation steps per decade of the loop gain beyond ~12 (measured 3..610)
+    "min_steps": 10.0,
     "per_step": 3e-4,       # s per continuation step (interpreter overhead)
     "per_root_step": 4e-6,  # s per tracked root and step (characteristic function, Newton corrector)
     "per_pair_step": 4e-10,  # s per pair of tracked roots and step (the pairwise-distance check)
@@ -49,15 +50,22 @@ COST_CONSTANTS = {
     "per_newton_mode": 2e-5,  # s per mode solved by Newton only
     "per_contour_point": 2e-5,  # s per point of the argument-principle contour (with refinement)
     "per_eig_state3": 8.2e-9,  # s per (2N+1)^3 of a truncated model's eigenproblem (measured N = 100, 300)
-    "base_seconds": 0.05,
+    "base_seconds": 0.01,
 }
 
 
-def _continuation(m: int) -> Cost:
-    """Continuation of ``m`` roots (plus the integrator) from k_I = 0."""
+def _steps(gain: float) -> float:
+    """Continuation steps from k_I = 0 to a loop gain ``k_I max(1, |1 - 2k|)`` (measured: 3 at 1, 6 at 10, 133 at
+    100, 257 at 1e3, 477 at 1e4, 606 at 2e4)."""
+    c = COST_CONSTANTS
+    return max(c["min_steps"], c["steps_per_decade"] * (math.log10(max(gain, 1.0)) - 1.1))
+
+
+def _continuation(m: int, gain: float = 1e4) -> Cost:
+    """Continuation of ``m`` roots (plus the integrator) from k_I = 0 to the loop gain ``gain``."""
     c = COST_CONSTANTS
     dim = 2 * m + 1
-    seconds = c["steps"] * (c["per_step"] + c["per_root_step"] * dim + c["per_pair_step"] * dim * dim)
+    seconds = _steps(gain) * (c["per_step"] + c["per_root_step"] * dim + c["per_pair_step"] * dim * dim)
     return Cost(seconds, c["pair_bytes"] * dim * dim, f"continuation of {m} modes in k_I")
 
 
@@ -93,15 +101,21 @@ def _hard_count(plant, ki: float, lo: int, hi: int) -> int:
     return total
 
 
+def _gain(plant, ki: float) -> float:
+    k = getattr(plant, "k", 0.0)
+    return ki * max(1.0, abs(1.0 - 2.0 * k))
+
+
 def _groups_cost(plant, ki: float, n_start: int, n_total: int) -> Cost:
     """Modes ``1..n_start`` with the integrator, then chunks of 50,000 (as the stability degree solves them)."""
     c = COST_CONSTANTS
-    cost = _continuation(_hard_count(plant, ki, 1, n_start))
+    g = _gain(plant, ki)
+    cost = _continuation(_hard_count(plant, ki, 1, n_start), g)
     for lo in range(n_start + 1, n_total + 1, 50_000):
         hi = min(lo + 49_999, n_total)
         h = _hard_count(plant, ki, lo, hi)
         if h:
-            cost = cost + _continuation(h)
+            cost = cost + _continuation(h, g)
     newton = Cost(c["per_newton_mode"] * n_total, 64.0 * n_total, f"Newton on {n_total} modes")
     return cost + newton + Cost(c["base_seconds"], 0.0, "")
 
@@ -180,7 +194,7 @@ def baseline_cost(ki_values, radius: float, *, arm: Arm = PAPER_ARM) -> Cost:
         n = max(n_base, nmax)
         hard = _baseline_hard(ki, min(n, 2000), arm)  # the residues of G_lambda_tau decay: few hard modes
         points = max(512, 8 * (2 * nmax + 1))
-        run = (_continuation(hard) + Cost(c["per_newton_mode"] * 2 * n + 2e-5 * n, 200.0 * n, f"{n} modes")
+        run = (_continuation(hard, ki) + Cost(c["per_newton_mode"] * 2 * n + 2e-5 * n, 200.0 * n, f"{n} modes")
                + Cost(c["per_contour_point"] * points * 4, 400.0 * points, f"{points}-point contour"))
         total = total + run
     return total

@@ -328,6 +328,8 @@ def load_spec(path, *, arm: Arm | None = None, overrides: dict | None = None) ->
 
 #: bytes per point of a study held in memory (the parameter table, the results, the manifest's values)
 STUDY_BYTES_PER_POINT = 400.0
+#: seconds per point beyond its stability degree (the arm, the regime, the row; measured 13-29 ms per point serially)
+STUDY_SECONDS_PER_POINT = 0.03
 
 
 def estimate_cost(spec: StudySpec, *, workers: int = 1):
@@ -355,7 +357,7 @@ def estimate_cost(spec: StudySpec, *, workers: int = 1):
         sec = c.seconds * (1.0 if nominal[i] else 3.0)
         peak = max(peak, c.bytes)
         per.append(sec)
-    seconds = float(np.mean(per)) * n if per else 0.0
+    seconds = (float(np.mean(per)) + STUDY_SECONDS_PER_POINT) * n if per else 0.0
     if "response" in spec.metrics:
         opts = spec.response
         engine = opts.get("engine") or "modal"
