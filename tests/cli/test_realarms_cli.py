@@ -25,11 +25,11 @@ def test_modes_json_and_textbook(run_cli, tmp_path):
 
 
 @pytest.mark.parametrize("text, needle", [
-    ("[tip]\nmass = -0.05\n", "tip.mass must be a finite number >= 0"),
+    ("[tip]\nmass = -0.05\n", "tip.mass must be >= 0"),
     ("[tip]\nrotary_inertia = inf\n", "tip.rotary_inertia must be"),
-    ("[contact]\nstiffness = -5\n", "contact.stiffness must be a number >= 0 or inf"),
+    ("[contact]\nstiffness = -5\n", "contact.stiffness must be >= 0 (valid range [0, 1e15] or inf"),
     ("[contact]\ndamping = nan\n", "contact.damping must be"),
-    ("[contact]\nspring = 5\n", "unknown key 'spring' in [contact]"),
+    ("[contact]\nspring = 5\n", "unknown parameter 'spring' in [contact]"),
     ("[tip]\nmass = 0.05\n[tipp]\n", "unknown table [tipp]"),
 ])
 def test_bad_arm_files_exit_2(run_cli, tmp_path, text, needle):

@@ -11,20 +11,17 @@ from __future__ import annotations
 
 import click
 
+from ..ranges import MODES_COUNT_RANGE
 from ..validation import InputError
-from ._common import arm_options, emit
-
-#: at most this many frequencies per call (about 2 s)
-MAX_MODES = 100_000
+from ._common import arm_options, emit, number_option
 
 
 def register(group: click.Group) -> None:
     group.add_command(modes_cmd)
 
 
-@click.command("modes")
-@click.option("--count", type=click.IntRange(min=1, max=MAX_MODES), default=10, show_default=True,
-              help="Number of positive natural frequencies n = 1..N.")
+@click.command("modes", short_help="Natural frequencies of any arm, certified complete.")
+@number_option("--count", rng=MODES_COUNT_RANGE, default=10, help="Number of positive natural frequencies n = 1..N.")
 @click.option("--problem", type=click.Choice(["hub", "u", "clamped"]), default="hub", show_default=True,
               help="hub: tau = 0, hub free (the natural frequencies); u: u = 0 (the poles of G_yu and the other "
                    "u-input functions); clamped: the root clamped (the zeros of theta/u).")

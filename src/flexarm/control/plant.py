@@ -45,7 +45,7 @@ import numpy as np
 
 from ..model.arm import PAPER_ARM, Arm
 from ..model.transfer import G_yu
-from ..validation import InputError, check_count, check_k
+from ..validation import InputError, InputTypeError, check_count, check_k
 from .highmodes import TailBound, yu_asymptotic_pole, yu_tail, yu_tail_modes_needed
 from .regime import check_ki
 
@@ -310,5 +310,6 @@ def as_plant(plant_or_k, arm: Arm = PAPER_ARM):
             return _ARM_PLANTS[0](float(plant_or_k), arm)
         return YuPlant(float(plant_or_k), arm)
     if not hasattr(plant_or_k, "num_den"):
-        raise InputError(f"plant must be a number k (for G_yu) or an object with num_den(), got {plant_or_k!r}")
+        raise InputTypeError(f"k must be a number (the output weight of G_yu) or a plant with num_den(), got "
+                             f"{type(plant_or_k).__name__} {plant_or_k!r}", "k")
     return plant_or_k

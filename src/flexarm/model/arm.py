@@ -18,7 +18,7 @@ moves and has no effect at all).
 The paper's arm (Sec. 3: rho = 0.307 kg/m, l = 0.85 m, EI = 5.425 N m^2,
 I_h = 0.01 kg m^2) is :data:`PAPER_ARM`, the default everywhere.
 
-Arm files (TOML) follow :data:`ARM_FILE_SCHEMA`::
+Arm files (TOML) follow the tables of :data:`ARM_TABLES`::
 
     [arm]
     rho = 0.307             # kg/m
@@ -41,65 +41,155 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from ..display import TableDisplay
-from ..validation import InputError, check_positive, read_toml
+from ..ranges import ARM_GROUP_RANGE, ARM_RANGES, EPSILON_RANGE, REAL_ARM_RANGES, TIME_SCALE_RANGE
+from ..validation import InputError, Range, read_toml
 
-__all__ = ["ARM_FILE_SCHEMA", "Arm", "MAX_STRUCTURAL_DAMPING", "PAPER_ARM", "load_arm"]
+__all__ = ["ARM_TABLES", "Arm", "ArmKey", "ArmTable", "MAX_STRUCTURAL_DAMPING", "PAPER_ARM", "load_arm",
+           "read_arm_file", "register_arm_table"]
 
 #: largest structural damping ratio zeta_1 accepted (as flexarm.control.robust.MAX_DAMPING)
-MAX_STRUCTURAL_DAMPING = 0.05
+MAX_STRUCTURAL_DAMPING = REAL_ARM_RANGES["damping"].hi
 
-_FIELDS = {
-    "rho": ("rho", "kg/m", "mass per unit length"),
-    "length": ("length", "m", "link length l"),
-    "EI": ("EI", "N m^2", "bending stiffness"),
-    "hub_inertia": ("hub_inertia", "kg m^2", "hub inertia I_h"),
-}
-_ALIASES = {"l": "length", "ei": "EI", "I_h": "hub_inertia", "Ih": "hub_inertia", "i_h": "hub_inertia",
-            "zeta_1": "damping", "zeta1": "damping", "structural_damping": "damping"}
-
-#: The tables and keys of an arm file: ``{table: {key: (Arm field, unit, what is allowed)}}``. The
-#: ``[arm]`` keys may also stand at the top level of the file; ``[sweep]`` belongs to study files
-#: (:func:`flexarm.study.load_spec`) and is left alone.
-ARM_FILE_SCHEMA = {
-    "arm": {
-        "name": ("name", "", "a label"),
-        "rho": ("rho", "kg/m", "a finite number > 0"),
-        "length": ("length", "m", "a finite number > 0"),
-        "EI": ("EI", "N m^2", "a finite number > 0"),
-        "hub_inertia": ("hub_inertia", "kg m^2", "a finite number > 0"),
-        "damping": ("damping", "zeta_1", f"a number in [0, {MAX_STRUCTURAL_DAMPING:g}]"),
-    },
-    "tip": {
-        "mass": ("tip_mass", "kg", "a finite number >= 0"),
-        "rotary_inertia": ("tip_inertia", "kg m^2", "a finite number >= 0"),
-    },
-    "contact": {
-        "stiffness": ("contact_stiffness", "N/m", "a number >= 0 or inf (rigid)"),
-        "damping": ("contact_damping", "N s/m", "a finite number >= 0"),
-    },
-}
-_OTHER_TABLES = ("sweep",)
+# ---------------------------------------------------------------------------------------------------------------
+# the arm file: a schema of tables and keys
+# ---------------------------------------------------------------------------------------------------------------
 
 
-def _check_nonnegative(name: str, value, unit: str, *, allow_inf: bool = False, maximum: float | None = None) -> float:
-    """``value`` as a float >= 0 (finite unless ``allow_inf``), else a one-line :class:`InputError` naming it."""
-    allowed = "a number >= 0 or inf" if allow_inf else "a finite number >= 0"
-    if maximum is not None:
-        allowed = f"a number in [0, {maximum:g}]"
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        try:
-            if isinstance(value, bool) or not isinstance(value, str):
-                raise ValueError
-            x = float(value)
-        except ValueError:
-            raise InputError(f"{name} must be {allowed} [{unit}], got {value!r}") from None
-    else:
-        x = float(value)
-    if math.isnan(x) or (math.isinf(x) and not (allow_inf and x > 0)) or x < 0:
-        raise InputError(f"{name} must be {allowed} [{unit}], got {value!r}")
-    if maximum is not None and x > maximum:
-        raise InputError(f"{name} must be {allowed} [{unit}], got {value!r}")
-    return x
+@dataclass(frozen=True)
+class ArmKey:
+    """One key of an arm-file table: its unit, its valid range (None: a text) and its aliases."""
+
+    name: str
+    unit: str
+    description: str
+    range: Range | None = None
+    aliases: tuple = ()
+    field: str = ""
+
+    @property
+    def attribute(self) -> str:
+        """The :class:`Arm` field the key sets (default: its name)."""
+        return self.field or self.name
+
+    def check(self, value, where: str, label: str | None = None):
+        """``value`` if it has the right type and lies in the range, else :class:`InputError` naming it."""
+        label = label or self.name
+        if self.range is None:
+            if not isinstance(value, str):
+                raise InputError(f"{label} must be a text, got {_kind(value)} in {where}", label)
+            return value
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            what = f"a number in {self.range.text()}" if self.range.lo <= 0 else "a number > 0"
+            raise InputError(f"{label} must be {what} [{self.unit}], got {_kind(value)} {value!r} in {where}", label)
+        return self.range.check(label, value)
+
+
+@dataclass(frozen=True)
+class ArmTable:
+    """A table of the arm file (``[arm]``, ...): its keys. Every key is optional."""
+
+    name: str
+    keys: tuple
+    description: str = ""
+
+    def key(self, name: str) -> ArmKey | None:
+        for k in self.keys:
+            if name == k.name or name in k.aliases:
+                return k
+        return None
+
+    def read(self, data: dict, where: str) -> dict:
+        """The table's values by canonical key, checked; unknown keys and sub-tables are refused."""
+        out = {}
+        for key, value in data.items():
+            k = self.key(key)
+            if k is None:
+                if isinstance(value, dict):
+                    raise InputError(f"params file {where}: unknown table [{self.name}.{key}] (the [{self.name}] "
+                                     f"table has keys {_names(self)})")
+                raise InputError(f"params file {where}: unknown parameter {key!r} in [{self.name}] (allowed: "
+                                 f"{_names(self)})")
+            if k.name in out:
+                raise InputError(f"params file {where}: {k.name} given twice in [{self.name}] (as {key!r} too)")
+            out[k.name] = k.check(value, where, k.name if self.name == "arm" else f"{self.name}.{k.name}")
+        return out
+
+
+def _kind(value) -> str:
+    return {dict: "a table", list: "an array", str: "a text", bool: "a boolean"}.get(type(value),
+                                                                                      type(value).__name__)
+
+
+def _names(table: ArmTable) -> str:
+    return ", ".join(k.name + (f" (alias {', '.join(k.aliases)})" if k.aliases else "") for k in table.keys)
+
+
+#: the tables an arm file may hold, by name (:func:`register_arm_table` adds one)
+ARM_TABLES: dict[str, ArmTable] = {}
+#: tables of the same file that belong to other readers (a study spec's [sweep]); passed over
+OTHER_TABLES = {"sweep"}
+
+
+def register_arm_table(table: ArmTable) -> None:
+    """Make ``[name]`` a valid table of arm files, with its keys (checked by :func:`read_arm_file`)."""
+    ARM_TABLES[table.name] = table
+
+
+register_arm_table(ArmTable("arm", (
+    ArmKey("name", "", "a label used in reports"),
+    ArmKey("rho", "kg/m", "mass per unit length", ARM_RANGES["rho"]),
+    ArmKey("length", "m", "link length l", ARM_RANGES["length"], ("l",)),
+    ArmKey("EI", "N m^2", "bending stiffness", ARM_RANGES["EI"], ("ei",)),
+    ArmKey("hub_inertia", "kg m^2", "hub inertia I_h", ARM_RANGES["hub_inertia"], ("I_h", "Ih", "i_h")),
+    ArmKey("damping", "zeta_1", "structural (Kelvin-Voigt) damping ratio of the first pinned-pinned mode",
+           REAL_ARM_RANGES["damping"], ("zeta_1", "zeta1", "structural_damping")),
+), "the four physical parameters of Eqs. (1)-(5) and the link's damping"))
+register_arm_table(ArmTable("tip", (
+    ArmKey("mass", "kg", "mass M of the tip body at x = l", REAL_ARM_RANGES["tip_mass"], field="tip_mass"),
+    ArmKey("rotary_inertia", "kg m^2", "rotary inertia J of the tip body", REAL_ARM_RANGES["tip_inertia"],
+           field="tip_inertia"),
+), "the tip body: a force sensor and an end effector"))
+register_arm_table(ArmTable("contact", (
+    ArmKey("stiffness", "N/m", "stiffness K of the surface (inf: rigid, the paper's)",
+           REAL_ARM_RANGES["contact_stiffness"], field="contact_stiffness"),
+    ArmKey("damping", "N s/m", "damping c of the surface", REAL_ARM_RANGES["contact_damping"],
+           field="contact_damping"),
+), "the contact surface: lambda = K w(l) + c w_t(l)"))
+
+
+def read_arm_file(path) -> dict:
+    """Read and check an arm file: ``{table: {key: value}}`` for every table it holds.
+
+    The file holds an ``[arm]`` table (or the arm's keys at top level, without tables) and any
+    table of :data:`ARM_TABLES`. Refused with :class:`InputError`: an unknown table (names are
+    case-sensitive: ``[Arm]`` is not ``[arm]``), an unknown or repeated key, a sub-table of a
+    table, a value of the wrong type (a table or a text where a number is needed) or outside its
+    range. Tables of :data:`OTHER_TABLES` (a study's ``[sweep]``) are left to their readers.
+    """
+    p = Path(path)
+    where = repr(str(p))
+    data = read_toml(p, "params file")
+    top = {k: v for k, v in data.items() if not isinstance(v, dict)}
+    tables = {k: v for k, v in data.items() if isinstance(v, dict)}
+    out = {}
+    if top and "arm" in tables:
+        key = next(iter(top))
+        raise InputError(f"params file {where}: {key!r} is outside the [arm] table; put the arm's keys in [arm]")
+    if top:
+        tables = {"arm": top, **tables}
+    for name, body in tables.items():
+        if name in OTHER_TABLES:
+            continue
+        table = ARM_TABLES.get(name)
+        if table is None and not top and "arm" not in tables and ARM_TABLES["arm"].key(name) is not None:
+            ARM_TABLES["arm"].key(name).check(body, where)  # a key of [arm] written as a table: a type error
+        if table is None:
+            hint = next((t for t in ARM_TABLES if t.lower() == name.lower()), None)
+            raise InputError(f"params file {where}: unknown table [{name}]" + (f" (did you mean [{hint}]?)" if hint
+                                                                               else "")
+                             + f"; allowed: {', '.join(f'[{t}]' for t in ARM_TABLES)}")
+        out[name] = table.read(body, where)
+    return out
 
 
 @dataclass(frozen=True)
@@ -161,15 +251,31 @@ class Arm(TableDisplay):
 
     def __post_init__(self):
         for key in ("rho", "length", "EI", "hub_inertia"):
-            object.__setattr__(self, key, check_positive(key, getattr(self, key)))
-        object.__setattr__(self, "tip_mass", _check_nonnegative("tip_mass", self.tip_mass, "kg"))
-        object.__setattr__(self, "tip_inertia", _check_nonnegative("tip_inertia", self.tip_inertia, "kg m^2"))
-        object.__setattr__(self, "contact_stiffness", _check_nonnegative(
-            "contact_stiffness", self.contact_stiffness, "N/m", allow_inf=True))
-        object.__setattr__(self, "contact_damping", _check_nonnegative(
-            "contact_damping", self.contact_damping, "N s/m"))
-        object.__setattr__(self, "damping", _check_nonnegative(
-            "damping", self.damping, "zeta_1", maximum=MAX_STRUCTURAL_DAMPING))
+            object.__setattr__(self, key, ARM_RANGES[key].check(key, getattr(self, key)))
+        for key, rng in REAL_ARM_RANGES.items():
+            object.__setattr__(self, key, rng.check(key, getattr(self, key)))
+        # the derived quantities, from logarithms (no overflow on the way)
+        lr, ll, le, li = (math.log(getattr(self, k)) for k in ("rho", "length", "EI", "hub_inertia"))
+        for name, formula, log_value, rng in (("T", "sqrt(rho l^4/EI)", 0.5 * (lr + 4 * ll - le), TIME_SCALE_RANGE),
+                                              ("epsilon", "I_h/(rho l^3)", li - lr - 3 * ll, EPSILON_RANGE)):
+            value = math.exp(log_value) if log_value < 700 else math.inf
+            if not rng.contains(value):
+                raise InputError(f"the arm's {name} = {formula} = {value:.4g}{' ' + rng.unit if rng.unit else ''} is "
+                                 f"outside {rng.text()}{' ' + rng.unit if rng.unit else ''} ({rng.why}); change rho, "
+                                 "length, EI or hub_inertia", name)
+        # the dimensionless groups of the tip and the contact (docs/real-arms.md), from logarithms too
+        for name, formula, value, logs in (
+                ("tip_mass_ratio", "M/(rho l)", self.tip_mass, lr + ll),
+                ("tip_inertia_ratio", "J/(rho l^3)", self.tip_inertia, lr + 3 * ll),
+                ("contact_stiffness_ratio", "K l^3/EI", self.contact_stiffness, le - 3 * ll),
+                ("contact_damping_ratio", "c T/(rho l)", self.contact_damping, lr + ll - 0.5 * (lr + 4 * ll - le))):
+            if value == 0 or math.isinf(value):
+                continue
+            log_group = math.log(value) - logs
+            group = math.exp(log_group) if log_group < 700 else math.inf
+            if not ARM_GROUP_RANGE.contains(group):
+                raise InputError(f"the arm's {name} = {formula} = {group:.4g} is outside {ARM_GROUP_RANGE.text()} "
+                                 f"({ARM_GROUP_RANGE.why})", name)
 
     @property
     def epsilon(self) -> float:
@@ -277,51 +383,11 @@ class Arm(TableDisplay):
 PAPER_ARM = Arm()
 
 
-def _read_table(table: dict, name: str, path: Path, values: dict, *, top_level: bool) -> None:
-    """Check the keys of one table of an arm file against :data:`ARM_FILE_SCHEMA` into ``values``."""
-    schema = ARM_FILE_SCHEMA[name]
-    where = f"[{name}]" if not top_level else "the arm parameters"
-    for key, value in table.items():
-        if isinstance(value, dict):
-            if top_level:
-                continue  # the other tables, checked by load_arm
-            raise InputError(f"params file {str(path)!r}: [{name}.{key}] is not allowed (allowed keys of [{name}]: "
-                             f"{', '.join(schema)})")
-        canon = _ALIASES.get(key, key) if name == "arm" else key
-        if canon not in schema:
-            allowed = ", ".join(schema)
-            if name == "arm":
-                raise InputError(f"params file {str(path)!r}: unknown parameter {key!r} (allowed: {allowed})")
-            raise InputError(f"params file {str(path)!r}: unknown key {key!r} in [{name}] (allowed: {allowed})")
-        target, unit, allowed = schema[canon]
-        label = canon if name == "arm" else f"{name}.{canon}"
-        if target == "name":
-            values["name"] = str(value)
-            continue
-        if target in _FIELDS:
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise InputError(f"{canon} must be a number > 0 [{unit}], got {value!r} in {str(path)!r}")
-            values[target] = value
-            continue
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise InputError(f"{label} must be {allowed} [{unit}], got {value!r} in {str(path)!r} ({where})")
-        x = float(value)
-        if target == "contact_stiffness":
-            ok = not math.isnan(x) and x >= 0
-        elif target == "damping":
-            ok = math.isfinite(x) and 0 <= x <= MAX_STRUCTURAL_DAMPING
-        else:
-            ok = math.isfinite(x) and x >= 0
-        if not ok:
-            raise InputError(f"{label} must be {allowed} [{unit}], got {value!r} in {str(path)!r}")
-        values[target] = x
-
-
 def load_arm(path: str | Path | None) -> Arm:
     """Read an arm from a TOML file; ``None`` gives :data:`PAPER_ARM`.
 
-    The file holds the parameters either at top level or in an ``[arm]`` table, and optionally
-    the ``[tip]`` and ``[contact]`` tables (:data:`ARM_FILE_SCHEMA`)::
+    The file holds the parameters in an ``[arm]`` table (or at top level, without tables), and
+    optionally the ``[tip]`` and ``[contact]`` tables (:data:`ARM_TABLES`)::
 
         [arm]
         name = "my arm"
@@ -337,31 +403,22 @@ def load_arm(path: str | Path | None) -> Arm:
         stiffness = 5e4        # N/m (inf: rigid, the default)
         damping = 2.0          # N s/m
 
-    Parameters left out take the paper's values. Unknown tables or keys, non-numeric,
-    non-finite or out-of-range values raise :class:`InputError` naming the key (``inf`` is
-    allowed for the contact stiffness only).
+    Parameters left out take the paper's values. Unknown or mistyped tables and keys,
+    non-numeric values, values outside their range (:data:`flexarm.ranges.ARM_RANGES`,
+    :data:`flexarm.ranges.REAL_ARM_RANGES`; ``inf`` is allowed for the contact stiffness only) and
+    arms whose T, epsilon or tip and contact ratios leave their ranges raise :class:`InputError`
+    naming the key (:func:`read_arm_file`).
     """
     if path is None:
         return PAPER_ARM
     p = Path(path)
-    data = read_toml(p, "params file")
-    table = data.get("arm", data)
-    if not isinstance(table, dict):
-        raise InputError(f"params file {str(p)!r}: [arm] must be a table")
-    for key, value in data.items():
-        if isinstance(value, dict) and key not in ARM_FILE_SCHEMA and key not in _OTHER_TABLES:
-            raise InputError(f"params file {str(p)!r}: unknown table [{key}] (allowed: "
-                             f"{', '.join(f'[{t}]' for t in ARM_FILE_SCHEMA)}; [sweep] belongs to study files)")
+    tables = read_arm_file(p)
     values = {}
-    _read_table(table, "arm", p, values, top_level=table is data)
-    for name in ("tip", "contact"):
-        sub = data.get(name)
-        if sub is None:
-            continue
-        if not isinstance(sub, dict):
-            raise InputError(f"params file {str(p)!r}: {name} must be a table [{name}], got {sub!r}")
-        _read_table(sub, name, p, values, top_level=False)
+    for name, table_values in tables.items():
+        table = ARM_TABLES[name]
+        for key, value in table_values.items():
+            values[table.key(key).attribute] = value
     values.setdefault("name", p.stem)
-    base = {k: getattr(PAPER_ARM, k) for k in _FIELDS}
+    base = {k: getattr(PAPER_ARM, k) for k in ("rho", "length", "EI", "hub_inertia")}
     base.update(values)
     return Arm(**base)
