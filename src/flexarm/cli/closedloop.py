@@ -10,6 +10,7 @@ import click
 from ..fileio import save_figure, write_json
 from ..validation import InputError, check_count
 from ._common import KType, arm_options, emit, warn
+from ._sampled import hold_options, make_hold
 from .rootlocus import rootlocus_group
 
 
@@ -48,17 +49,28 @@ def _ints(values, name):
 @click.option("--ki", "ki", type=str, required=True, help="Integral gain k_I > 0 of Eq. (28) (dimensionless).")
 @click.option("--radius", type=float, default=2000.0, show_default=True, help="List the poles with |s_hat| <= R.")
 @click.option("--out", "out", type=click.Path(dir_okay=False), default=None, help="Also write the JSON to this file.")
+@click.option("--lowest-stable-rate", "lowest_rate", is_flag=True,
+              help="Find the lowest sample rate that keeps the sampled loop stable (scan, then bisection; uses "
+                   "--sampler, --integrator, --delay, --damping).")
+@click.option("--rate-range", "rate_range", type=str, default="10:1e5", show_default=True, metavar="LOW:HIGH",
+              help="Rates [Hz] scanned by --lowest-stable-rate (0 < LOW < HIGH <= 1e7).")
+@hold_options
 @arm_options
-def closedloop_cmd(k, ki, radius, out, arm, as_json):
+def closedloop_cmd(k, ki, radius, out, lowest_rate, rate_range, arm, as_json, sampled):
     """Exact closed-loop poles of 1 + (k_I l/s_hat) G_yu = 0 (Eq. 29), with the argument-principle count.
 
     Units: s_hat = T s, T = sqrt(rho l^4/EI); u(t) = (k_I l/T) * integral of (y_d - y) dt.
+    With --sample-rate HZ: the exact discrete poles of the sampled loop (zero-order hold, every mode), the
+    spectral radius and its certificate (docs/sampled.md); --lowest-stable-rate: the lowest stable rate.
     """
     from ..control.poles import closed_loop_poles
 
     ki = _ki(ki)
     if not (math.isfinite(radius) and radius > 0):
         raise InputError(f"radius must be a finite number > 0, got {radius!r}")
+    if lowest_rate or sampled["sample_rate"] is not None:
+        return _sampled_closedloop(k, ki, out, lowest_rate, rate_range, arm, as_json, sampled)
+    make_hold(sampled)   # the other sampled-loop options need --sample-rate
     _warn_k(k)
     cl = closed_loop_poles(k, ki, radius=radius, arm=arm)
     d = cl.to_dict()
@@ -70,6 +82,45 @@ def closedloop_cmd(k, ki, radius, out, arm, as_json):
         click.echo(str(dataclasses.replace(cl, warnings=[])))
 
 
+def _rate_range(text):
+    parts = str(text).split(":")
+    try:
+        lo, hi = (float(p) for p in parts)
+    except ValueError:
+        raise InputError(f"--rate-range must be LOW:HIGH [Hz], got {text!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi <= 1e7):
+        raise InputError(f"--rate-range must be 0 < LOW < HIGH <= 1e7 [Hz], got {text!r}")
+    return lo, hi
+
+
+def _sampled_closedloop(k, ki, out, lowest_rate, rate_range, arm, as_json, sampled):
+    from ..control.sampled import lowest_stable_rate, sampled_poles
+
+    if lowest_rate:
+        lo, hi = _rate_range(rate_range)
+        if sampled["sample_rate"] is not None:
+            raise InputError("--lowest-stable-rate scans the rate itself; drop --sample-rate")
+        probe = make_hold(dict(sampled, sample_rate=hi))   # checks the other options
+        _, integrator, damping = probe
+        _warn_k(k)
+        res = lowest_stable_rate(k, ki, sampler=probe[0].sampler, integrator=integrator, delay=probe[0].delay,
+                                 damping=damping, arm=arm, rate_range=(lo, hi))
+        text = str(res)
+    else:
+        hold, integrator, damping = make_hold(sampled)
+        _warn_k(k)
+        res = sampled_poles(k, ki, hold, integrator=integrator, damping=damping, arm=arm)
+        text = str(dataclasses.replace(res, warnings=[w for w in res.warnings if "passive" not in w
+                                                      and "minimum-phase" not in w]))
+    d = res.to_dict()
+    if out:
+        write_json(out, d)
+    if as_json:
+        emit(d)
+    else:
+        click.echo(text)
+
+
 @click.command("design-ki")
 @click.option("--k", type=KType(), required=True, help="Output weight k (< 1/2).")
 @click.option("--modes", "modes", multiple=True, default=("1,2,4,6",), show_default=True,
@@ -78,11 +129,31 @@ def closedloop_cmd(k, ki, radius, out, arm, as_json):
               help="Truncation: N pole-zero pairs (Eq. 25) or N modal terms (Eq. 26).")
 @click.option("--ki-min", type=float, default=0.1, show_default=True)
 @click.option("--ki-max", type=float, default=200.0, show_default=True)
+@hold_options
 @arm_options
-def design_cmd(k, modes, kind, ki_min, ki_max, arm, as_json):
-    """The k_I maximising the stability degree (exact and N-pair truncations); what 7.533 is."""
+def design_cmd(k, modes, kind, ki_min, ki_max, arm, as_json, sampled):
+    """The k_I maximising the stability degree (exact and N-pair truncations); what 7.533 is.
+
+    With --sample-rate HZ: the k_I maximising the discrete stability degree -ln(rho)/h of the sampled loop.
+    """
     from ..control.design import design_ki
 
+    made = make_hold(sampled)
+    if made is not None:
+        from ..control.sampled import design_ki_sampled
+
+        hold, integrator, damping = made
+        lo, hi = _ki(ki_min), _ki(ki_max)
+        if not lo < hi:
+            raise InputError(f"--ki-min must be < --ki-max, got {lo:g} and {hi:g}")
+        _warn_k(k)
+        d = design_ki_sampled(k, hold, integrator=integrator, damping=damping, ki_range=(lo, hi), arm=arm)
+        if as_json:
+            emit(d.to_dict())
+        else:
+            click.echo(str(dataclasses.replace(d, warnings=[w for w in d.warnings if "passive" not in w
+                                                            and "minimum-phase" not in w])))
+        return
     _warn_k(k)
     d = design_ki(k, pairs=_ints(modes, "modes"), kind=kind, ki_range=(ki_min, ki_max), arm=arm)
     if as_json:

@@ -9,6 +9,7 @@ import click
 from ..fileio import save_figure, write_atomic
 from ..validation import InputError
 from ._common import KType, arm_options, console, emit, warn
+from ._sampled import controller_options, make_controller
 
 #: above this many mode-samples (modes x samples x runs) a progress bar is shown
 PROGRESS_WORK = 2e7
@@ -72,9 +73,10 @@ def _progress_runner(work: float, enabled: bool):
 @click.option("--compare", is_flag=True, help="Run all three engines on the case and print their largest differences.")
 @click.option("--no-error-estimate", "no_estimate", is_flag=True,
               help="Skip the runs at doubled/halved resolution (faster; no error estimate).")
+@controller_options
 @arm_options
 def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, perturbation, steady_lambda,
-                 disturbance, dt, csv_path, plot_path, compare, no_estimate, arm, as_json):
+                 disturbance, dt, csv_path, plot_path, compare, no_estimate, arm, as_json, sampled):
     """Closed-loop time response: contact force, joint torque, root moment, joint angle.
 
     Defaults reproduce Fig. 5 (y_d = 1 - exp(-10 t), k = 0.4, k_I = 7.533, 0..2 s).
@@ -82,15 +84,22 @@ def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, 
     joint angle offset). JSON has the final values, metrics (rise time, 2% settling
     time, overshoot, peak torque, steady-state error), the contact-loss flag and the
     engine's error estimate (change when the resolution is doubled).
+    `--sample-rate HZ` runs a digital controller instead (zero-order hold; sampler, integrator, delay,
+    torque limit with anti-windup, sensor noise, structural damping: docs/sampled.md).
     """
     from ..simulate import simulate, time_grid
     from ..simulate.compare import compare_engines
 
     _check_plot_path(plot_path)
     times = time_grid(t_end, dt)  # checks t_end and dt first
+    controller, damping = make_controller(sampled)
+    if controller is not None and compare:
+        raise InputError("--compare runs the continuous engines; drop it with --sample-rate")
     case = dict(k=k, ki=ki, arm=arm, reference=reference, modes=modes, elements=elements, t=times,
                 steady_lambda=steady_lambda, delta_theta=delta_theta, perturbation=perturbation,
                 disturbance=disturbance, estimate_error=not no_estimate)
+    if controller is not None:
+        case.update(controller=controller, damping=damping)
     runs = 3.5 if not no_estimate else 1.0
     work = (modes if method != "fem" else 4 * elements) * times.size * runs * (3 if compare else 1)
     with _progress_runner(work, not as_json) as prog:

@@ -35,6 +35,7 @@ import numpy as np
 from ..model.arm import PAPER_ARM, Arm
 from ..model.static import static_solution
 from ..validation import InputError, check_count, check_finite, check_k
+from . import sampled as _sampled
 from .engine import closed_loop_response
 from .initial import READINGS, InitialState, modal_initial
 from .metrics import contact_check, peak, step_metrics
@@ -55,6 +56,7 @@ from .reference import (
     step,
 )
 from .result import CSV_COLUMNS, SIGNALS, SimulationResult
+from .sampled import SampledController
 
 __all__ = [
     "CSV_COLUMNS",
@@ -63,6 +65,7 @@ __all__ = [
     "READINGS",
     "Reference",
     "SIGNALS",
+    "SampledController",
     "SimulationResult",
     "as_reference",
     "constant",
@@ -146,6 +149,32 @@ def _run_series(method, arm, k, ki, t, ref, dist, N, xs, opts, progress):
     return res
 
 
+def _run_sampled(arm, k, ki, t, ref, N, opts, progress):
+    """One run of the sampled-data loop (:mod:`~flexarm.simulate.sampled`) with N modes -> dict of signals."""
+    from .sampled import ModalHoldPlant, loop_monodromy, run_sampled
+
+    ctrl = opts["controller"]
+    plant = ModalHoldPlant(arm, k, N, opts["damping"])
+    u0 = y0 = 0.0
+    if opts["steady_lambda"] is not None:
+        s = static_solution(opts["steady_lambda"], arm)
+        u0, y0 = s.u, s.y(k)
+    res = run_sampled(plant, ctrl, k, ki, t, ref, u0=u0, y0=y0, progress=progress)
+    res["vxx0"] = res["u"] / arm.EI
+    res["mismatch"] = 0.0
+    res["extra"] = {"y_sample": res.pop("y_sample"), "u_integrator": res.pop("u_integrator")}
+    info = dict(res.pop("info"))
+    if opts.get("monodromy", True) and N <= 400 and ki > 0:
+        import dataclasses
+
+        lin = dataclasses.replace(ctrl, torque_limit=None, noise_lambda=0.0, noise_shear=0.0)
+        rho = float(np.max(np.abs(np.linalg.eigvals(loop_monodromy(plant, lin, k, ki)))))
+        info["spectral_radius"] = rho
+        info["stability_degree"] = -math.log(rho) * ctrl.rate
+    res["info"] = info
+    return res
+
+
 def _run_fem(arm, k, ki, t, ref, dist, E, xs, opts):
     from .fem import simulate_fem
 
@@ -194,7 +223,8 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
              method: str = "modal", modes: int = 128, elements: int = 32, dt: float | None = None, t=None,
              steady_lambda: float | None = None, delta_theta: float = 0.0, perturbation: str = "input-step",
              initial: InitialState | None = None, disturbance=None, residual_inertia: float = 0.0, x=None,
-             estimate_error: bool = True, tail_correction: bool = True, progress=None) -> SimulationResult:
+             estimate_error: bool = True, tail_correction: bool = True, progress=None,
+             controller: SampledController | None = None, damping: float = 0.0) -> SimulationResult:
     r"""Simulate the closed loop of Eq. (28) on the arm.
 
     Parameters
@@ -241,6 +271,13 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
         Static correction for the modes beyond N (modal).
     progress : callable, optional
         ``progress(fraction)`` while computing.
+    controller : SampledController, optional
+        A digital controller (sample rate, sampler, integrator, delay, torque limit with anti-windup,
+        sensor noise; :mod:`~flexarm.simulate.sampled`) instead of the continuous Eq. (28); N damped modes,
+        propagated exactly over each period (``method="modal"`` only; ``docs/sampled.md``).
+    damping : float
+        Kelvin-Voigt damping, the damping ratio zeta_1 of the first pinned-pinned mode (0..0.05; with a
+        ``controller`` only: the continuous engines are undamped).
 
     Returns
     -------
@@ -264,6 +301,7 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
                          "assume the control law cancels the hub inertia exactly)")
     if steady_lambda is not None:
         steady_lambda = check_finite("steady_lambda", steady_lambda)
+    damping = _check_sampled(controller, damping, method, ki, disturbance, dth, initial, x, dI)
     xs = _positions(x, arm)
     if xs is not None and method == "product":
         raise InputError("v(x, t) is not available from the product engine (the paper gives no product form "
@@ -279,7 +317,15 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
     if dth != 0.0 and steady_lambda is None and initial is None:
         steady_lambda = float(ref(np.zeros(1))[0])
     opts = {"steady_lambda": steady_lambda, "delta_theta": dth, "perturbation": perturbation, "initial": initial,
-            "tail_correction": bool(tail_correction), "residual_inertia": dI}
+            "tail_correction": bool(tail_correction), "residual_inertia": dI, "controller": controller,
+            "damping": damping}
+    if controller is not None:
+        work = controller.rate * float(times[-1]) * N * (3.5 if estimate_error else 1.0)
+        if controller.rate * float(times[-1]) > _sampled.MAX_PERIODS or work > _sampled.MAX_WORK:
+            raise InputError(f"{controller.rate:g} Hz over {float(times[-1]):g} s with {N} modes is "
+                             f"{controller.rate * float(times[-1]):.3g} periods, {work:.3g} mode-periods: more than "
+                             f"{_sampled.MAX_PERIODS:.0e} periods or {_sampled.MAX_WORK:.0e} mode-periods; lower the "
+                             "rate, t_end or modes")
     # sampled references: sample once on the output grid so that all resolutions see the same signal
     if isinstance(ref, FunctionReference):
         ref = ref.sampled(times)
@@ -295,7 +341,21 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
             return None
         return lambda f: progress(min(1.0, (done[0] + wt * f) / total))
 
-    if method == "fem":
+    if controller is not None:
+        main = _run_sampled(arm, k, ki, times, ref, N, opts, sub(1.0))
+        done[0] += 1.0
+        resolution = {"modes": N}
+        runs = None
+        if estimate_error:
+            quiet = dict(opts, monodromy=False)
+            fine = _run_sampled(arm, k, ki, times, ref, 2 * N, quiet, sub(2.0))
+            done[0] += 2.0
+            coarse = _run_sampled(arm, k, ki, times, ref, N // 2, quiet, sub(0.5)) if N >= 2 else None
+            runs = [coarse, main, fine]
+        cl_info = {"sampled": dict(main["info"], controller=controller.to_dict(), damping=damping)}
+        if "stability_degree" in main["info"]:
+            cl_info["stability_degree"] = main["info"]["stability_degree"]
+    elif method == "fem":
         main = _run_fem(arm, k, ki, times, ref, dist, E, xs, opts)
         resolution = {"elements": E}
         runs = None
@@ -338,12 +398,55 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
     return _finish(method, arm, k, ki, ref, dist, main, resolution, est, cl_info, opts, xs, lost_all)
 
 
+def _check_sampled(controller, damping, method, ki, disturbance, dth, initial, x, dI):
+    """The options of a sampled controller, checked before any work; returns damping."""
+    from .sampled import SampledController as _SC
+
+    if controller is None:
+        if check_finite("damping", damping) != 0.0:
+            raise InputError("damping is modelled with a sampled controller only (the continuous engines are "
+                             "undamped); give controller=SampledController(...)")
+        return 0.0
+    if not isinstance(controller, _SC):
+        raise InputError(f"controller must be a flexarm.simulate.SampledController, got {type(controller).__name__}")
+    z = check_finite("damping", damping)
+    if not 0.0 <= z <= 0.05:
+        raise InputError(f"damping (zeta_1) must be in [0, 0.05], got {damping!r}")
+    if method != "modal":
+        raise InputError(f"a sampled controller is simulated with method 'modal' (N damped modes), not {method!r}")
+    if controller.sampler == "point" and z == 0.0:
+        raise InputError("point sampling of the undamped arm is not defined: the samples of y under a held u are "
+                         "divergent series (docs/sampled.md Sec. 2); give damping > 0 or use the 'average' sampler")
+    for name, bad in (("disturbance", disturbance is not None), ("delta_theta", dth != 0.0),
+                      ("initial", initial is not None), ("x", x is not None), ("residual_inertia", dI != 0.0)):
+        if bad:
+            raise InputError(f"{name} is not supported with a sampled controller (it starts from rest or a steady "
+                             "state, with the reference as its only input)")
+    if ki <= 0:
+        raise InputError(f"ki must be > 0 with a sampled controller, got {ki!r}")
+    return z
+
+
 def _finish(method, arm, k, ki, ref, dist, out, resolution, est, cl_info, opts, xs, lost_all=None):
     t = np.asarray(out["t"], dtype=float)
     sig = {key: np.asarray(out[key], dtype=float) for key in
            ("lambda", "y", "y_d", "u", "tau", "theta", "shear", "theta_dot", "theta_ddot", "vxx0")}
     warnings = []
-    info = {"engine": method, **cl_info, "tail_correction": opts["tail_correction"] and method == "modal"}
+    info = {"engine": method, **cl_info, "tail_correction": opts["tail_correction"] and method == "modal"
+            and opts.get("controller") is None}
+    ctrl = opts.get("controller")
+    if ctrl is not None:
+        info["engine"] = "modal, sampled"
+        rho = cl_info.get("sampled", {}).get("spectral_radius")
+        if rho is not None and rho >= 1.0:
+            warnings.append(f"the sampled loop of this {resolution['modes']}-mode model is unstable: spectral radius "
+                            f"{rho:.6f} per period (growth {math.log(rho) * ctrl.rate:.3g} 1/s)")
+        if opts.get("damping", 0.0) == 0.0:
+            warnings.append("undamped arm: every sampled loop is unstable through modes near and above the Nyquist "
+                            "frequency (docs/sampled.md Sec. 4); this N-mode result depends on N")
+        lim = cl_info.get("sampled", {}).get("limited_samples", 0)
+        if lim:
+            info["limited_fraction"] = lim / max(cl_info["sampled"]["samples"], 1)
     if opts["delta_theta"] != 0.0:
         info["fig6_reading"] = opts["perturbation"]
     if isinstance(ref, SampledReference):
@@ -389,4 +492,5 @@ def _finish(method, arm, k, ki, ref, dist, out, resolution, est, cl_info, opts, 
         shear=sig["shear"], theta_dot=sig["theta_dot"], theta_ddot=sig["theta_ddot"], vxx0=sig["vxx0"],
         method=method, arm=arm, k=k, ki=ki, resolution=resolution, reference=str(ref) or "y_d",
         v=None if xs is None else np.asarray(out["v"], dtype=float), x=xs, error_estimate=est, metrics=metrics,
-        contact=contact, final=final, static=static, warnings=warnings, info=info)
+        contact=contact, final=final, static=static, warnings=warnings, info=info,
+        extra={key: np.asarray(v, dtype=float) for key, v in out.get("extra", {}).items()})

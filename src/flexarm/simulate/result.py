@@ -55,6 +55,9 @@ class SimulationResult:
     warnings : list of str
     info : dict
         Engine details (closed-loop stability degree, root checks, reading of Fig. 6, ...).
+    extra : dict
+        Further signals of an engine, by CSV name (the sampled controller's ``y_sample`` and
+        ``u_integrator``); written after the standard columns.
     """
 
     t: np.ndarray
@@ -83,6 +86,7 @@ class SimulationResult:
     static: dict | None = None
     warnings: list = field(default_factory=list)
     info: dict = field(default_factory=dict)
+    extra: dict = field(default_factory=dict)
 
     # -- access ---------------------------------------------------------------------------------
     def __getitem__(self, key: str) -> np.ndarray:
@@ -93,6 +97,8 @@ class SimulationResult:
             return getattr(self, key)
         if key == "v" and self.v is not None:
             return self.v
+        if key in self.extra:
+            return self.extra[key]
         raise KeyError(key)
 
     @property
@@ -125,20 +131,21 @@ class SimulationResult:
         }
         if samples:
             d["signals"] = {key: self[key] for key in CSV_COLUMNS}
+            d["signals"].update(self.extra)
             if self.v is not None:
                 d["signals"]["v"] = self.v
                 d["x"] = self.x
         return d
 
     def csv_header(self) -> list[str]:
-        cols = list(CSV_COLUMNS)
+        cols = list(CSV_COLUMNS) + list(self.extra)
         if self.v is not None:
             cols += [f"v(x={xi:.6g})" for xi in self.x]
         return cols
 
     def to_csv(self) -> str:
         """CSV text: ``t, lambda, y, y_d, u, tau, theta, ...`` (SI units), then ``v(x=...)`` columns."""
-        data = [self[key] for key in CSV_COLUMNS]
+        data = [self[key] for key in CSV_COLUMNS] + [self.extra[key] for key in self.extra]
         if self.v is not None:
             data += list(self.v.T)
         buf = io.StringIO()
