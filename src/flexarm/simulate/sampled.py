@@ -342,18 +342,20 @@ def run_sampled(plant, ctrl: SampledController, k: float, ki: float, t, referenc
         e = float(yd_k[kk]) - ys
         # 2. the integrator, the limit and the anti-windup
         inc = kappa * (cb * e + cf * e_prev)
+        held_back = False
         if L is None or ctrl.anti_windup == "none":
             u_c += inc
         elif ctrl.anti_windup == "conditional":
             cand = u_c + inc
-            if not (abs(cand) > L and cand * inc > 0):
+            held_back = abs(cand) > L and cand * inc > 0
+            if not held_back:
                 u_c = cand
         else:
             u_c += inc + (h / Tt) * (u_sat - u_c)
         e_prev = e
         u_cmd = u_c if L is None else min(max(u_c, -L), L)
         u_sat = u_cmd
-        if L is not None and u_cmd != u_c:
+        if L is not None and (u_cmd != u_c or held_back):
             limited += 1
         pending.append(u_cmd)
         u_apply = pending.popleft()     # the command of sample k - q
@@ -379,7 +381,7 @@ def run_sampled(plant, ctrl: SampledController, k: float, ki: float, t, referenc
             sh_int += ints["shear"]
             if o is not None:
                 outs.append((np.flatnonzero(mask) + start, o, state["u"]))
-        plant.outputs(state) if ctrl.sampler == "point" else None
+        last_end = plant.outputs(state) if ctrl.sampler == "point" else None
         for rows, o, u_held in outs:
             for key in keys:
                 res[key][rows] = o[key]
