@@ -27,6 +27,7 @@ COMMAND_MODULES = [
     "minphase",
     "simulate",
     "sweep",
+    "preload",
 ]
 
 

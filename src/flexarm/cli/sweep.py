@@ -11,7 +11,8 @@ from ._common import arm_options, emit
 _PARAM_OPTIONS = {
     "k": "k", "ki": "ki", "rho": "rho", "EI": "EI", "length": "length", "hub_inertia": "hub_inertia",
     "delta_inertia": "delta_inertia", "inertia_error_ratio": "inertia_error_ratio", "g_lambda": "g_lambda",
-    "g_shear": "g_shear", "delay": "delay", "damping": "damping",
+    "g_shear": "g_shear", "delay": "delay", "damping": "damping", "sample_rate": "sample_rate",
+    "torque_limit": "torque_limit",
 }
 
 
@@ -27,6 +28,9 @@ def _param_options(func):
         "inertia_error_ratio": "(I_h - I_h_hat)/I_h.", "g_lambda": "Contact-force sensor gain.",
         "g_shear": "Root-shear sensor gain.", "delay": "Loop delay [s].",
         "damping": "Kelvin-Voigt damping (damping ratio of mode 1, <= 0.05).",
+        "sample_rate": "Sample rate of a digital controller [Hz] (0 <= HZ <= 1e7; 0: continuous; --delay is then "
+                       "its computation delay).",
+        "torque_limit": "Limit |u| of the digital controller [N m] (>= 0; 0: none; response metric).",
     }
     aliases = {"length": ["--l"], "hub_inertia": ["--I_h", "--I-h"], "ki": ["--k_I"]}
     for name in reversed(list(_PARAM_OPTIONS)):

@@ -56,6 +56,7 @@ __all__ = [
     "SampledPoles",
     "StableRate",
     "check_damping",
+    "damping_needed",
     "design_ki_sampled",
     "lowest_stable_rate",
     "sampled_poles",
@@ -906,6 +907,39 @@ def lowest_stable_rate(k: float, ki: float, *, sampler: str = "average", integra
                           "limited_by": below.limited_by}}
     return StableRate(float(k), ki, sampler, integrator, float(delay), damping, rate, crossings,
                       {"rate": rates.tolist(), "spectral_radius": vals.tolist()}, (lo, hi), cert, note)
+
+
+def damping_needed(k: float, ki: float, hold: SampleHold, *, integrator: str = "backward", arm: Arm = PAPER_ARM,
+                   per_decade: int = 8, rtol: float = 1e-3) -> dict:
+    """The smallest Kelvin-Voigt ``zeta_1`` for which the sampled loop is stable (log scan 1e-9 .. 0.05, bisection).
+
+    Returns ``{"zeta_1", "crossings", "scan"}`` (``zeta_1`` None: unstable even at 0.05); like the rate,
+    stability need not be monotonic in the damping, so every crossing of the scan is reported.
+    """
+    ki = check_ki(ki)
+    zs = np.geomspace(1e-9, MAX_DAMPING, int(per_decade * math.log10(MAX_DAMPING / 1e-9)) + 1)
+
+    def rho(z):
+        if hold.sampler == "point" and z == 0:
+            return math.inf
+        return sampled_spectral_radius(k, ki, hold, integrator=integrator, damping=z, arm=arm)
+
+    vals = np.array([rho(z) for z in zs])
+    st = vals < 1.0
+    crossings = []
+    for i in np.flatnonzero(st[1:] != st[:-1]):
+        a, b = zs[i], zs[i + 1]
+        sa = st[i]
+        while b / a - 1 > rtol:
+            m = math.sqrt(a * b)
+            if (rho(m) < 1.0) == sa:
+                a = m
+            else:
+                b = m
+        crossings.append({"zeta_1": float(b), "to": "unstable" if sa else "stable"})
+    z = None if not st[-1] else (float(zs[0]) if np.all(st) else crossings[-1]["zeta_1"])
+    return {"zeta_1": z, "crossings": crossings, "scan": {"zeta_1": zs.tolist(), "spectral_radius": vals.tolist()},
+            "rate": hold.rate, "sampler": hold.sampler, "delay": hold.delay, "integrator": integrator}
 
 
 @dataclass(frozen=True)

@@ -53,7 +53,24 @@ def _arm_of(point: dict) -> Arm:
 
 def _is_nominal(point: dict) -> bool:
     return (point["delta_inertia"] == 0 and point["g_lambda"] == 1 and point["g_shear"] == 1
-            and point["delay"] == 0 and point["damping"] == 0)
+            and point["delay"] == 0 and point["damping"] == 0 and point.get("sample_rate", 0.0) == 0)
+
+
+def _sampled_point(point: dict, arm: Arm) -> dict:
+    """The base metrics of a point with a digital controller: the exact sampled loop (average sampler, backward
+    Euler; :func:`flexarm.control.sampled.sampled_poles`). ``stability_degree = -ln(rho)/h`` (1/T); ``stable``:
+    spectral radius < 1 on a damped arm (an undamped arm's sampled loop is never stable)."""
+    from ..control.regime import k_regime
+    from ..control.sampled import sampled_poles
+    from ..model.sampling import SampleHold
+
+    k, ki = float(point["k"]), float(point["ki"])
+    mp, passive, _ = k_regime(k)
+    r = sampled_poles(k, ki, SampleHold(float(point["sample_rate"]), "average", float(point["delay"])),
+                      damping=float(point["damping"]), arm=arm, certify=False)
+    return {"minimum_phase": bool(mp), "passive": bool(passive), "stability_degree": float(r.stability_degree),
+            "stability_degree_per_s": float(r.per_second), "stable": bool(r.stable), "attained": True,
+            "limited_by": str(r.limited_by), "k_eff": k, "gain": 1.0, "T": float(arm.T)}
 
 
 def evaluate_point(point: dict, metrics=(), options: dict | None = None) -> dict:
@@ -69,6 +86,11 @@ def evaluate_point(point: dict, metrics=(), options: dict | None = None) -> dict
 
     arm = _arm_of(point)
     k, ki = float(point["k"]), float(point["ki"])
+    if point.get("sample_rate", 0.0) > 0:
+        out = _sampled_point(point, arm)
+        for m in metrics:
+            out.update(METRICS[m].compute(point, dict((options or {}).get(m, {}))))
+        return out
     if _is_nominal(point):
         mp, passive, _ = k_regime(k)
         sd = stability_degree(k, ki, arm=arm)
@@ -166,8 +188,14 @@ def _engine_modal(point, opts):
 
     ke, g = effective_weight(point["k"], point["g_lambda"], point["g_shear"])
     t, yd, step = _reference(opts)
+    kw = {}
+    if point.get("sample_rate", 0.0) > 0:   # the digital controller (average sampler, conditional integration)
+        lim = float(point["torque_limit"])
+        kw = {"controller": sim.SampledController(float(point["sample_rate"]), delay=float(point["delay"]),
+                                                  torque_limit=lim if lim > 0 else None),
+              "damping": float(point["damping"])}
     r = sim.simulate(ke, float(point["ki"]) * g, float(t[-1]), arm=_arm_of(point), reference=(t, yd / g),
-                     method="modal", modes=int(opts.get("modes", 128)), t=t, estimate_error=False)
+                     method="modal", modes=int(opts.get("modes", 128)), t=t, estimate_error=False, **kw)
     return r.t, r.lam, r.tau, step / g
 
 
@@ -218,12 +246,16 @@ def _response_check(spec):
     check_count("modes", opts.get("modes", 128), maximum=10_000)
     if name == "modal":
         cols = spec.points()
+        cont = cols["sample_rate"] == 0
         for p in ("delta_inertia", "delay", "damping"):
-            if np.any(cols[p] != 0):
+            if np.any((cols[p] != 0) & (cont | (p == "delta_inertia"))):
                 raise InputError(f"the modal response engine simulates the loop without {p} (sensor gains are "
                                  "exact); use engine = 'fe' for delta_inertia")
     if name == "fe":
         cols = spec.points()
+        if np.any(cols["sample_rate"] != 0):
+            raise InputError("the fe response engine simulates the continuous loop; use engine = 'modal' with "
+                             "sample_rate")
         for p in ("g_lambda", "g_shear"):
             if np.any(cols[p] != 1):
                 raise InputError(f"the fe response engine models k, ki, the arm and delta_inertia only, not {p}")

@@ -1,8 +1,9 @@
 r"""The parameters of a study, their grid axes and their Monte-Carlo distributions.
 
 :data:`PARAMETERS` lists what a study (:mod:`flexarm.study`) can vary or fix -- ``k, ki``, the arm
-``rho, length, EI, hub_inertia`` and the implementation errors of :mod:`flexarm.control.robust`
-(``delta_inertia`` or ``inertia_error_ratio = dI/I_h``, ``g_lambda, g_shear, delay, damping``) -- each
+``rho, length, EI, hub_inertia``, the implementation errors of :mod:`flexarm.control.robust`
+(``delta_inertia`` or ``inertia_error_ratio = dI/I_h``, ``g_lambda, g_shear, delay, damping``) and a digital
+controller (``sample_rate``, ``torque_limit``; :mod:`flexarm.control.sampled`) -- each
 with its unit, allowed interval and default; :func:`canonical_name` resolves the aliases
 (``l, I_h, k_I, dI, ...``). A grid axis is an :class:`Axis` (:func:`parse_range`:
 ``start:stop:count[:log]``, ``a,b,c`` or one number), a Monte-Carlo parameter a :class:`Distribution`
@@ -74,15 +75,20 @@ PARAMETERS: dict[str, Param] = {p.name: p for p in [
     Param("g_shear", "", "root-shear sensor gain", 0.0, _INF, True, True, 1.0),
     Param("delay", "s", "loop delay tau_d", 0.0, _INF, False, True, 0.0),
     Param("damping", "", "Kelvin-Voigt damping, damping ratio of mode 1", 0.0, 0.05, False, False, 0.0),
+    Param("sample_rate", "Hz", "sample rate of a digital controller (0: continuous; delay is then its computation "
+          "delay)", 0.0, 1e7, False, False, 0.0),
+    Param("torque_limit", "N m", "limit |u| of a digital controller, with conditional integration (0: none)", 0.0,
+          _INF, False, True, 0.0),
 ]}
 _ALIASES = {"l": "length", "I_h": "hub_inertia", "Ih": "hub_inertia", "i_h": "hub_inertia", "ei": "EI",
             "k_I": "ki", "k_i": "ki", "dI": "delta_inertia", "delta_I": "delta_inertia", "tau_d": "delay",
-            "zeta1": "damping", "zeta_1": "damping"}
+            "zeta1": "damping", "zeta_1": "damping", "rate": "sample_rate", "fs": "sample_rate",
+            "u_max": "torque_limit"}
 #: the parameters taken from the study's arm unless varied or fixed
 ARM_PARAMS = ("rho", "length", "EI", "hub_inertia")
 #: the parameter columns of every result table, in this order (inertia_error_ratio is derived)
 COLUMNS = ("k", "ki", "rho", "length", "EI", "hub_inertia", "delta_inertia", "inertia_error_ratio",
-           "g_lambda", "g_shear", "delay", "damping")
+           "g_lambda", "g_shear", "delay", "damping", "sample_rate", "torque_limit")
 
 
 def canonical_name(name: str) -> str:

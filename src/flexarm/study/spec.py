@@ -224,6 +224,26 @@ def make_spec(*, kind: str = "grid", ranges: dict | None = None, fixed: dict | N
     return spec
 
 
+def _check_sampled(cols: dict) -> None:
+    """Points of a digital controller: its model (G_yu, damping, delay) and the limit only with a sample rate."""
+    from ..model.sampling import MAX_DELAY_SAMPLES
+
+    fs = cols["sample_rate"]
+    on = fs > 0
+    checks = [(~on & (cols["torque_limit"] > 0), "torque_limit needs sample_rate > 0 (a limit of the digital "
+               "controller)"),
+              (on & ((cols["delta_inertia"] != 0) | (cols["g_lambda"] != 1) | (cols["g_shear"] != 1)),
+               "a sampled point models k, k_I, the arm, damping, its computation delay and torque limit, not "
+               "delta_inertia or sensor gains"),
+              (on & (cols["delay"] * fs > MAX_DELAY_SAMPLES), f"the computation delay must be <= "
+               f"{MAX_DELAY_SAMPLES} sample periods")]
+    for bad, why in checks:
+        idx = np.flatnonzero(bad)
+        if idx.size:
+            i = int(idx[0])
+            raise InputError(f"point {i} (sample_rate = {fs[i]:g} Hz, {idx.size} point(s)): {why}")
+
+
 def _check_points(spec: StudySpec) -> None:
     """Whole-table checks before any work: the inertia bound dI <= I_h, the sign of the sensor gain g."""
     cols = spec.points()
@@ -247,6 +267,8 @@ def _check_points(spec: StudySpec) -> None:
 
     T = np.sqrt(cols["rho"] * cols["length"] ** 4 / cols["EI"])
     kt = cols["ki"] * np.abs(g) * cols["delay"] / T
+    _check_sampled(cols)
+    kt = np.where(cols["sample_rate"] > 0, 0.0, kt)   # a sampled loop's delay is its computation delay
     bad = np.flatnonzero(kt > MAX_KI_DELAY)
     if bad.size:
         i = int(bad[0])

@@ -23,14 +23,15 @@ Steps, in report order:
 ``final_values``  the final values of the Fig. 5 run (Sec. 3) from the static solution
 
 Beyond the paper, only with ``--robustness`` (``robustness=True``; :mod:`.steps_robustness`), registered last:
-``robustness``, ``robust_inertia``, ``robust_damping``, ``robust_sensor``, ``robust_montecarlo``.
+``robustness``, ``robust_inertia``, ``robust_damping``, ``robust_sensor``, ``robust_montecarlo``; then the real loop
+(:mod:`.realloop`): ``realloop_sampled``, ``realloop_rate``, ``realloop_saturation``, ``realloop_preload``.
 """
 
 from __future__ import annotations
 
 from ... import paper
 from ..step import StepList
-from . import arm, certified, closedloop, minphase, passivity, robustness, simulation, table1
+from . import arm, certified, closedloop, minphase, passivity, realloop, robustness, simulation, table1
 
 __all__ = ["STEPS"]
 
@@ -62,3 +63,4 @@ simulation.register(STEPS)
 STEPS.add("final_values", "Final values of the Fig. 5 run (Sec. 3, after Eq. 31)")(simulation.final_values_step)
 # Beyond the paper, only with --robustness: registered last
 robustness.register(STEPS)
+realloop.register(STEPS)
