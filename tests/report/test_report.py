@@ -382,10 +382,13 @@ def test_html_figures_claims_errata(quick_report):
 # beyond the paper: --robustness
 # ---------------------------------------------------------------------------
 
-ROBUSTNESS_STEPS = ["robustness", "robust_inertia", "robust_damping", "robust_sensor", "robust_montecarlo"]
+ROBUSTNESS_STEPS = ["robustness", "robust_inertia", "robust_damping", "robust_sensor", "robust_montecarlo",
+                    "realloop_sampled", "realloop_rate", "realloop_saturation", "realloop_preload"]
 ROBUSTNESS_FIGURES = {"robustness": ["nominal_heatmap"], "robust_inertia": ["growth"],
                       "robust_damping": ["stable_region", "thresholds"], "robust_sensor": ["stability_degree"],
-                      "robust_montecarlo": ["samples"]}
+                      "robust_montecarlo": ["samples"], "realloop_sampled": ["poles", "fig5"],
+                      "realloop_rate": ["map"], "realloop_saturation": ["saturation"],
+                      "realloop_preload": ["preload"]}
 
 
 def test_robustness_steps_skipped_without_the_flag(quick_report):
@@ -429,7 +432,9 @@ def test_robustness_section(quick_robustness_report):
     assert fids == [i for n in ROBUSTNESS_STEPS for i in res["steps"][n]["findings"]]
     assert set(fids) == {"robustness.nominal_map", "robust_inertia.overestimate", "robust_inertia.underestimate",
                          "robust_damping.underestimate", "robust_damping.overestimate", "robust_damping.delay",
-                         "robust_sensor.design_shift", "robust_montecarlo.failure_probability"}
+                         "robust_sensor.design_shift", "robust_montecarlo.failure_probability",
+                         "realloop.undamped_unstable", "realloop.point_sampler", "realloop.damped_stable",
+                         "realloop.lowest_rate", "realloop.saturation", "realloop.preload"}
     for f in res["findings"]:
         assert CLAIM_KEYS <= set(f) and f["verdict"] == FINDING and f["paper_value"] is None
         assert f["equation_or_figure"] == "beyond the paper" and f["evidence"]["summary"] and f["computed_value"]
