@@ -211,3 +211,12 @@ def test_bad_input():
         sampled_poles(K, KI, hold, damping=-1e-3)
     with pytest.raises(InputError, match="rate_range"):
         lowest_stable_rate(K, KI, damping=1e-3, rate_range=(100.0, 10.0))
+
+
+def test_sampled_loop_with_delay_tends_to_the_continuous_delayed_loop():
+    # a 1 ms computation delay at high rates: the discrete stability degree approaches the continuous loop with the
+    # same delay and damping (flexarm.control.robust)
+    cont = robust_stability_degree(RobustPlant(K, PAPER_ARM, delay=1e-3, damping=1e-3), KI).value
+    err = [abs(sampled_poles(K, KI, SampleHold(r, "point", 1e-3), damping=1e-3).stability_degree - cont)
+           for r in (4e3, 2e4)]
+    assert err[1] < err[0] and err[1] < 0.05 * abs(cont)
