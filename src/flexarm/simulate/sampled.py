@@ -192,8 +192,8 @@ class ModalHoldPlant:
 
     # -- the protocol ----------------------------------------------------------
     def start(self, u0: float) -> dict:
-        N = self.N
-        return {"u": float(u0), "uf": float(u0), "Z": np.zeros((N, 2)), "R": np.zeros((N, 2))}
+        Z = np.zeros((self.N, 2))
+        return {"u": float(u0), "uf": float(u0), "Z": Z, "R": Z if self.c_hat == 0 else np.zeros((self.N, 2))}
 
     def jump(self, state: dict, u_new: float) -> dict:
         du = float(u_new) - state["u"]
@@ -201,10 +201,13 @@ class ModalHoldPlant:
             return state
         Z = state["Z"].copy()
         Z[:, 0] += du
-        Z[:, 1] -= self.a * du
-        R = state["R"].copy()
-        R[:, 0] += du
-        return {"u": float(u_new), "uf": state["uf"], "Z": Z, "R": R}
+        if self.c_hat > 0:
+            Z[:, 1] -= self.a * du
+            R = state["R"].copy()
+            R[:, 0] += du
+        else:   # undamped: the angle's oscillators are those of the forces
+            R = Z
+        return {"u": float(u_new), "uf": state["uf"] if self.c_hat > 0 else float(u_new), "Z": Z, "R": R}
 
     def _out(self, u, uf, Z, Zd, R, Rd, Rdd, du_f):
         """Outputs from the states (arrays over times in the trailing axis); ``du_f = (u - u_f)/c_hat``."""
@@ -227,21 +230,31 @@ class ModalHoldPlant:
         Rdd = -self.a[:, None] * R[:, 1] - self.b[:, None] * R[:, 0]
         return self._out(u, uf, Z[:, 0], Z[:, 1], R[:, 0], R[:, 1], Rdd, du_f)
 
+    @staticmethod
+    def _apply(P, X):
+        """``P @ x`` per mode for (N, 2, 2) maps and (N, 2) states."""
+        out = np.empty_like(X)
+        out[:, 0] = P[:, 0, 0] * X[:, 0] + P[:, 0, 1] * X[:, 1]
+        out[:, 1] = P[:, 1, 0] * X[:, 0] + P[:, 1, 1] * X[:, 1]
+        return out
+
     def segment(self, state: dict, dt: float, offsets=None):
         u, uf, Z, R = state["u"], state["uf"], state["Z"], state["R"]
         Phi, Psi = self.maps(dt)
-        Zn = np.einsum("mij,mj->mi", Phi, Z)
-        Rn = np.einsum("mij,mj->mi", Phi, R)
+        Zn = self._apply(Phi, Z)
+        Rn = Zn if R is Z else self._apply(Phi, R)
         e = math.exp(-dt / self.c_hat) if self.c_hat > 0 else 0.0
         ufn = u + (uf - u) * e
         new = {"u": u, "uf": ufn, "Z": Zn, "R": Rn}
         # integrals of the measured forces over [0, dt]
-        zint = np.einsum("mj,mj->m", Psi[:, 0, :], Z)
+        zint = Psi[:, 0, 0] * Z[:, 0] + Psi[:, 0, 1] * Z[:, 1]
         forces_int = self.dc * u * dt + self.A @ zint
         integrals = {key: float(forces_int[i]) for i, key in enumerate(self.keys)}
         outs = None
         if offsets is not None and len(offsets):
             tt = np.asarray(offsets, dtype=float)
+            if tt.size == 1 and abs(tt[0] - dt) <= 1e-12 * dt:   # at the end of the stretch: the new state
+                return new, self.outputs(new), integrals
             if tt.size <= 8:   # offsets repeat when the output grid and the sample grid are commensurate
                 P = np.stack([self.maps(x)[0] for x in tt], axis=1)
             else:
@@ -259,6 +272,10 @@ class ModalHoldPlant:
             outs = self._out(np.full(tt.size, u), uft, Zt[:, :, 0], Zt[:, :, 1], Rt[:, :, 0], Rt[:, :, 1], Rdd,
                              du_f)
         return new, outs, integrals
+
+
+def _ends(offset, tau):
+    return abs(offset - tau) <= 1e-12 * tau
 
 
 def _schedule(ctrl: SampledController, T: float):
@@ -381,7 +398,9 @@ def run_sampled(plant, ctrl: SampledController, k: float, ki: float, t, referenc
             sh_int += ints["shear"]
             if o is not None:
                 outs.append((np.flatnonzero(mask) + start, o, state["u"]))
-        last_end = plant.outputs(state) if ctrl.sampler == "point" else None
+        if ctrl.sampler == "point":
+            last_end = outs[-1][1] if outs and outs[-1][0][-1] == stop - 1 and _ends(off_all[stop - 1], tau) \
+                else plant.outputs(state)
         for rows, o, u_held in outs:
             for key in keys:
                 res[key][rows] = o[key]
