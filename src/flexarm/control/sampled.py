@@ -845,6 +845,24 @@ class StableRate:
         return "\n".join(lines)
 
 
+def _crossings(stable_at, grid, rtol: float, key: str) -> tuple[np.ndarray, list]:
+    """Every change of ``stable_at(x) -> (stable, rho)`` on a log grid, bisected to ``rtol``: (values, crossings)."""
+    vals = np.array([stable_at(x) for x in grid])
+    st = vals < 1.0
+    crossings = []
+    for i in np.flatnonzero(st[1:] != st[:-1]):
+        a, b = grid[i], grid[i + 1]
+        sa = st[i]
+        while b / a - 1 > rtol:
+            m = math.sqrt(a * b)
+            if (stable_at(m) < 1.0) == sa:
+                a = m
+            else:
+                b = m
+        crossings.append({key: float(b), "to": "unstable" if sa else "stable"})
+    return vals, crossings
+
+
 def lowest_stable_rate(k: float, ki: float, *, sampler: str = "average", integrator: str = "backward",
                        delay: float = 0.0, damping: float = 0.0, arm: Arm = PAPER_ARM,
                        rate_range=(10.0, 1.0e5), per_decade: int = 12, rtol: float = 1e-4) -> StableRate:
@@ -873,19 +891,8 @@ def lowest_stable_rate(k: float, ki: float, *, sampler: str = "average", integra
         return StableRate(k, ki, sampler, integrator, delay, damping, None, [], {"rate": [], "spectral_radius": []},
                           (lo, hi), None, "undamped arm: the sampled loop is unstable at every rate "
                           "(docs/sampled.md Sec. 4); give damping > 0")
-    vals = np.array([rho(f) for f in rates])
+    vals, crossings = _crossings(rho, rates, rtol, "rate")
     st = vals < 1.0
-    crossings = []
-    for i in np.flatnonzero(st[1:] != st[:-1]):
-        a, b = rates[i], rates[i + 1]
-        sa = st[i]
-        while b / a - 1 > rtol:
-            m = math.sqrt(a * b)
-            if (rho(m) < 1.0) == sa:
-                a = m
-            else:
-                b = m
-        crossings.append({"rate": float(b), "to": "unstable" if sa else "stable"})
     if not st[-1]:
         rate = None
         note = f"unstable at {hi:g} Hz"
@@ -924,19 +931,8 @@ def damping_needed(k: float, ki: float, hold: SampleHold, *, integrator: str = "
             return math.inf
         return sampled_spectral_radius(k, ki, hold, integrator=integrator, damping=z, arm=arm)
 
-    vals = np.array([rho(z) for z in zs])
+    vals, crossings = _crossings(rho, zs, rtol, "zeta_1")
     st = vals < 1.0
-    crossings = []
-    for i in np.flatnonzero(st[1:] != st[:-1]):
-        a, b = zs[i], zs[i + 1]
-        sa = st[i]
-        while b / a - 1 > rtol:
-            m = math.sqrt(a * b)
-            if (rho(m) < 1.0) == sa:
-                a = m
-            else:
-                b = m
-        crossings.append({"zeta_1": float(b), "to": "unstable" if sa else "stable"})
     z = None if not st[-1] else (float(zs[0]) if np.all(st) else crossings[-1]["zeta_1"])
     return {"zeta_1": z, "crossings": crossings, "scan": {"zeta_1": zs.tolist(), "spectral_radius": vals.tolist()},
             "rate": hold.rate, "sampler": hold.sampler, "delay": hold.delay, "integrator": integrator}
@@ -986,7 +982,7 @@ class SampledDesign:
 def design_ki_sampled(k: float, hold: SampleHold, *, integrator: str = "backward", damping: float = 0.0,
                       ki_range=(0.1, 200.0), arm: Arm = PAPER_ARM, n_scan: int = 41) -> SampledDesign:
     """The k_I maximising ``-ln(rho)/h`` of the sampled loop (log scan, then bounded Brent)."""
-    from scipy.optimize import minimize_scalar
+    from .design import _optimise
 
     k = check_k(k)
     lo, hi = (check_ki(v) for v in ki_range)
@@ -1002,14 +998,7 @@ def design_ki_sampled(k: float, hold: SampleHold, *, integrator: str = "backward
         return sampled_poles(k, x, hold, integrator=integrator, damping=damping, arm=arm,
                              certify=False).stability_degree
 
-    xs = np.geomspace(lo, hi, n_scan)
-    vs = np.array([sd(x) for x in xs])
-    i = int(np.argmax(vs))
-    a, b = xs[max(i - 1, 0)], xs[min(i + 1, n_scan - 1)]
-    r = minimize_scalar(lambda t: -sd(t), bounds=(a, b), method="bounded", options={"xatol": 1e-8 * b})
-    xo, vo = float(r.x), float(-r.fun)
-    if vs[i] > vo:
-        xo, vo = float(xs[i]), float(vs[i])
+    xo, vo, (xs, vs) = _optimise(sd, lo, hi, n_scan)
     best = sampled_poles(k, xo, hold, integrator=integrator, damping=damping, arm=arm)
     from .. import paper
 

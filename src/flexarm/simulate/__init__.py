@@ -163,6 +163,9 @@ def _run_sampled(arm, k, ki, t, ref, N, opts, progress):
     res["vxx0"] = res["u"] / arm.EI
     res["mismatch"] = 0.0
     res["extra"] = {"y_sample": res.pop("y_sample"), "u_integrator": res.pop("u_integrator")}
+    standard = {"t", "lambda", "y", "y_d", "u", "tau", "theta", "shear", "theta_dot", "theta_ddot", "vxx0", "info"}
+    for key in [k_ for k_ in res if k_ not in standard and k_ not in ("mismatch", "extra")]:
+        res["extra"][key] = res.pop(key)   # further outputs of the plant (e.g. a contact state) as extra columns
     info = dict(res.pop("info"))
     if opts.get("monodromy", True) and N <= 400 and ki > 0:
         import dataclasses

@@ -46,20 +46,9 @@ def _new(ctx, ncols=1, figsize=(7.0, 4.2)):
 def poles_figure(ctx, results):
     """z-plane poles of the sampled loop: one panel per :class:`~flexarm.control.sampled.SampledPoles`."""
     fig, axes = _new(ctx, len(results), figsize=(4.2 * len(results), 4.4))
-    axes = np.atleast_1d(axes)
-    th = np.linspace(0, 2 * np.pi, 721)
-    for ax, (title, r) in zip(axes, results, strict=True):
-        ax.plot(np.cos(th), np.sin(th), "k-", lw=0.7)
-        z = r.z
-        out = np.abs(z) > 1
-        ax.plot(z[~out].real, z[~out].imag, "o", ms=3, color="C0", label="|z| < 1")
-        if np.any(out):
-            ax.plot(z[out].real, z[out].imag, "x", ms=6, color="C3", label="|z| > 1")
-        ax.set_aspect("equal")
+    for ax, (title, r) in zip(np.atleast_1d(axes), results, strict=True):
+        r.plot(ax)
         ax.set_title(f"{title}\nspectral radius {r.spectral_radius:.6f}", fontsize=9)
-        ax.set_xlabel("Re z")
-        ax.legend(fontsize=7, loc="lower left")
-    axes[0].set_ylabel("Im z")
     return fig
 
 
