@@ -48,9 +48,9 @@ INTEGRATORS = {"backward": (1.0, 0.0), "forward": (0.0, 1.0), "tustin": (0.5, 0.
 #: anti-windup schemes of a limited command
 ANTI_WINDUP = ("conditional", "back-calculation", "none")
 #: at most this many samples per run (rate x t_end)
-MAX_PERIODS = 2_000_000
+MAX_PERIODS = 500_000
 #: at most modes x samples per run (bounds the time of the per-period loop)
-MAX_WORK = 2.0e9
+MAX_WORK = 5.0e8
 
 
 def _nonneg(name, value, unit):

@@ -33,8 +33,8 @@ __all__ = ["register"]
 _RATE = 1000.0
 _ZETA = 1e-3
 #: the (rate, k_I) grid of the stability map (full / --quick)
-_RATES = (np.geomspace(20.0, 2000.0, 17), np.geomspace(20.0, 2000.0, 11))
-_KIS = (np.geomspace(1.0, 20.0, 6), np.geomspace(1.0, 20.0, 5))
+_RATES = (np.geomspace(20.0, 2000.0, 21), np.geomspace(20.0, 2000.0, 11))
+_KIS = (np.geomspace(1.0, 20.0, 9), np.geomspace(1.0, 20.0, 5))
 
 
 def _new(ctx, ncols=1, figsize=(7.0, 4.2)):
@@ -74,8 +74,8 @@ def stability_map_figure(ctx, maps, ki_mark, lowest):
     fig, axes = _new(ctx, len(maps), figsize=(5.2 * len(maps), 4.4))
     axes = np.atleast_1d(axes)
     for ax, (sampler, rates, kis, sd) in zip(axes, maps, strict=True):
-        v = np.clip(sd, -5, 5)
-        pc = ax.pcolormesh(rates, kis, v.T, shading="nearest", cmap="RdBu", vmin=-5, vmax=5)
+        v = np.clip(sd, -10, 10)
+        pc = ax.pcolormesh(rates, kis, v.T, shading="nearest", cmap="RdBu", vmin=-10, vmax=10)
         ax.contour(rates, kis, sd.T, levels=[0.0], colors="k", linewidths=1.0)
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -86,7 +86,7 @@ def stability_map_figure(ctx, maps, ki_mark, lowest):
             ax.plot([rate], [ki_mark], marker="*", ms=12, color="gold", mec="k", ls="none",
                     label=f"lowest stable rate {rate:.4g} Hz")
             ax.legend(fontsize=7, loc="upper left")
-        fig.colorbar(pc, ax=ax, label="-ln(rho)/h [1/s] (clipped at +-5)")
+        fig.colorbar(pc, ax=ax, label="-ln(rho)/h [1/s] (clipped at +-10)")
     axes[0].set_ylabel("k_I")
     return fig
 
@@ -164,7 +164,8 @@ def sampled_step(ctx):
                   + ", ".join(f"{res[('average', z)].spectral_radius:.7f}" for z in (1e-4, 1e-3, 1e-2))
                   + " (average), "
                   + ", ".join(f"{res[('point', z)].spectral_radius:.7f}" for z in (1e-4, 1e-3, 1e-2))
-                  + f" (point); at zeta_1 = {_ZETA:g}: {dmp.per_second:.4g} 1/s against 5.436 1/s continuous")
+                  + f" (point); at zeta_1 = {_ZETA:g} the stability degree is {dmp.per_second:.4g} 1/s (the continuous "
+                  "undamped loop: 5.436 1/s)")
     computed_p = ("the point-sampled N-mode loops of the undamped arm have spectral radius "
                   + ", ".join(f"{v:.5f} (N = {n})" for n, v in point_n.items())
                   + ": no limit, as the samples of y under a held u are divergent series")
