@@ -20,6 +20,11 @@ import math
 from .validation import K_RANGE, K_RANGE_LIMIT, KI_RANGE, Range
 
 __all__ = [
+    "TRACKING_TIME_RANGE",
+    "TORQUE_LIMIT_RANGE",
+    "SAMPLE_RATE_RANGE",
+    "NOISE_RANGE",
+    "COMPUTATION_DELAY_RANGE",
     "ANGLE_RANGE",
     "ARM_GROUP_RANGE",
     "ARM_RANGES",
@@ -170,6 +175,23 @@ CHUNK_SIZE_RANGE = Range(1, 100_000, integer=True, why="one chunk is one task an
 WORKERS_RANGE = Range(1, 4096, integer=True, why="one process (or thread) each")
 #: the seed of a Monte-Carlo study
 SEED_RANGE = Range(0, 2**63 - 1, integer=True, why="numpy's default_rng takes a non-negative integer")
+
+# -- a digital controller (flexarm.control.sampled, flexarm.simulate.sampled) ----------------------------------
+
+#: the sample rate of a digital controller [Hz] (flexarm.model.sampling.MAX_SAMPLE_RATE)
+SAMPLE_RATE_RANGE = Range(1e-6, 1.0e7, unit="Hz",
+                          why="a period of at most 1e6 s (the longest simulated time) and at least 0.1 us (below it "
+                              "a period is under the resolution of the modal engines' time step)")
+#: its computation delay [s]: at most 1000 sample periods (checked with the rate)
+COMPUTATION_DELAY_RANGE = Range(0.0, 1000.0, unit="s", why="the controller holds at most 1000 periods of delay, "
+                                                           "checked against the sample rate")
+#: the limit |u| of its command [N m]
+TORQUE_LIMIT_RANGE = Range(0.0, 1e9, lo_open=True, unit="N m", why="a limit > 0 within the forces of the linear "
+                                                                    "model")
+#: the back-calculation tracking time [s]
+TRACKING_TIME_RANGE = Range(0.0, 1e6, lo_open=True, unit="s", why="a time constant > 0 of the anti-windup loop")
+#: the standard deviation of the sensor noise [N]
+NOISE_RANGE = Range(0.0, 1e9, unit="N", why="Gaussian noise per sample within the forces of the linear model")
 
 
 def all_ranges() -> dict:

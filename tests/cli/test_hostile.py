@@ -37,6 +37,7 @@ BASE = {
     ("passivity",): ["--k", "0.4", "--count", "5"],
     ("export",): ["--modes", "2", "--out", "{tmp}/m.json"],
     ("modes",): ["--count", "3"],
+    ("preload",): ["--modes", "8", "--t-end", "0.05"],
     ("sweep",): ["--k", "0.4", "--ki", "5", "--serial", "--no-progress"],
 }
 
@@ -247,7 +248,8 @@ def test_help_summaries_are_complete(run_cli):
     code, out, _ = run_cli("--help")
     assert code == 0
     rows = out.split("Commands:")[1].strip().splitlines()
-    names = {"arm", "baseline", "closedloop", "design-ki", "export", "minphase", "modes", "passivity", "reproduce",
+    names = {"arm", "baseline", "closedloop", "design-ki", "export", "minphase", "modes", "passivity", "preload",
+             "reproduce",
              "rootlocus", "roots", "simulate", "sweep", "table1"}
     assert {r.split()[0] for r in rows} == names  # one line each: nothing wrapped, nothing cut
     for r in rows:

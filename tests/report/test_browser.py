@@ -24,7 +24,7 @@ CHROMIUM = Path("/usr/bin/chromium")
 CHROMEDRIVER = Path("/usr/bin/chromedriver")
 WIDTH = 1400
 #: the page of the paper's study, at most this tall at WIDTH (measured: 15,641 px with --quick, 15,831 px for
-#: `make reproduce`); with --robustness it has a part more (measured 19,412 px), with room for more such parts
+#: `make reproduce`); with --robustness it has two parts more, robustness and the real loop (measured 22,794 px)
 MAX_HEIGHT = 20_000
 MAX_HEIGHT_ROBUSTNESS = 25_000
 
@@ -157,9 +157,9 @@ def test_robustness_report_in_chromium(browser, quick_robustness_report):
     code, out, res = quick_robustness_report
     assert code == 0
     m = _check_page(browser, out, res, MAX_HEIGHT_ROBUSTNESS)
-    assert len(m["findings"]) == 8
+    assert len(m["findings"]) == 14   # the paper's study with robustness (8), the real loop (6)
     beyond = browser.execute_script(
         "return Array.from(document.querySelectorAll('#beyond img')).map(i => i.naturalWidth)")
     n_beyond = sum(len(s.get("figures", {})) for s in res["steps"].values() if s["section"] == "beyond the paper")
     assert len(beyond) == n_beyond >= 5 and all(w > 0 for w in beyond)
-    assert json.loads((out / "results.json").read_text())["summary"]["findings"] == 8
+    assert json.loads((out / "results.json").read_text())["summary"]["findings"] == 14

@@ -68,3 +68,7 @@ def test_simulation_cost_follows_the_resolution():
     fem = [simulation_cost("fem", elements=e, samples=2001, estimate_error=False).seconds for e in (64, 256, 1024)]
     assert fem[0] < fem[1] < fem[2] and fem[2] > 60 > fem[0]  # O(E^3): 1024 elements beyond the budget
     assert simulation_cost("modal", compare=True).seconds > base.seconds
+    # a sampled controller: one step per sample period (the interpreter loop), 3e5 periods beyond the budget
+    sampled = simulation_cost("modal", modes=128, samples=2001, periods=3.0e5)
+    assert sampled.seconds > 60 > simulation_cost("modal", modes=128, samples=2001, periods=3.0e3).seconds
+    assert "sample periods" in sampled.what

@@ -7,7 +7,7 @@ import dataclasses
 import click
 
 from ..fileio import FIGURE_SUFFIXES, save_figure, write_json
-from ..ranges import KI_RANGE, PAIRS_RANGE, POINTS_RANGE, RADIUS_RANGE
+from ..ranges import KI_RANGE, PAIRS_RANGE, POINTS_RANGE, RADIUS_RANGE, SAMPLE_RATE_RANGE
 from ..validation import InputError
 from ._common import (
     KType,
@@ -22,6 +22,7 @@ from ._common import (
     within_budget,
     wrote,
 )
+from ._sampled import hold_options, make_hold
 from .rootlocus import rootlocus_group
 
 _K_HELP = "Range: [-1e6, 1)."
@@ -59,9 +60,16 @@ def _flat(values) -> list:
 @number_option("--ki", "ki", rng=KI_RANGE, required=True, help="Integral gain k_I of Eq. (28) (dimensionless).")
 @number_option("--radius", rng=RADIUS_RANGE, default=2000.0, help="List the poles with |s_hat| <= R.")
 @click.option("--out", "out", type=click.Path(dir_okay=False), default=None, help="Also write the JSON to this file.")
+@click.option("--lowest-stable-rate", "lowest_rate", is_flag=True,
+              help="Find the lowest sample rate that keeps the sampled loop stable (scan, then bisection; uses "
+                   "--sampler, --integrator, --delay, --damping).")
+@click.option("--rate-range", "rate_range", type=str, default="10:1e5", show_default=True, metavar="LOW:HIGH",
+              help="Rates [Hz] scanned by --lowest-stable-rate (LOW < HIGH). Range: each in "
+                   f"{SAMPLE_RATE_RANGE.describe()}.")
+@hold_options
 @force_option
 @arm_options
-def closedloop_cmd(k, ki, radius, out, force, arm, as_json):
+def closedloop_cmd(k, ki, radius, out, lowest_rate, rate_range, sampled, force, arm, as_json):
     """Exact closed-loop poles of 1 + (k_I l/s_hat) G_yu = 0 (Eq. 29), with the argument-principle count.
 
     Units: s_hat = T s, T = sqrt(rho l^4/EI); u(t) = (k_I l/T) * integral of (y_d - y) dt.
@@ -70,6 +78,9 @@ def closedloop_cmd(k, ki, radius, out, force, arm, as_json):
     from ..control.poles import closed_loop_poles
 
     output_path(out, "--out")
+    if lowest_rate or sampled["sample_rate"] is not None:
+        return _sampled_closedloop(k, ki, out, lowest_rate, rate_range, arm, as_json, sampled, force)
+    make_hold(sampled)   # the other sampled-loop options need --sample-rate
     cost = within_budget(closed_loop_cost(k, ki, radius, arm=arm), force=force,
                          hint="lower --ki, --radius or |k| (the odd modes' loop gain is k_I (1 - 2k))")
     _warn_k(k, arm)
@@ -85,6 +96,55 @@ def closedloop_cmd(k, ki, radius, out, force, arm, as_json):
     wrote(out, as_json=as_json)
 
 
+def _rate_range(text):
+    parts = str(text).split(":")
+    try:
+        lo, hi = (float(p) for p in parts)
+    except ValueError:
+        raise InputError(f"--rate-range must be LOW:HIGH [Hz], got {text!r}", "--rate-range") from None
+    lo, hi = (SAMPLE_RATE_RANGE.check("--rate-range", v) for v in (lo, hi))
+    if not lo < hi:
+        raise InputError(f"--rate-range must be LOW < HIGH [Hz], got {text!r}", "--rate-range")
+    return lo, hi
+
+
+def _sampled_closedloop(k, ki, out, lowest_rate, rate_range, arm, as_json, sampled, force):
+    from ..control.cost import lowest_rate_cost, sampled_poles_cost
+    from ..control.sampled import lowest_stable_rate, sampled_poles
+
+    if lowest_rate:
+        lo, hi = _rate_range(rate_range)
+        if sampled["sample_rate"] is not None:
+            raise InputError("--lowest-stable-rate scans the rate itself; drop --sample-rate", "--sample-rate")
+        probe = make_hold(dict(sampled, sample_rate=hi))   # checks the other options
+        _, integrator, damping = probe
+        cost = within_budget(lowest_rate_cost(k, sampler=probe[0].sampler, delay=probe[0].delay, damping=damping,
+                                              arm=arm, rate_range=(lo, hi)), force=force,
+                             hint="lower the top of --rate-range or raise --damping")
+        _warn_k(k, arm)
+        with status(cost, "scanning the sample rate"):
+            res = lowest_stable_rate(k, ki, sampler=probe[0].sampler, integrator=integrator,
+                                     delay=probe[0].delay, damping=damping, arm=arm, rate_range=(lo, hi))
+        text = str(res)
+    else:
+        hold, integrator, damping = make_hold(sampled)
+        cost = within_budget(sampled_poles_cost(k, hold, damping=damping, arm=arm), force=force,
+                             hint="lower --sample-rate or raise --damping")
+        _warn_k(k, arm)
+        with status(cost, "computing the sampled loop's poles"):
+            res = sampled_poles(k, ki, hold, integrator=integrator, damping=damping, arm=arm)
+        text = str(dataclasses.replace(res, warnings=[w for w in res.warnings if "passive" not in w
+                                                      and "minimum-phase" not in w]))
+    d = res.to_dict()
+    if out:
+        write_json(out, d)
+    if as_json:
+        emit(d)
+    else:
+        click.echo(text)
+    wrote(out, as_json=as_json)
+
+
 @click.command("design-ki", short_help="The k_I that maximises the stability degree; what 7.533 is.")
 @click.option("--k", type=KType(), required=True, help=f"Output weight k (< 1/2). {_K_HELP}")
 @click.option("--modes", "modes", type=NumberList(PAIRS_RANGE), multiple=True, default=("1,2,4,6",),
@@ -94,15 +154,37 @@ def closedloop_cmd(k, ki, radius, out, force, arm, as_json):
               help="Truncation: N pole-zero pairs (Eq. 25) or N modal terms (Eq. 26).")
 @number_option("--ki-min", rng=KI_RANGE, default=0.1, help="Lower end of the k_I search.")
 @number_option("--ki-max", rng=KI_RANGE, default=200.0, help="Upper end of the k_I search.")
+@hold_options
 @force_option
 @arm_options
-def design_cmd(k, modes, kind, ki_min, ki_max, force, arm, as_json):
-    """The k_I maximising the stability degree (exact and N-pair truncations); what the paper's 7.533 is."""
+def design_cmd(k, modes, kind, ki_min, ki_max, sampled, force, arm, as_json):
+    """The k_I maximising the stability degree (exact and N-pair truncations); what the paper's 7.533 is.
+
+    With --sample-rate HZ: the k_I maximising the discrete stability degree -ln(rho)/h of the sampled loop.
+    """
     from ..control.cost import design_cost
     from ..control.design import design_ki
 
     if not ki_min < ki_max:
         raise InputError(f"--ki-min must be < --ki-max, got {ki_min:g} and {ki_max:g}", "--ki-min")
+    made = make_hold(sampled)
+    if made is not None:
+        from ..control.cost import sampled_design_cost
+        from ..control.sampled import design_ki_sampled
+
+        hold, integrator, damping = made
+        cost = within_budget(sampled_design_cost(k, hold, damping=damping, arm=arm), force=force,
+                             hint="lower --sample-rate or raise --damping")
+        _warn_k(k, arm)
+        with status(cost, "designing k_I for the sampled loop"):
+            d = design_ki_sampled(k, hold, integrator=integrator, damping=damping, ki_range=(ki_min, ki_max),
+                                  arm=arm)
+        if as_json:
+            emit(d.to_dict())
+        else:
+            click.echo(str(dataclasses.replace(d, warnings=[w for w in d.warnings if "passive" not in w
+                                                            and "minimum-phase" not in w])))
+        return
     if k >= 0.5:  # no stabilising gain: say so before estimating anything
         from ..control.regime import k_regime
 

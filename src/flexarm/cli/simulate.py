@@ -14,6 +14,7 @@ from ..ranges import (
     SIM_KI_RANGE,
     T_END_RANGE,
 )
+from ..validation import InputError
 from ._common import (
     KType,
     arm_options,
@@ -26,6 +27,7 @@ from ._common import (
     within_budget,
     wrote,
 )
+from ._sampled import controller_options, make_controller
 
 #: above this many mode-samples (modes x samples x runs) a progress bar is shown
 PROGRESS_WORK = 2e7
@@ -83,9 +85,10 @@ def _progress_runner(work: float, enabled: bool):
 @click.option("--no-error-estimate", "no_estimate", is_flag=True,
               help="Skip the runs at doubled/halved resolution (faster; no error estimate).")
 @force_option
+@controller_options
 @arm_options
 def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, perturbation, steady_lambda,
-                 disturbance, dt, csv_path, plot_path, compare, no_estimate, force, arm, as_json):
+                 disturbance, dt, csv_path, plot_path, compare, no_estimate, force, arm, as_json, sampled):
     """Closed-loop time response: contact force, joint torque, root moment, joint angle.
 
     Defaults reproduce Fig. 5 (y_d = 1 - exp(-10 t), k = 0.4, k_I = 7.533, 0..2 s).
@@ -93,6 +96,8 @@ def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, 
     joint angle offset). JSON has the final values, metrics (rise time, 2% settling
     time, overshoot, peak torque, steady-state error), the contact-loss flag and the
     engine's error estimate (change when the resolution is doubled).
+    `--sample-rate HZ` runs a digital controller instead (zero-order hold; sampler, integrator, delay,
+    torque limit with anti-windup, sensor noise, structural damping: docs/sampled.md).
     """
     from ..simulate import simulate, simulation_cost, time_grid
     from ..simulate.compare import compare_engines
@@ -102,13 +107,19 @@ def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, 
     if (compare or method == "fem") and ki == 0:
         raise click.UsageError("--ki 0 (the open loop) needs the modal or product engine, without --compare")
     times = time_grid(t_end, dt)  # checks t_end and dt first
+    controller, damping = make_controller(sampled)
+    if controller is not None and compare:
+        raise InputError("--compare runs the continuous engines; drop it with --sample-rate")
     case = dict(k=k, ki=ki, arm=arm, reference=reference, modes=modes, elements=elements, t=times,
                 steady_lambda=steady_lambda, delta_theta=delta_theta, perturbation=perturbation,
                 disturbance=disturbance, estimate_error=not no_estimate)
+    periods = controller.rate * float(times[-1]) if controller is not None else 0.0
     cost = simulation_cost(method, modes=modes, elements=elements, samples=times.size,
-                           estimate_error=not no_estimate, compare=compare)
-    within_budget(cost, force=force, hint="lower --modes/--elements, raise --dt, shorten --t-end or pass "
-                                          "--no-error-estimate")
+                           estimate_error=not no_estimate, compare=compare, periods=periods)
+    within_budget(cost, force=force, hint="lower --modes/--elements, raise --dt, shorten --t-end, lower "
+                                          "--sample-rate or pass --no-error-estimate")
+    if controller is not None:
+        case.update(controller=controller, damping=damping)
     runs = 3.5 if not no_estimate else 1.0
     work = (modes if method != "fem" else 4 * elements) * times.size * runs * (3 if compare else 1)
     with _progress_runner(work, not as_json) as prog:

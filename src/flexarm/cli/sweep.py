@@ -14,7 +14,8 @@ _PARAM_OPTIONS = {
     "delta_inertia": "delta_inertia", "inertia_error_ratio": "inertia_error_ratio", "g_lambda": "g_lambda",
     "g_shear": "g_shear", "delay": "delay", "damping": "damping",
     "tip_mass": "tip_mass", "tip_inertia": "tip_inertia", "contact_stiffness": "contact_stiffness",
-    "contact_damping": "contact_damping",
+    "contact_damping": "contact_damping", "sample_rate": "sample_rate",
+    "torque_limit": "torque_limit",
 }
 
 
@@ -32,6 +33,9 @@ def _param_options(func):
         "damping": "Kelvin-Voigt damping (damping ratio of mode 1, <= 0.05).",
         "tip_mass": "Tip mass M [kg].", "tip_inertia": "Tip rotary inertia J [kg m^2].",
         "contact_stiffness": "Contact stiffness K [N/m] (> 0).", "contact_damping": "Contact damping c [N s/m].",
+        "sample_rate": "Sample rate of a digital controller [Hz] (0 <= HZ <= 1e7; 0: continuous; --delay is then "
+                       "its computation delay).",
+        "torque_limit": "Limit |u| of the digital controller [N m] (>= 0; 0: none; response metric).",
     }
     aliases = {"length": ["--l"], "hub_inertia": ["--I_h", "--I-h"], "ki": ["--k_I"]}
     for name in reversed(list(_PARAM_OPTIONS)):

@@ -34,7 +34,10 @@ __all__ = [
     "closed_loop_cost",
     "design_cost",
     "locus_cost",
+    "lowest_rate_cost",
     "modes_solved",
+    "sampled_design_cost",
+    "sampled_poles_cost",
     "stability_degree_cost",
     "truncated_cost",
 ]
@@ -54,6 +57,15 @@ COST_CONSTANTS = {
     # a real arm (tip body, compliant contact, damping): its certified roots and general-engine evaluations
     # cost up to ~8x the paper's closed forms (benchmarks/bench_realarms.py, on a loaded machine)
     "general_arm_factor": 8.0,
+    # the sampled loop (flexarm.control.sampled; measured at 16..400 matrix modes, 16..200,000 summed modes)
+    "sampled_base": 0.01,          # s per evaluation of the sampled loop's poles
+    "sampled_per_state3": 2.5e-9,  # s per (2M + 4)^3: eigenvalues of the M-mode one-period map
+    "sampled_per_sum_mode": 8e-6,  # s per summed mode (times sqrt(M / 16)): Newton on the full chi
+    "sampled_undamped_base": 0.1,  # s: the undamped plant's 4000 modes and its high-mode estimate
+    "sampled_per_root_mode": 1.2e-7,  # s per root and summed mode of the undamped plant
+    "sampled_per_count_mode": 3.5e-4,  # s per mode of the argument-principle count (the certificate)
+    "sampled_bytes_per_mode": 1500.0,  # bytes per summed mode (the coefficients' cache)
+    "sampled_bisection": 11,       # evaluations to bisect one crossing of a 12-per-decade scan to rtol 1e-4
 }
 
 
@@ -218,3 +230,73 @@ def baseline_cost(ki_values, radius: float, *, arm: Arm = PAPER_ARM) -> Cost:
                + Cost(c["per_contour_point"] * points * 4, 400.0 * points, f"{points}-point contour"))
         total = total + run
     return total
+
+
+def sampled_poles_cost(k: float, hold, *, damping: float | None = None, arm: Arm = PAPER_ARM,
+                       certify: bool = True) -> Cost:
+    """Estimated cost of :func:`flexarm.control.sampled.sampled_poles`.
+
+    The modes it will use are known before it starts (the plant's ``modes_that_matter`` for the matrix,
+    ``modes_needed`` for the sums and the count; finding them costs up to ~0.4 s at the highest rates):
+    the eigenvalues of the ``(2M + 4)``-state one-period map, Newton on the characteristic function
+    summed over every mode whose tail is not yet below 1e-8, and for the certificate the argument
+    principle with the modes that bound the tail on the circles by 1e-5.
+    """
+    from .sampled import UNDAMPED_MODES, DiscretePlant
+
+    c = COST_CONSTANTS
+    plant = DiscretePlant(k, hold, damping, arm)
+    m0 = plant.modes_that_matter()
+    eig = c["sampled_per_state3"] * (2 * m0 + 4) ** 3
+    if plant.undamped:
+        msum = max(UNDAMPED_MODES, m0)
+        sec = c["sampled_base"] + c["sampled_undamped_base"] + eig + c["sampled_per_root_mode"] * 2 * m0 * msum
+        what = f"{m0}-mode one-period map, {msum} modes summed"
+        return Cost(sec, c["sampled_bytes_per_mode"] * msum + 24.0 * (2 * m0 + 4) ** 2, what)
+    r_eval = max(0.5, math.sqrt(plant.accumulation))
+    msum = max(plant.modes_needed(r_eval, 1e-8), m0)
+    sec = c["sampled_base"] + eig + c["sampled_per_sum_mode"] * math.sqrt(m0 / 16.0) * msum
+    what = f"{m0}-mode one-period map, {msum} modes summed"
+    if certify:
+        mr = max(plant.modes_needed(1.0, 1e-5), m0)
+        sec += c["sampled_per_count_mode"] * mr
+        what += f", a {mr}-mode count"
+    return Cost(sec, c["sampled_bytes_per_mode"] * msum + 24.0 * (2 * m0 + 4) ** 2, what)
+
+
+def sampled_design_cost(k: float, hold, *, damping: float | None = None, arm: Arm = PAPER_ARM) -> Cost:
+    """Estimated cost of :func:`flexarm.control.sampled.design_ki_sampled`: ~75 uncertified evaluations
+    (the 41-point scan and Brent), the certified optimum and the paper's k_I."""
+    one = sampled_poles_cost(k, hold, damping=damping, arm=arm, certify=False)
+    best = sampled_poles_cost(k, hold, damping=damping, arm=arm, certify=True)
+    return one.times(76, f"76 evaluations of the sampled loop ({one.what})") + best
+
+
+def lowest_rate_cost(k: float, *, sampler: str = "average", delay: float = 0.0, damping: float | None = None,
+                     arm: Arm = PAPER_ARM, rate_range=(10.0, 1.0e5), per_decade: int = 12) -> Cost:
+    """Estimated cost of :func:`flexarm.control.sampled.lowest_stable_rate`.
+
+    The cost of one evaluation grows with the rate; it is estimated at the top of every decade of the
+    range and charged to each scanned rate of that decade, with one crossing bisected per decade
+    (:data:`COST_CONSTANTS` ``["sampled_bisection"]`` evaluations) and the two certified end points at
+    the top of the range.
+    """
+    from ..model.sampling import SampleHold
+    from .sampled import check_damping
+
+    lo, hi = (float(v) for v in rate_range)
+    damping = check_damping(arm.damping if damping is None else damping)
+    if damping == 0.0:
+        return Cost(COST_CONSTANTS["sampled_base"], 0.0, "undamped arm: nothing to scan")
+    c = COST_CONSTANTS
+    edges = [lo]
+    while edges[-1] * 10.0 < hi:
+        edges.append(edges[-1] * 10.0)
+    edges.append(hi)
+    total = Cost()
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        one = sampled_poles_cost(k, SampleHold(b, sampler, delay), damping=damping, arm=arm, certify=False)
+        n = per_decade * math.log10(b / a) + 1 + c["sampled_bisection"]
+        total = total + one.times(n, f"a {n:.0f}-evaluation scan up to {b:g} Hz ({one.what})")
+    ends = sampled_poles_cost(k, SampleHold(hi, sampler, delay), damping=damping, arm=arm, certify=True)
+    return total + ends.times(2)

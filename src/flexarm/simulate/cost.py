@@ -4,8 +4,9 @@ r"""The cost of a simulation (time and memory), estimated from its inputs before
 output times and the runs of the error estimate: the modal and product engines cost
 ``O(N)`` to find the closed-loop modes and ``O(N n_t)`` to propagate them; the FE engine
 decomposes a dense ``(4E + 1)``-state matrix (``O(E^3)``) and propagates in its eigenbasis
-(``O(E n_t)``). The constants (:data:`COST_CONSTANTS`) were measured on the development
-machine, on the high side. The ranges of the inputs are in :mod:`flexarm.ranges`.
+(``O(E n_t)``). A sampled controller adds a step per sample period (``O(1 + 10^-4 N)`` each:
+the interpreter loop over the periods dominates). The constants (:data:`COST_CONSTANTS`) were
+measured on the development machine, on the high side. The ranges of the inputs are in :mod:`flexarm.ranges`.
 """
 
 from __future__ import annotations
@@ -22,11 +23,17 @@ COST_CONSTANTS = {
     "fem_per_state3": 3e-8,   # s per (4E+2)^3: dense eigen-decomposition and inverse (measured 1.8-3.6e-8)
     "fem_per_state_sample": 5e-8,  # s per FE state and output time
     "per_sample_bytes": 8.0 * 40,  # bytes per output time: the signals and their error estimate
+    "per_period": 1e-4,       # s per sample period of a sampled controller (measured 9e-5 at 1e5 periods)
+    "per_mode_period": 2e-8,  # s per mode and sample period (measured ~1.5e-8 at 4096 modes)
 }
 
 
-def _run(method: str, modes: int, elements: int, nt: int) -> Cost:
+def _run(method: str, modes: int, elements: int, nt: int, periods: float = 0.0) -> Cost:
     c = COST_CONSTANTS
+    if periods:
+        sec = c["start"] + c["per_mode"] * modes + periods * (c["per_period"] + c["per_mode_period"] * modes)
+        return Cost(sec, 16.0 * 1_500_000 * 4 + c["per_sample_bytes"] * nt,
+                    f"{periods:.3g} sample periods of {modes} modes")
     if method == "fem":
         n = 4 * elements + 2
         sec = c["start"] + c["fem_per_state3"] * n**3 + c["fem_per_state_sample"] * n * nt
@@ -38,17 +45,19 @@ def _run(method: str, modes: int, elements: int, nt: int) -> Cost:
 
 
 def simulation_cost(method: str, *, modes: int = 128, elements: int = 32, samples: int = 2001,
-                    estimate_error: bool = True, compare: bool = False) -> Cost:
-    """Estimated cost of :func:`flexarm.simulate.simulate` (``compare``: all three engines, as ``--compare``)."""
+                    estimate_error: bool = True, compare: bool = False, periods: float = 0.0) -> Cost:
+    """Estimated cost of :func:`flexarm.simulate.simulate` (``compare``: all three engines, as ``--compare``;
+    ``periods``: the sample periods of a sampled controller, ``rate * t_end``)."""
     methods = ("modal", "product", "fem") if compare else (method,)
     total = Cost()
     for m in methods:
-        main = _run(m, modes, elements, samples)
+        main = _run(m, modes, elements, samples, periods)
         if estimate_error:
             if m == "fem":
                 extra = _run(m, modes, max(1, elements // 2), samples) + _run(m, modes, max(1, elements // 4), samples)
             else:
-                extra = _run(m, 2 * modes, elements, samples) + _run(m, max(1, modes // 2), elements, samples)
+                extra = (_run(m, 2 * modes, elements, samples, periods)
+                         + _run(m, max(1, modes // 2), elements, samples, periods))
             main = Cost(main.seconds + extra.seconds, max(main.bytes, extra.bytes),
                         f"{main.what}, and the error estimate's runs")
         total = total + main

@@ -1,9 +1,10 @@
 r"""The parameters of a study, their grid axes and their Monte-Carlo distributions.
 
 :data:`PARAMETERS` lists what a study (:mod:`flexarm.study`) can vary or fix -- ``k, ki``, the arm
-``rho, length, EI, hub_inertia`` and the implementation errors of :mod:`flexarm.control.robust`
-(``delta_inertia`` or ``inertia_error_ratio = dI/I_h``, ``g_lambda, g_shear, delay, damping``) and the real arm's
-tip and contact (``tip_mass, tip_inertia, contact_stiffness, contact_damping``; ``docs/real-arms.md``) -- each
+``rho, length, EI, hub_inertia``, the implementation errors of :mod:`flexarm.control.robust`
+(``delta_inertia`` or ``inertia_error_ratio = dI/I_h``, ``g_lambda, g_shear, delay, damping``), the real arm's
+tip and contact (``tip_mass, tip_inertia, contact_stiffness, contact_damping``; ``docs/real-arms.md``) and a
+digital controller (``sample_rate``, ``torque_limit``; :mod:`flexarm.control.sampled`) -- each
 with its unit, allowed interval and default; :func:`canonical_name` resolves the aliases
 (``l, I_h, k_I, dI, ...``). A grid axis is an :class:`Axis` (:func:`parse_range`:
 ``start:stop:count[:log]``, ``a,b,c`` or one number), a Monte-Carlo parameter a :class:`Distribution`
@@ -18,7 +19,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..ranges import ARM_RANGES, DELAY_RANGE, GAIN_RANGE, INERTIA_RATIO_RANGE, K_RANGE, KI_RANGE, REAL_ARM_RANGES
+from ..ranges import (
+    ARM_RANGES,
+    DELAY_RANGE,
+    GAIN_RANGE,
+    INERTIA_RATIO_RANGE,
+    K_RANGE,
+    KI_RANGE,
+    REAL_ARM_RANGES,
+    SAMPLE_RATE_RANGE,
+    TORQUE_LIMIT_RANGE,
+)
 from ..validation import InputError, Range, format_number, parse_finite
 
 __all__ = [
@@ -87,18 +98,22 @@ PARAMETERS: dict[str, Param] = {p.name: p for p in [
     Param("contact_stiffness", "N/m", "contact stiffness K (the arm's: inf = rigid)", 0.0,
           REAL_ARM_RANGES["contact_stiffness"].hi, True, False, None),
     Param.of("contact_damping", "N s/m", "contact damping c", REAL_ARM_RANGES["contact_damping"], None),
+    Param("sample_rate", "Hz", "sample rate of a digital controller (0: continuous; delay is then its computation "
+          "delay)", 0.0, SAMPLE_RATE_RANGE.hi, False, False, 0.0),
+    Param("torque_limit", "N m", "limit |u| of a digital controller, with conditional integration (0: none)", 0.0,
+          TORQUE_LIMIT_RANGE.hi, False, False, 0.0),
 ]}
 _ALIASES = {"l": "length", "I_h": "hub_inertia", "Ih": "hub_inertia", "i_h": "hub_inertia", "ei": "EI",
             "k_I": "ki", "k_i": "ki", "dI": "delta_inertia", "delta_I": "delta_inertia", "tau_d": "delay",
             "zeta1": "damping", "zeta_1": "damping", "M": "tip_mass", "J": "tip_inertia", "K": "contact_stiffness",
-            "c": "contact_damping"}
+            "c": "contact_damping", "rate": "sample_rate", "fs": "sample_rate", "u_max": "torque_limit"}
 #: the parameters taken from the study's arm unless varied or fixed
 ARM_PARAMS = ("rho", "length", "EI", "hub_inertia")
 #: the real arm's tip and contact, also taken from the study's arm (``damping`` too: the arm's structural damping)
 TIP_PARAMS = ("tip_mass", "tip_inertia", "contact_stiffness", "contact_damping")
 #: the parameter columns of every result table, in this order (inertia_error_ratio is derived)
 COLUMNS = ("k", "ki", "rho", "length", "EI", "hub_inertia", "delta_inertia", "inertia_error_ratio",
-           "g_lambda", "g_shear", "delay", "damping") + TIP_PARAMS
+           "g_lambda", "g_shear", "delay", "damping") + TIP_PARAMS + ("sample_rate", "torque_limit")
 
 
 def canonical_name(name: str) -> str:

@@ -27,15 +27,28 @@ Steps, in report order:
 Beyond the paper, only with ``--real-arms`` (``real_arms=True``; also run for a real arm given with ``--params``),
 the real arms (:mod:`.realarms`: a tip body, a compliant contact, damping): ``realarms_modes``, ``realarms_engine``,
 ``realarms_rigid``, ``realarms_compliant``, ``realarms_output``, ``realarms_arms``; then, only with ``--robustness``
-(``robustness=True``; :mod:`.steps_robustness`), registered last: ``robustness``, ``robust_inertia``,
-``robust_damping``, ``robust_sensor``, ``robust_montecarlo``.
+(``robustness=True``; :mod:`.robustness`), registered last: ``robustness``, ``robust_inertia``,
+``robust_damping``, ``robust_sensor``, ``robust_montecarlo``, and the real loop (:mod:`.realloop`):
+``realloop_sampled``, ``realloop_rate``, ``realloop_saturation``, ``realloop_preload``.
 """
 
 from __future__ import annotations
 
 from ... import paper
 from ..step import StepList
-from . import arm, certified, closedloop, frequency, minphase, passivity, realarms, robustness, simulation, table1
+from . import (
+    arm,
+    certified,
+    closedloop,
+    frequency,
+    minphase,
+    passivity,
+    realarms,
+    realloop,
+    robustness,
+    simulation,
+    table1,
+)
 
 __all__ = ["STEPS"]
 
@@ -81,3 +94,4 @@ with STEPS.group(GROUP_SIMULATION):
 realarms.register(STEPS)
 # Beyond the paper, only with --robustness: registered last (group "Beyond the paper: robustness")
 robustness.register(STEPS)
+realloop.register(STEPS)
