@@ -5,8 +5,9 @@ then the high modes by Newton from the asymptotic guess up to a mode ``n_max``
 beyond which the plant's asymptotic :class:`flexarm.control.highmodes.TailBound` is
 larger than the minimum found (so the infimum is attained below ``n_max``), or,
 when the decay rates approach their limit from above (k > 1/2), the limit
-itself (docs/closedloop.md Sec. 4). :func:`stability_degree_grid` gives the
-same numbers on a (k, k_I) grid, faster.
+itself (docs/closedloop.md Sec. 4). :func:`stability_degrees` gives the same numbers for many
+points at once, with their certificate (:mod:`flexarm.control.batch`, :mod:`flexarm.control.certificate`),
+and :func:`stability_degree_grid` on a (k, k_I) grid.
 """
 
 from __future__ import annotations
@@ -17,12 +18,12 @@ import numpy as np
 
 from ..model.arm import PAPER_ARM, Arm
 from ..validation import check_k
-from .continuation import classify_modes, continuation, mode_guesses, mode_poles, newton, solve_modes
-from .highmodes import TAIL_NMAX, TailBound
+from .continuation import mode_poles, solve_modes
+from .highmodes import TAIL_NMAX, TailBound, yu_tail
 from .plant import TruncatedPlant, YuPlant, as_plant
 from .regime import check_ki
 
-__all__ = ["StabilityDegree", "stability_degree", "stability_degree_grid"]
+__all__ = ["StabilityDegree", "StabilityDegrees", "stability_degree", "stability_degree_grid", "stability_degrees"]
 
 
 @dataclass(frozen=True)
@@ -133,56 +134,125 @@ def stability_degree(plant_or_k, ki: float, *, arm: Arm = PAPER_ARM, poles=None)
     return StabilityDegree(best, best / T, attained, who, nmax, tail)
 
 
+@dataclass(frozen=True)
+class StabilityDegrees:
+    """Exact stability degrees of G_yu at many points, with their certificates (:func:`stability_degrees`).
+
+    Attributes
+    ----------
+    k, ki : ndarray
+        The points.
+    value, per_second : ndarray
+        ``-sup Re p`` over all closed-loop poles (1/T and 1/s): the numbers of :func:`stability_degree`.
+    attained : ndarray of bool
+    limited_by : list of str
+    modes_computed : ndarray of int
+    certificate : dict of ndarray
+        Per point (:mod:`flexarm.control.certificate`): ``lens_modes`` n_c and ``lens_count`` (the roots
+        found in the lens, ``2 n_c + 1`` when complete), ``tail_from`` and ``tail_bound`` (a proven lower
+        bound of the decay of every mode from ``tail_from`` on), ``lower_bound`` (proven lower bound of
+        the stability degree from the roots found and the tail bound) and ``certified`` (the count holds
+        and ``lower_bound >= value - 1e-12 max(1, k_I)``: no pole is missed or slower). False where the
+        value is a limit that is not attained (k > 1/2: then ``lower_bound <= value`` brackets it) and for
+        points solved one by one.
+    solved_alone : ndarray of bool
+        Points the batch could not finish, solved by :func:`stability_degree` (no certificate).
+    T : ndarray
+        The time scale of each point's arm [s].
+    """
+
+    k: np.ndarray
+    ki: np.ndarray
+    value: np.ndarray
+    per_second: np.ndarray
+    attained: np.ndarray
+    limited_by: list
+    modes_computed: np.ndarray
+    certificate: dict
+    solved_alone: np.ndarray
+    T: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.value.size)
+
+    def __getitem__(self, i: int) -> StabilityDegree:
+        """The :class:`StabilityDegree` of point i (with the tail bound of :func:`stability_degree`)."""
+        n = int(self.modes_computed[i])
+        tail = yu_tail(float(self.k[i]), float(self.ki[i]), n + 1)
+        return StabilityDegree(float(self.value[i]), float(self.per_second[i]), bool(self.attained[i]),
+                               self.limited_by[i], n, tail)
+
+    def to_dict(self) -> dict:
+        return {"k": self.k, "ki": self.ki, "value": self.value, "per_second": self.per_second,
+                "attained": self.attained, "limited_by": list(self.limited_by),
+                "modes_computed": self.modes_computed, "certificate": dict(self.certificate),
+                "solved_alone": self.solved_alone}
+
+
+def stability_degrees(k, ki, *, arm: Arm = PAPER_ARM, length=None, T=None, certify: bool = True) -> StabilityDegrees:
+    """Exact stability degrees of G_yu (Eq. 20) at the points ``(k[i], ki[i])``, all at once.
+
+    The numbers of :func:`stability_degree` point by point (to rounding, 1e-15 in the tests), about
+    as fast per point as the eigenvalues of a 20-mode truncated model (benchmarks/bench_sweep.py):
+    points of one k are continued in k_I from their neighbour, every array operation works on all
+    points (:mod:`flexarm.control.batch`). Each point carries its certificate (:class:`StabilityDegrees`).
+
+    Parameters
+    ----------
+    k, ki : array_like
+        Output weights (< 1) and integral gains (> 0), broadcast together.
+    arm : Arm
+        The arm (the poles in s_hat do not depend on it; ``per_second`` does).
+    length, T : array_like, optional
+        Per-point arm length [m] and time scale [s] instead of the arm's (studies over arms).
+    certify : bool
+        Compute the certificates (a little extra time; otherwise ``certified`` is False).
+    """
+    from .batch import yu_stability_degrees
+
+    kk, kis = np.broadcast_arrays(np.atleast_1d(np.asarray(k, dtype=float)), np.atleast_1d(np.asarray(ki,
+                                                                                                        dtype=float)))
+    kk, kis = _check_k_array(kk.ravel()), _check_ki_array(kis.ravel())
+    ln = np.broadcast_to(np.asarray(arm.length if length is None else length, dtype=float), kk.shape)
+    Ts = np.broadcast_to(np.asarray(arm.T if T is None else T, dtype=float), kk.shape)
+    b = yu_stability_degrees(kk, kis, ln, certify=certify)
+    value, attained = b.value.copy(), b.attained.copy()
+    limited = [b.limited_by(i) for i in range(kk.size)]
+    nmax = b.modes_computed.copy()
+    alone = b.failed.copy()
+    for i in np.flatnonzero(alone):  # the batch could not finish these: solve them one by one
+        a = arm if length is None else Arm(arm.rho, float(ln[i]), arm.EI, arm.hub_inertia, name=arm.name)
+        sd = stability_degree(YuPlant(float(kk[i]), a), float(kis[i]), arm=a)
+        value[i], attained[i], limited[i], nmax[i] = sd.value, sd.attained, sd.limited_by, sd.modes_computed
+    cert = {name: getattr(b, name).copy() for name in ("lens_modes", "lens_count", "tail_from", "tail_bound",
+                                                        "lower_bound", "certified")}
+    cert["certified"] &= ~alone
+    return StabilityDegrees(kk, kis, value, value / Ts, attained, limited, nmax, cert, alone, np.array(Ts))
+
+
+def _check_k_array(k):
+    """``check_k`` on every element (its error for the first bad one)."""
+    bad = ~(np.isfinite(k) & (k < 1.0))
+    if np.any(bad):
+        check_k(float(k[np.argmax(bad)]))
+    return np.array(k, dtype=float)
+
+
+def _check_ki_array(ki):
+    """``check_ki`` on every element (its error for the first bad one)."""
+    bad = ~(np.isfinite(ki) & (ki > 0.0))
+    if np.any(bad):
+        check_ki(float(ki[np.argmax(bad)]))
+    return np.array(ki, dtype=float)
+
+
 def stability_degree_grid(k_values, ki_values, *, arm: Arm = PAPER_ARM) -> np.ndarray:
     """Exact stability degrees on a (k, k_I) grid, shape ``(len(k_values), len(ki_values))``.
 
-    The same numbers as :func:`stability_degree` point by point, computed
-    faster: along each row (fixed k, increasing k_I) the low modes that need
-    continuation are continued from the previous gain, not from k_I = 0; the
-    high modes are solved by Newton from the asymptotic guess as usual.
+    The same numbers as :func:`stability_degree` point by point, computed together by
+    :func:`stability_degrees` (each row of fixed k continued in k_I from its neighbour).
     """
-    ks = [check_k(v) for v in np.atleast_1d(k_values)]
+    ks = np.array([check_k(v) for v in np.atleast_1d(k_values)], dtype=float)
     kis = np.array([check_ki(v) for v in np.atleast_1d(ki_values)], dtype=float)
-    out = np.empty((len(ks), kis.size))
-    order = np.argsort(kis)
-    for i, k in enumerate(ks):
-        plant = YuPlant(k, arm)
-        prev_k, track, track_lab, upper = 0.0, np.array([0j]), np.array([0]), {}
-        for j in order:
-            ki = float(kis[j])
-            n_base = max(plant.mode_count(max(200.0, 4.0 * ki * ki)), 2)
-            n = np.arange(1, n_base + 1)
-            p_open, gap, easy = classify_modes(plant, ki, n)
-            e = np.flatnonzero(easy)
-            pe = np.zeros(0, complex)
-            if e.size:
-                g = mode_guesses(plant, n[e], ki)
-                pe, conv = newton(plant, ki, g, maxstep=0.1 * gap[e])
-                bad = ~conv | (np.abs(pe - g) > 0.2 * gap[e])
-                easy[e[bad]] = False
-                e, pe = e[~bad], pe[~bad]
-            hard_lab = n[~easy]
-            new = np.array([m for m in hard_lab if m not in set(track_lab.tolist())], dtype=int)
-            starts, labs = [track], [track_lab]
-            if new.size:  # newly hard modes: their root at the previous gain (Newton from the guess there)
-                if prev_k == 0.0:
-                    q = plant.poles(new)
-                else:
-                    q = np.array([upper[m] if m in upper else np.nan for m in new], dtype=complex)
-                    miss = ~np.isfinite(q)
-                    if np.any(miss):
-                        q[miss], _, _ = solve_modes(plant, prev_k, new[miss])
-                starts += [q, np.conj(q)]
-                labs += [new, new]
-            starts = np.concatenate(starts)
-            labs = np.concatenate(labs)
-            scale = np.where(labs == 0, abs(p_open[0]), gap[np.maximum(labs, 1) - 1])
-            track, _ = continuation(plant, ki, starts, scale, k0=prev_k)
-            track_lab = labs
-            up = track.imag >= 0
-            poles = np.concatenate([track[up], pe])
-            labels = np.concatenate([labs[up], n[e]])
-            upper = {int(m): p for m, p in zip(labels, poles, strict=True) if m > 0}
-            out[i, j] = stability_degree(plant, ki, arm=arm, poles=(poles, labels)).value
-            prev_k = ki
-    return out
+    K, KI = np.meshgrid(ks, kis, indexing="ij")
+    return stability_degrees(K.ravel(), KI.ravel(), arm=arm, certify=False).value.reshape(K.shape)
