@@ -269,7 +269,9 @@ def test_control_package_reexports_its_modules_names():
              "poles": ["ClosedLoopPoles", "HighModeStudy", "closed_loop_poles", "high_mode_study"],
              "regime": ["K_MINIMUM_PHASE", "K_PASSIVE", "check_ki", "k_regime"],
              "robust": ["RobustPlant", "perturbed_plant", "robust_poles", "robust_stability_degree"],
-             "stability": ["StabilityDegree", "stability_degree", "stability_degree_grid"]}
+             "robustbatch": ["robust_stability_degrees"],
+             "stability": ["StabilityDegree", "StabilityDegrees", "stability_degree", "stability_degree_grid",
+                           "stability_degrees"]}
     listed = []
     for mod, names in homes.items():
         home = importlib.import_module(f"flexarm.control.{mod}")

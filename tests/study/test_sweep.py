@@ -144,6 +144,7 @@ def test_resume_after_interruption(tmp_path, monkeypatch, client):
     clean = run_study(spec, executor="serial")
     calls = []
     real = sw.evaluate_point
+    real_batch = sw.evaluate_points
 
     def flaky(point, metrics=(), options=None):
         calls.append((point["k"], point["ki"]))
@@ -151,7 +152,14 @@ def test_resume_after_interruption(tmp_path, monkeypatch, client):
             raise RuntimeError("simulated worker crash")
         return real(point, metrics, options)
 
+    def flaky_batch(columns, metrics=(), options=None, **kw):  # the batch fails where one of its points does
+        for k, ki in zip(columns["k"], columns["ki"], strict=True):
+            if k == pytest.approx(0.2) and ki == 8.0:
+                raise RuntimeError("simulated worker crash")
+        return real_batch(columns, metrics, options, **kw)
+
     monkeypatch.setattr(runner, "evaluate_point", flaky)
+    monkeypatch.setattr(runner, "evaluate_points", flaky_batch)
     out = tmp_path / "study"
     with pytest.raises(SweepError) as e:
         run_study(spec, out, executor="dask", client=client)
@@ -167,10 +175,12 @@ def test_resume_after_interruption(tmp_path, monkeypatch, client):
     assert len(part) == 6 and not part.complete
     # resume (the crash is gone): only the failed chunk is computed
     monkeypatch.setattr(runner, "evaluate_point", real)
+    monkeypatch.setattr(runner, "evaluate_points", real_batch)
     with pytest.raises(InputError, match="--resume"):
         run_study(spec, out, executor="serial")
     calls.clear()
     monkeypatch.setattr(runner, "evaluate_point", lambda *a, **k: (calls.append(a[0]["k"]), real(*a, **k))[1])
+    monkeypatch.setattr(runner, "evaluate_points", lambda c, *a, **k: (calls.extend(c["k"]), real_batch(c, *a, **k))[1])
     res = run_study(spec, out, executor="dask", client=client, resume=True)
     assert len(calls) == 2 and res.info["chunks_resumed"] == 3
     assert res.complete and len(np.unique(res.table["point"])) == len(res) == 8
@@ -193,7 +203,11 @@ def test_worker_error_names_the_point_serial_too(monkeypatch):
             raise ValueError("bad point")
         return {c: 0 for c in sw.BASE_METRICS} | {"limited_by": "x"}
 
+    def boom_batch(cols, metrics=(), options=None, **kw):  # the batch of a chunk fails where one of its points does
+        return [boom({name: float(cols[name][i]) for name in cols}) for i in range(len(cols["k"]))]
+
     monkeypatch.setattr(runner, "evaluate_point", boom)
+    monkeypatch.setattr(runner, "evaluate_points", boom_batch)
     with pytest.raises(SweepError, match=r"point 3 \{k=0.3, delta_inertia=0.001\}: ValueError: bad point") as e:
         run_study(spec, executor="serial")
     assert len(e.value.result) == 3  # the other chunks' results are kept
@@ -367,13 +381,14 @@ def test_study_package_reexports_its_modules_names():
 
     homes = {"params": ["Axis", "COLUMNS", "Distribution", "PARAMETERS", "Param", "canonical_name",
                              "parse_distribution", "parse_range"],
-             "metrics": ["BASE_METRICS", "METRICS", "Metric", "evaluate_point", "metric_columns",
+             "metrics": ["BASE_METRICS", "METRICS", "Metric", "evaluate_point", "evaluate_points", "metric_columns",
                               "register_metric", "step_metrics"],
              "spec": ["StudySpec", "load_spec", "make_spec"],
              "figures": ["curve_figure", "heatmap_figure", "histogram_figure", "stable_region_figure"],
              "result": ["SweepResult", "wilson_interval"],
              "store": ["load_result"],
-             "runner": ["DEFAULT_PROCESSES", "SweepError", "SweepPointError", "run_chunk", "run_study"],
+             "runner": ["DEFAULT_PROCESSES", "SweepError", "SweepPointError", "plan_tasks", "run_chunk", "run_chunks",
+                        "run_study"],
              "robustness": ["RobustnessStudy", "robustness_study"]}
     listed = []
     for mod, names in homes.items():

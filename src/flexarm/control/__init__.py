@@ -32,12 +32,18 @@ What it holds (each a small module of one idea)
                                     the rectangle search), :func:`high_mode_study`
 :mod:`~flexarm.control.highmodes`   the asymptotic poles of the high modes (:func:`yu_asymptotic_pole`)
                                     and the tail bound (:class:`TailBound`, :func:`yu_tail`)
-:mod:`~flexarm.control.stability`   :func:`stability_degree`, :func:`stability_degree_grid`
+:mod:`~flexarm.control.stability`   :func:`stability_degree`, :func:`stability_degrees` (many points at once,
+                                    with certificates), :func:`stability_degree_grid`
+:mod:`~flexarm.control.certificate` the closed-form certificate of G_yu: the argument-principle count
+                                    of a lens and the proven bounds of the high modes (Rouche)
+:mod:`~flexarm.control.batch`       the batched solver under :func:`stability_degrees` (rows continued
+                                    in k_I, one adaptive step per point)
 :mod:`~flexarm.control.locus`       :func:`gain_root_locus` (Fig. 4)
 :mod:`~flexarm.control.design`      :func:`design_ki`: the stability-degree optimum of k_I
 :mod:`~flexarm.control.baseline`    integral control of the contact force itself (G_lambda_tau, Eq. 16)
 :mod:`~flexarm.control.robust`      the loop under implementation errors: hub-inertia mismatch, sensor
                                     gains, delay, structural damping (:class:`RobustPlant`)
+:mod:`~flexarm.control.robustbatch` :func:`robust_stability_degrees`: many perturbed plants at once
 :mod:`~flexarm.control.export`      N-mode / N-pair models as python-control objects
 ==================================  ==================================================================
 
@@ -66,7 +72,8 @@ from .plant import TruncatedPlant, YuPlant, truncated_plant
 from .poles import ClosedLoopPoles, HighModeStudy, closed_loop_poles, high_mode_study
 from .regime import K_MINIMUM_PHASE, K_PASSIVE, check_ki, k_regime
 from .robust import RobustPlant, perturbed_plant, robust_poles, robust_stability_degree
-from .stability import StabilityDegree, stability_degree, stability_degree_grid
+from .robustbatch import robust_stability_degrees
+from .stability import StabilityDegree, StabilityDegrees, stability_degree, stability_degree_grid, stability_degrees
 
 __all__ = [
     "BaselineStudy",
@@ -98,6 +105,9 @@ __all__ = [
     "robust_stability_degree",
     "stability_degree",
     "stability_degree_grid",
+    "stability_degrees",
+    "StabilityDegrees",
+    "robust_stability_degrees",
     "truncated_plant",
     "yu_asymptotic_decay",
     "yu_asymptotic_pole",

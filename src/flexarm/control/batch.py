@@ -96,16 +96,20 @@ def yu_chi(s, k, K, l, derivative=False):
     return chi, dchi, dk
 
 
-def _ascending(name):
-    return np.asarray(REDUCED_SERIES[name], dtype=float)[::-1]
+# the Taylor series in z = beta^4 (highest power first, for Horner) of S/beta^2, P/beta - 2, Q/beta - 2 and
+# of their z-derivatives (elementwise, so every point's value is independent of the batch it is in)
+_SER = {"Sr": np.asarray(REDUCED_SERIES["Sr"], dtype=float),
+        "Pr2": np.asarray(REDUCED_SERIES["Pr"], dtype=float)[:-1],  # the constant 2 dropped: times z below
+        "Qr2": np.asarray(REDUCED_SERIES["Qr"], dtype=float)[:-1]}
+_DSER = {"Sr": np.polyder(REDUCED_SERIES["Sr"]), "Pr": np.polyder(REDUCED_SERIES["Pr"]),
+         "Qr": np.polyder(REDUCED_SERIES["Qr"])}
 
 
-# the Taylor series in z = beta^4 of S/beta^2, P/beta - 2, Q/beta - 2 (ascending powers) and of their
-# z-derivatives: one matrix product evaluates all six near the origin
-_SER = np.stack([_ascending("Sr"), np.concatenate([[0.0], _ascending("Pr")[1:]]),
-                 np.concatenate([[0.0], _ascending("Qr")[1:]])])
-_DSER = np.stack([np.concatenate([_SER[i, 1:] * np.arange(1, _SER.shape[1]), [0.0]]) for i in range(3)])
-_SERIES_MATRIX = np.concatenate([_SER, _DSER]).T  # (powers, 6)
+def _horner(coef, z):
+    out = np.full(z.shape, coef[0], dtype=complex)
+    for c in coef[1:]:
+        out = out * z + c
+    return out
 
 
 def _chi_series(s, k, K, l, derivative=False):
@@ -114,19 +118,17 @@ def _chi_series(s, k, K, l, derivative=False):
     beta = np.sqrt(-1j * s)
     scale = np.exp(-(np.abs(beta.real) + np.abs(beta.imag)))
     z = -s * s
-    zp = np.cumprod(np.concatenate([np.ones((z.size, 1), complex),
-                                    np.broadcast_to(z[:, None], (z.size, _SERIES_MATRIX.shape[0] - 1))], axis=1),
-                    axis=1)
-    v = zp @ _SERIES_MATRIX
-    Sr, Pr2, Qr2 = v[:, 0] * scale, v[:, 1] * scale, v[:, 2] * scale
+    Sr = _horner(_SER["Sr"], z) * scale
+    Pr2 = _horner(_SER["Pr2"], z) * z * scale
+    Qr2 = _horner(_SER["Qr2"], z) * z * scale
     num = 2.0 * scale + (1.0 - k) * Pr2 + k * Qr2
     den = 2.0 * l * Sr
     chi = s * den + K * l * num
     if not derivative:
         return (chi,)
     dz = -2.0 * s * scale
-    dnum = ((1.0 - k) * v[:, 4] + k * v[:, 5]) * dz
-    dden = 2.0 * l * v[:, 3] * dz
+    dnum = ((1.0 - k) * _horner(_DSER["Pr"], z) + k * _horner(_DSER["Qr"], z)) * dz
+    dden = 2.0 * l * _horner(_DSER["Sr"], z) * dz
     return chi, den + s * dden + K * l * dnum, l * num
 
 
@@ -493,15 +495,18 @@ def _solve_modes_batch(k, K, l, owner, n, roots=None, failed=None):
     return out
 
 
-def yu_stability_degrees(k, ki, length, *, certify: bool = True) -> YuBatch:
+def yu_stability_degrees(k, ki, length, *, certify: bool = True, base_ki=None, group=None) -> YuBatch:
     """Exact stability degrees of G_yu (Eq. 20) at the points ``(k[i], ki[i])`` (arm length ``length[i]``).
 
     The numbers of :func:`flexarm.control.stability.stability_degree` point by point (to rounding),
     computed together; see the module docstring. ``certify`` adds the certificate of
-    :mod:`flexarm.control.certificate` (else its fields are empty).
+    :mod:`flexarm.control.certificate` (else its fields are empty). ``base_ki`` (per point) replaces
+    ``ki`` in the number of modes solved first (``max(200, 4 k_I^2)`` in |s_hat|): the loop of
+    ``g G_yu(k')`` at gain k_I is that of G_yu(k') at ``k_I g``, with the modes of k_I.
     """
     k = np.ascontiguousarray(np.atleast_1d(np.asarray(k, dtype=float)))
     K = np.ascontiguousarray(np.atleast_1d(np.asarray(ki, dtype=float)))
+    Kb = K if base_ki is None else np.broadcast_to(np.asarray(base_ki, dtype=float), K.shape)
     l = np.ascontiguousarray(np.broadcast_to(np.asarray(length, dtype=float), k.shape)).copy()
     P = k.size
     failed = np.zeros(P, bool)
@@ -515,7 +520,7 @@ def yu_stability_degrees(k, ki, length, *, certify: bool = True) -> YuBatch:
                        z.astype(int), z.astype(int), z.astype(int), z, z, z.astype(bool))
 
     # rows: equal (k, l), sorted by k_I; column j holds the j-th point of every row
-    keys = np.stack([k, l])
+    keys = np.stack([k, l] if group is None else [k, l, np.broadcast_to(np.asarray(group, float), k.shape)])
     _, row = np.unique(keys, axis=1, return_inverse=True)
     row = row.ravel()
     order = np.lexsort((K, row))
@@ -543,7 +548,7 @@ def yu_stability_degrees(k, ki, length, *, certify: bool = True) -> YuBatch:
         Kc = K[pa]
         kc, lc = rk[act], rl[act]
         fresh = prev_K[act] == 0.0
-        nb = _n_base(Kc)
+        nb = _n_base(Kb[pa])
         own, n = _pairs(nb)
         p_open, gap, easy = _classify(kc[own], Kc[own], lc[own], n)
         e = np.flatnonzero(easy)

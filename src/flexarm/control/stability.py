@@ -189,7 +189,8 @@ class StabilityDegrees:
                 "solved_alone": self.solved_alone}
 
 
-def stability_degrees(k, ki, *, arm: Arm = PAPER_ARM, length=None, T=None, certify: bool = True) -> StabilityDegrees:
+def stability_degrees(k, ki, *, arm: Arm = PAPER_ARM, length=None, T=None, certify: bool = True,
+                      group=None) -> StabilityDegrees:
     """Exact stability degrees of G_yu (Eq. 20) at the points ``(k[i], ki[i])``, all at once.
 
     The numbers of :func:`stability_degree` point by point (to rounding, 1e-15 in the tests), about
@@ -207,6 +208,9 @@ def stability_degrees(k, ki, *, arm: Arm = PAPER_ARM, length=None, T=None, certi
         Per-point arm length [m] and time scale [s] instead of the arm's (studies over arms).
     certify : bool
         Compute the certificates (a little extra time; otherwise ``certified`` is False).
+    group : array_like, optional
+        Per point: continue only between points of one group (their numbers then do not depend on
+        the other groups, to the bit).
     """
     from .batch import yu_stability_degrees
 
@@ -215,7 +219,7 @@ def stability_degrees(k, ki, *, arm: Arm = PAPER_ARM, length=None, T=None, certi
     kk, kis = _check_k_array(kk.ravel()), _check_ki_array(kis.ravel())
     ln = np.broadcast_to(np.asarray(arm.length if length is None else length, dtype=float), kk.shape)
     Ts = np.broadcast_to(np.asarray(arm.T if T is None else T, dtype=float), kk.shape)
-    b = yu_stability_degrees(kk, kis, ln, certify=certify)
+    b = yu_stability_degrees(kk, kis, ln, certify=certify, group=group)
     value, attained = b.value.copy(), b.attained.copy()
     limited = [b.limited_by(i) for i in range(kk.size)]
     nmax = b.modes_computed.copy()

@@ -196,7 +196,7 @@ def _zero_shat(b):
 # ---------------------------------------------------------------------------
 
 
-def newton_bracketed(fun, lo, hi, x0, sign_lo, maxiter=200) -> np.ndarray:
+def newton_bracketed(fun, lo, hi, x0, sign_lo, maxiter=200, *, with_index: bool = False) -> np.ndarray:
     """Solve ``f(x) = 0`` on ``(lo, hi)`` elementwise: vectorised Newton safeguarded by bisection.
 
     ``fun(x)`` returns ``(f, step)`` where ``step = f / f'`` (any positive rescaling of
@@ -208,7 +208,9 @@ def newton_bracketed(fun, lo, hi, x0, sign_lo, maxiter=200) -> np.ndarray:
     Parameters
     ----------
     fun : callable
-        ``fun(x) -> (f, step)`` on an array of the still active points.
+        ``fun(x) -> (f, step)`` on an array of the still active points (``fun(x, index)``
+        with ``with_index=True``: ``index`` says which elements they are, for per-element
+        parameters).
     lo, hi : array_like
         Brackets with exactly one sign change of f each.
     x0 : array_like
@@ -231,7 +233,7 @@ def newton_bracketed(fun, lo, hi, x0, sign_lo, maxiter=200) -> np.ndarray:
         if active.size == 0:
             break
         xa = x[active]
-        f, step = fun(xa)
+        f, step = fun(xa, active) if with_index else fun(xa)
         s = np.sign(f)
         exact = s == 0
         same = s == sign_lo[active]

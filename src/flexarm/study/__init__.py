@@ -29,17 +29,18 @@ What it holds (imports run down this table, never up)
 :mod:`~flexarm.study.params`      the parameters (:data:`PARAMETERS`, :func:`canonical_name`), grid axes
                                   (:class:`Axis`, :func:`parse_range`) and distributions
                                   (:class:`Distribution`, :func:`parse_distribution`)
-:mod:`~flexarm.study.metrics`     the metrics of one point: :func:`evaluate_point`, :data:`BASE_METRICS`,
-                                  :class:`Metric`, :func:`register_metric`, the response metric
-                                  (:func:`step_metrics`)
+:mod:`~flexarm.study.metrics`     the metrics of one point (:func:`evaluate_point`) or of many at once
+                                  (:func:`evaluate_points`), :data:`BASE_METRICS`, :class:`Metric`,
+                                  :func:`register_metric`, the response metric (:func:`step_metrics`)
 :mod:`~flexarm.study.spec`        the study: :class:`StudySpec`, :func:`make_spec`, :func:`load_spec`
 :mod:`~flexarm.study.figures`     :func:`heatmap_figure`, :func:`stable_region_figure`,
                                   :func:`curve_figure`, :func:`histogram_figure`
 :mod:`~flexarm.study.result`      :class:`SweepResult`, :func:`wilson_interval`
 :mod:`~flexarm.study.store`       the output directory: Parquet chunks, manifest, resume,
                                   :func:`load_result`
-:mod:`~flexarm.study.runner`      :func:`run_study` (chunks on Dask or serially), :func:`run_chunk`,
-                                  :class:`SweepPointError`, :class:`SweepError`
+:mod:`~flexarm.study.runner`      :func:`run_study` (batched tasks of chunks on Dask or serially, sized
+                                  from a measured cost: :func:`plan_tasks`), :func:`run_chunk`,
+                                  :func:`run_chunks`, :class:`SweepPointError`, :class:`SweepError`
 :mod:`~flexarm.study.robustness`  the small default study of the report: :func:`robustness_study`,
                                   :class:`RobustnessStudy`
 ================================  ======================================================================
@@ -61,11 +62,28 @@ Examples
 from __future__ import annotations
 
 from .figures import curve_figure, heatmap_figure, histogram_figure, stable_region_figure
-from .metrics import BASE_METRICS, METRICS, Metric, evaluate_point, metric_columns, register_metric, step_metrics
+from .metrics import (
+    BASE_METRICS,
+    METRICS,
+    Metric,
+    evaluate_point,
+    evaluate_points,
+    metric_columns,
+    register_metric,
+    step_metrics,
+)
 from .params import COLUMNS, PARAMETERS, Axis, Distribution, Param, canonical_name, parse_distribution, parse_range
 from .result import SweepResult, wilson_interval
 from .robustness import RobustnessStudy, robustness_study
-from .runner import DEFAULT_PROCESSES, SweepError, SweepPointError, run_chunk, run_study
+from .runner import (
+    DEFAULT_PROCESSES,
+    SweepError,
+    SweepPointError,
+    plan_tasks,
+    run_chunk,
+    run_chunks,
+    run_study,
+)
 from .spec import StudySpec, load_spec, make_spec
 from .store import load_result
 
@@ -87,6 +105,7 @@ __all__ = [
     "canonical_name",
     "curve_figure",
     "evaluate_point",
+    "evaluate_points",
     "heatmap_figure",
     "histogram_figure",
     "load_result",
@@ -97,7 +116,9 @@ __all__ = [
     "parse_range",
     "register_metric",
     "robustness_study",
+    "plan_tasks",
     "run_chunk",
+    "run_chunks",
     "run_study",
     "stable_region_figure",
     "step_metrics",

@@ -20,7 +20,8 @@ import numpy as np
 from ..model.arm import Arm
 from ..validation import InputError, check_count, check_finite
 
-__all__ = ["BASE_METRICS", "METRICS", "Metric", "evaluate_point", "metric_columns", "register_metric", "step_metrics"]
+__all__ = ["BASE_METRICS", "METRICS", "Metric", "evaluate_point", "evaluate_points", "metric_columns",
+           "register_metric", "step_metrics"]
 
 #: the exact metrics of every point, in the table's column order
 BASE_METRICS = ("minimum_phase", "passive", "stability_degree", "stability_degree_per_s", "stable", "attained",
@@ -85,6 +86,65 @@ def evaluate_point(point: dict, metrics=(), options: dict | None = None) -> dict
            "T": float(arm.T)}
     for m in metrics:
         out.update(METRICS[m].compute(point, dict((options or {}).get(m, {}))))
+    return out
+
+
+def evaluate_points(columns: dict, metrics=(), options: dict | None = None, *, group=None) -> list:
+    """The metrics of many points at once: ``[evaluate_point(point_i, ...)]`` for the columns given.
+
+    The exact metrics of all points are computed together -- G_yu points by
+    :func:`flexarm.control.stability.stability_degrees` (rows of one k continued in k_I from their
+    neighbour), perturbed plants by :func:`flexarm.control.robustbatch.robust_stability_degrees` --
+    with the numbers of :func:`evaluate_point` (to rounding). Extra metrics are evaluated point by
+    point. Raises what a point raises (:func:`flexarm.study.runner.run_chunks` then evaluates the
+    points alone, to name the failing one).
+
+    Parameters
+    ----------
+    columns : dict
+        ``{name: array}`` of all :data:`~flexarm.study.params.COLUMNS`, one entry per point.
+    group : array_like, optional
+        Per point (a study's chunk): points are continued from neighbours of their group only, so a
+        group's numbers do not depend on the other points of the batch.
+    """
+    from ..control.regime import K_MINIMUM_PHASE, K_PASSIVE
+    from ..control.robust import RobustPlant
+    from ..control.robustbatch import robust_stability_degrees
+    from ..control.stability import stability_degrees
+
+    names = list(columns)
+    n = len(columns[names[0]]) if names else 0
+    points = [{name: float(columns[name][i]) for name in names} for i in range(n)]
+    out: list = [None] * n
+    arms = [_arm_of(p) for p in points]
+    nominal = [i for i, p in enumerate(points) if _is_nominal(p)]
+    other = [i for i, p in enumerate(points) if not _is_nominal(p)]
+    if nominal:
+        ii = np.array(nominal)
+        k = np.array([points[i]["k"] for i in ii])
+        ki = np.array([points[i]["ki"] for i in ii])
+        sd = stability_degrees(k, ki, length=np.array([arms[i].length for i in ii]),
+                               T=np.array([arms[i].T for i in ii]), certify=False,
+                               group=None if group is None else np.asarray(group)[ii])
+        for j, i in enumerate(ii):
+            kk = float(k[j])
+            out[i] = {"minimum_phase": bool(kk <= K_MINIMUM_PHASE), "passive": bool(kk <= K_PASSIVE),
+                      "stability_degree": float(sd.value[j]), "stability_degree_per_s": float(sd.per_second[j]),
+                      "stable": bool(sd.value[j] > 0), "attained": bool(sd.attained[j]),
+                      "limited_by": str(sd.limited_by[j]), "k_eff": kk, "gain": 1.0, "T": float(arms[i].T)}
+    if other:
+        plants = [RobustPlant(points[i]["k"], arms[i], points[i]["delta_inertia"], points[i]["g_lambda"],
+                              points[i]["g_shear"], points[i]["delay"], points[i]["damping"]) for i in other]
+        sds = robust_stability_degrees(plants, np.array([points[i]["ki"] for i in other]),
+                                       group=None if group is None else np.asarray(group)[np.array(other)])
+        for i, plant, s in zip(other, plants, sds, strict=True):
+            out[i] = {"minimum_phase": bool(plant.minimum_phase), "passive": bool(plant.passive),
+                      "stability_degree": float(s.value), "stability_degree_per_s": float(s.per_second),
+                      "stable": bool(s.value > 0), "attained": bool(s.attained), "limited_by": str(s.limited_by),
+                      "k_eff": float(plant.k_eff), "gain": float(plant.gain), "T": float(arms[i].T)}
+    for i, p in enumerate(points):
+        for m in metrics:
+            out[i].update(METRICS[m].compute(p, dict((options or {}).get(m, {}))))
     return out
 
 

@@ -1,13 +1,24 @@
-r"""Running a study: its chunks of points as Dask tasks (or serially), each written at once; :func:`run_study`.
+r"""Running a study: its chunks of points in batched tasks on Dask (or serially), each chunk written at once.
 
-The points of a :class:`~flexarm.study.spec.StudySpec` are cut into chunks of ``chunk_size``; each
-chunk is one task (:func:`run_chunk`, which evaluates its points with
-:func:`flexarm.study.metrics.evaluate_point`) on a Dask cluster -- a local one sized to the machine
-(processes, :data:`DEFAULT_PROCESSES`) or an existing one (``scheduler=ADDRESS``) -- or in this
-process (``executor="serial"``). The driver writes each finished chunk into the output directory
-(:mod:`flexarm.study.store`), so ``resume=True`` computes only the missing ones. A failing point
-raises :class:`SweepPointError` naming it; the study then ends with :class:`SweepError`, keeping
-the other chunks.
+The points of a :class:`~flexarm.study.spec.StudySpec` are cut into chunks of ``chunk_size`` (the
+unit that is stored and resumed). A *task* is a run of consecutive chunks evaluated as one batch
+(:func:`run_chunks`: the exact metrics of all its points at once,
+:func:`flexarm.study.metrics.evaluate_points`), so its size decides how well the points are
+vectorised; it is sized from a measured per-point cost (:func:`plan_tasks`):
+
+1. the first tasks run in this process, growing (1 chunk, then doubling) until one takes
+   :data:`PILOT_S` seconds or the study is done -- the measured cost per point;
+2. the rest goes to Dask -- a local cluster sized to the machine (processes,
+   :data:`DEFAULT_PROCESSES`), an existing one (``scheduler=ADDRESS``) or a given ``client`` -- in
+   tasks of at least :data:`MIN_TASK_S` seconds, at least :data:`TASKS_PER_WORKER` per worker when the
+   study is large enough; a local cluster is started only when the estimate says it finishes sooner
+   than this process alone would (start-up :data:`LOCAL_STARTUP_S` included), otherwise the rest runs
+   here too, so a local cluster is never slower than serial. ``executor="serial"`` never uses Dask.
+
+The driver writes each finished chunk into the output directory (:mod:`flexarm.study.store`), so
+``resume=True`` computes only the missing ones. A failing point raises :class:`SweepPointError` naming
+it (its chunk fails; the other chunks of its task are kept); the study then ends with
+:class:`SweepError`, keeping the other chunks.
 """
 
 from __future__ import annotations
@@ -21,13 +32,25 @@ import numpy as np
 
 from ..fileio import write_atomic, write_json
 from ..validation import InputError, check_count
-from .metrics import evaluate_point, metric_columns
+from .metrics import METRICS, evaluate_point, evaluate_points, metric_columns
 from .params import COLUMNS
 from .result import SweepResult
 from .spec import StudySpec
 from .store import chunk_path, concat_tables, parquet_bytes, prepare_out, write_manifest
 
-__all__ = ["DEFAULT_PROCESSES", "SweepError", "SweepPointError", "run_chunk", "run_study"]
+__all__ = ["DEFAULT_PROCESSES", "LOCAL_STARTUP_S", "MIN_TASK_S", "PILOT_S", "SweepError", "SweepPointError",
+           "TASKS_PER_WORKER", "plan_tasks", "run_chunk", "run_chunks", "run_study"]
+
+#: a pilot task in this process is grown until it takes this long (seconds): the measured cost per point
+PILOT_S = 0.5
+#: smallest task sent to Dask (seconds of measured work): scheduling and transfer stay small against it
+MIN_TASK_S = 1.0
+#: tasks per worker when the study is large enough (load balance, progress)
+TASKS_PER_WORKER = 4
+#: start-up of a local cluster of processes with flexarm imported in its workers (benchmarks/bench_sweep.py)
+LOCAL_STARTUP_S = 3.0
+#: most points in one task (memory: a few kB per point in the batch)
+MAX_TASK_POINTS = 20_000
 
 
 class SweepPointError(RuntimeError):
@@ -50,28 +73,101 @@ def _varied_repr(point: dict, names) -> str:
 
 
 def run_chunk(chunk: int, start: int, columns: dict, metrics=(), options=None, varied=()) -> dict:
-    """Evaluate the points of one chunk (a Dask task): returns the result columns.
+    """Evaluate the points of one chunk: returns the result columns.
 
     ``columns`` holds the parameter values of the chunk's points (indices
     ``start ..``). A failing point raises :class:`SweepPointError` naming it.
     """
-    n = len(next(iter(columns.values())))
-    rows = []
-    for i in range(n):
-        point = {name: float(columns[name][i]) for name in COLUMNS}
-        try:
-            rows.append(evaluate_point(point, metrics, options))
-        except Exception as e:  # reported with the point, never swallowed
-            names = tuple(varied) or ("k", "ki")
-            raise SweepPointError(f"chunk {chunk}, point {start + i} {_varied_repr(point, names)}: "
-                                  f"{type(e).__name__}: {e}", chunk, start + i, point) from e
-    out = {"point": np.arange(start, start + n, dtype=np.int64), "chunk": np.full(n, chunk, dtype=np.int32)}
-    for name in COLUMNS:
-        out[name] = np.asarray(columns[name], dtype=float)
-    for c in metric_columns(metrics):
-        vals = [r[c] for r in rows]
-        out[c] = np.array(vals, dtype=object if isinstance(vals[0] if vals else 0.0, str) else None)
+    (_, out), = run_chunks([(chunk, start, columns)], metrics, options, varied)
+    if isinstance(out, Exception):
+        raise out
     return out
+
+
+def run_chunks(chunks, metrics=(), options=None, varied=()) -> list:
+    """Evaluate several chunks as one batch (a Dask task): ``[(chunk, columns or SweepPointError)]``.
+
+    ``chunks`` is a list of ``(chunk, start, columns)``. The exact metrics of all their points are
+    computed together (:func:`flexarm.study.metrics.evaluate_points`, each chunk its own group: its
+    numbers are the same bits in any task); if that fails, the points are
+    evaluated one by one, and a chunk with a failing point returns the :class:`SweepPointError` naming
+    it (the other chunks their columns).
+    """
+    cols = {name: np.concatenate([np.asarray(c[2][name], dtype=float) for c in chunks]) for name in COLUMNS}
+    group = np.concatenate([np.full(len(c[2]["k"]), c[0]) for c in chunks])
+    try:
+        base = evaluate_points(cols, group=group)  # each chunk's numbers independent of the others in the task
+    except Exception:  # some point fails: each chunk alone (the same numbers), then its points alone, to name it
+        base = None
+    out, pos = [], 0
+    names = tuple(varied) or ("k", "ki")
+    for chunk, start, columns in chunks:
+        n = len(next(iter(columns.values())))
+        own = base[pos:pos + n] if base is not None else None
+        if own is None:
+            try:
+                own = evaluate_points({name: np.asarray(columns[name], dtype=float) for name in COLUMNS},
+                                      group=np.full(n, chunk))
+            except Exception:
+                own = None
+        rows, err = [], None
+        for i in range(n):
+            point = {name: float(columns[name][i]) for name in COLUMNS}
+            try:
+                r = evaluate_point(point, (), options) if own is None else dict(own[i])
+                for m in metrics:
+                    r.update(METRICS[m].compute(point, dict((options or {}).get(m, {}))))
+                rows.append(r)
+            except Exception as e:  # reported with the point, never swallowed
+                err = SweepPointError(f"chunk {chunk}, point {start + i} {_varied_repr(point, names)}: "
+                                      f"{type(e).__name__}: {e}", chunk, start + i, point)
+                err.__cause__ = e
+                break
+        pos += n
+        if err is not None:
+            out.append((chunk, err))
+            continue
+        table = {"point": np.arange(start, start + n, dtype=np.int64), "chunk": np.full(n, chunk, dtype=np.int32)}
+        for name in COLUMNS:
+            table[name] = np.asarray(columns[name], dtype=float)
+        for c in metric_columns(metrics):
+            vals = [r[c] for r in rows]
+            table[c] = np.array(vals, dtype=object if isinstance(vals[0] if vals else 0.0, str) else None)
+        out.append((chunk, table))
+    return out
+
+
+def timed_run_chunks(chunks, metrics=(), options=None, varied=()):
+    """:func:`run_chunks` and the seconds it took (the measured cost of a task)."""
+    t = time.perf_counter()
+    out = run_chunks(chunks, metrics, options, varied)
+    return out, time.perf_counter() - t
+
+
+def plan_tasks(chunks, chunk_points, seconds_per_point: float, workers: int) -> list:
+    """Cut the chunk indices ``chunks`` (in order) into tasks of consecutive chunks for ``workers`` workers.
+
+    A task holds at least :data:`MIN_TASK_S` seconds of work at the measured ``seconds_per_point``
+    and, when the study is large enough, there are at least :data:`TASKS_PER_WORKER` tasks per worker;
+    at most :data:`MAX_TASK_POINTS` points each. ``chunk_points[c]`` is the size of chunk c.
+    """
+    chunks = list(chunks)
+    if not chunks:
+        return []
+    total = sum(chunk_points[c] for c in chunks)
+    by_balance = total / max(1, TASKS_PER_WORKER * max(1, workers))
+    by_cost = MIN_TASK_S / max(seconds_per_point, 1e-9)
+    target = int(min(MAX_TASK_POINTS, max(by_cost, by_balance, 1)))
+    tasks, cur, size = [], [], 0
+    for c in chunks:
+        cur.append(c)
+        size += chunk_points[c]
+        if size >= target:
+            tasks.append(cur)
+            cur, size = [], 0
+    if cur:
+        tasks.append(cur)
+    return tasks
 
 
 def _progress(total_chunks, total_points, enabled):
@@ -153,10 +249,10 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
     t0 = time.perf_counter()
     results, failures = dict(done), []
     prog = _progress(spec.n_chunks, n, progress)
-    task = None
+    bar = None
     if prog is not None:
         prog.start()
-        task = prog.add_task("sweep", total=spec.n_chunks, completed=len(done), rate="")
+        bar = prog.add_task("sweep", total=spec.n_chunks, completed=len(done), rate="")
     points_done = [0]
 
     def finish(c, table):
@@ -166,45 +262,91 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
         points_done[0] += len(table["point"])
         if prog is not None:
             el = time.perf_counter() - t0
-            prog.update(task, advance=1, rate=f"{points_done[0] / max(el, 1e-9):.1f} points/s")
+            prog.update(bar, advance=1, rate=f"{points_done[0] / max(el, 1e-9):.1f} points/s")
 
-    def args(c):
+    chunk_points = {c: min(n, (c + 1) * cs) - c * cs for c in todo}
+
+    def chunk_args(c):
         a, b = c * cs, min(n, (c + 1) * cs)
-        return c, a, {name: cols[name][a:b] for name in COLUMNS}, metrics, options, spec.varied
+        return c, a, {name: cols[name][a:b] for name in COLUMNS}
 
-    info = {"executor": executor}
+    def collect(res):
+        for c, r in res:
+            if isinstance(r, SweepPointError):
+                failures.append(r)
+            else:
+                finish(c, r)
+
+    def run_here(task):
+        r, sec = timed_run_chunks([chunk_args(c) for c in task], metrics, options, spec.varied)
+        collect(r)
+        return sec / max(1, sum(chunk_points[c] for c in task))
+
+    remote = client is not None or bool(scheduler)
+    info = {"executor": "serial", "requested": executor}
+    queue, cost, startup = list(todo), None, 0.0
     try:
-        if executor == "serial" or not todo:
-            for c in todo:
-                try:
-                    finish(c, run_chunk(*args(c)))
-                except SweepPointError as e:
-                    failures.append(e)
-        else:
+        # 1. the pilot: tasks in this process, growing until one takes PILOT_S (an existing cluster: there)
+        if queue and not (executor == "dask" and remote):
+            size = 1
+            while queue:
+                tk, queue = queue[:size], queue[size:]
+                cost = run_here(tk)
+                if cost * sum(chunk_points[c] for c in tk) >= PILOT_S:
+                    break
+                size *= 2
+        # 2. the rest: here, or on Dask when a cluster is given or a local one pays for its start-up
+        nw = workers or (os.cpu_count() or 1)
+        rest = sum(chunk_points[c] for c in queue)
+        pays = remote or (nw > 1 and cost is not None and LOCAL_STARTUP_S + cost * rest / nw < 0.8 * cost * rest)
+        if queue and (executor == "serial" or not pays):
+            if executor == "dask":
+                info["plan"] = (f"a local cluster would not pay: {rest} points left at {cost * 1e3:.3g} ms each, "
+                                f"start-up ~{LOCAL_STARTUP_S:g} s")
+            for tk in plan_tasks(queue, chunk_points, cost, 1):
+                run_here(tk)
+        elif queue:
             own = client is None
             cluster = None
             if own:
                 ts = time.perf_counter()
                 client, cluster = _make_client(scheduler, workers, processes)
-                info["startup_s"] = time.perf_counter() - ts
-            t0 = time.perf_counter()  # points/s without the cluster start-up
+                startup = time.perf_counter() - ts
+                info["startup_s"] = startup
             try:
                 from distributed import as_completed
 
-                info.update(scheduler=scheduler or "local", processes=None if scheduler else processes,
-                            workers=len(client.scheduler_info().get("workers", {})))
+                nwk = len(client.scheduler_info().get("workers", {}))
+                info.update(executor="dask", scheduler=scheduler or ("local" if own else "client"),
+                            processes=None if (scheduler or not own) else processes, workers=nwk)
                 run = uuid.uuid4().hex[:8]  # fresh keys: a resumed chunk must not pick up an old erred task
-                futs = {client.submit(run_chunk, *args(c), key=f"flexarm-sweep-{h}-{c}-{run}", pure=False): c
-                        for c in todo}
+
+                def submit(task):
+                    return client.submit(timed_run_chunks, [chunk_args(c) for c in task], metrics, options,
+                                         spec.varied, key=f"flexarm-sweep-{h}-{task[0]}-{task[-1]}-{run}", pure=False)
+
+                size = 1 if cost is None else 0  # no pilot here (an existing cluster): on the cluster itself
+                while queue and size:
+                    tk, queue = queue[:size], queue[size:]
+                    try:
+                        r, sec = submit(tk).result()
+                        collect(r)
+                    except Exception as e:  # a worker died, a cancelled task, ...
+                        failures.extend(SweepPointError(f"chunk {c}: {type(e).__name__}: {e}", c) for c in tk)
+                        break
+                    pts = sum(chunk_points[c] for c in tk)
+                    cost = sec / max(1, pts)
+                    size = 0 if sec >= PILOT_S else 2 * size
+                tasks = plan_tasks(queue, chunk_points, cost if cost is not None else 1e-3, max(1, nwk))
+                info.update(tasks=len(tasks))
+                futs = {submit(t): t for t in tasks}
                 try:
                     for fut in as_completed(list(futs), loop=client.loop):
-                        c = futs[fut]
+                        tk = futs[fut]
                         try:
-                            finish(c, fut.result())
-                        except SweepPointError as e:
-                            failures.append(e)
+                            collect(fut.result()[0])
                         except Exception as e:  # a worker died, a cancelled task, ...
-                            failures.append(SweepPointError(f"chunk {c}: {type(e).__name__}: {e}", c))
+                            failures.extend(SweepPointError(f"chunk {c}: {type(e).__name__}: {e}", c) for c in tk)
                 except BaseException:
                     for fut in futs:
                         fut.cancel()
@@ -217,7 +359,9 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
     finally:
         if prog is not None:
             prog.stop()
-    elapsed = time.perf_counter() - t0
+    if cost is not None:
+        info["seconds_per_point_measured"] = cost
+    elapsed = time.perf_counter() - t0 - startup  # points/s without the cluster start-up
     computed = sum(len(results[c]["point"]) for c in results if c not in done)
     info.update(elapsed_s=elapsed, points_computed=computed, chunks_resumed=len(done),
                 points_per_s=computed / elapsed if elapsed > 0 and computed else None)

@@ -1,0 +1,487 @@
+r"""Stability degrees of many perturbed plants (:class:`flexarm.control.robust.RobustPlant`) at once.
+
+:func:`robust_stability_degrees` gives the numbers of
+:func:`flexarm.control.robust.robust_stability_degree` for a list of plants and gains, computed
+together: the algorithm of :func:`flexarm.control.stability.stability_degree` (the integrator and
+the low modes continued in k_I from 0 with one adaptive step per plant, the others by Newton from
+the first-order guess, modes added until the plant's tail bound clears the minimum) with every
+array operation over all plants (:mod:`flexarm.control.batch` for Newton and the continuation).
+Each plant's open-loop data are the plant's own formulas evaluated for all plants at once (the
+perturbed frequencies by one bracketed Newton, the tail profile on each plant's grid).
+
+Which path a plant takes:
+
+* only sensor gain errors: ``G = g G_yu(k')``, the batch of G_yu (:mod:`flexarm.control.batch`) at
+  ``(k', k_I g)``, with its certificate;
+* a hub-inertia error and/or damping, no delay: the batch of this module (the certificate of the
+  plant's asymptotic tail, as :meth:`RobustPlant.tail` states it);
+* a delay, or a plant the batch cannot finish (a stalled continuation, lost symmetry): one by one
+  with :func:`~flexarm.control.robust.robust_stability_degree` (its box count and region search).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..model.roots import clamped_pinned_values, newton_bracketed
+from ..model.special import beta_from_shat, terms, terms_real
+from ..model.transfer import reduced_derivatives
+from .batch import _conjugate_closed, _first_minimum, _pairs, continuation_batch, newton_batch, yu_stability_degrees
+from .highmodes import TAIL_NMAX
+from .robust import RobustPlant, robust_stability_degree
+from .stability import StabilityDegree
+
+__all__ = ["robust_stability_degrees"]
+
+_SQRT2 = math.sqrt(2.0)
+_GRID = np.geomspace(1.0, 1e7, 3000)  # the grid of RobustPlant._grid, relative to its first beta
+_CUT_NOTE = "estimate above omega_cut (a lower bound; the modes computed exactly are all above it)"
+
+
+class _Family:
+    """The formulas of :class:`RobustPlant` (no delay) for many plants: arrays indexed by plant."""
+
+    def __init__(self, plants):
+        self.plants = plants
+        self.P = len(plants)
+        f = np.array
+        self.keff = f([p.k_eff for p in plants], dtype=float)
+        self.g = f([p.gain for p in plants], dtype=float)
+        self.deps = f([p.delta_eps for p in plants], dtype=float)
+        self.c = f([p.c_hat for p in plants], dtype=float)
+        self.l = f([p.length for p in plants], dtype=float)
+        self.n_real = f([p.n_real for p in plants], dtype=np.int64)
+        self.cut = f([p.omega_cut for p in plants], dtype=float)
+        self.damped = np.isfinite(self.cut)
+        self._w = np.zeros((self.P, 0))
+        self.max_modes = np.where(self.damped, 0, TAIL_NMAX + 10).astype(np.int64)
+        d = np.flatnonzero(self.damped)
+        if d.size:
+            self.max_modes[d] = self.n_real[d] + self.count_omega(d, self.cut[d])
+        self.p1, self.p2 = _real_poles(self.deps, self.c, self.n_real > 0)
+
+    # -- open-loop frequencies -------------------------------------------------------
+    def omega(self, idx, m):
+        """``w_m`` of the oscillatory modes m (1-based) of plants idx (all plants' frequencies at once)."""
+        need = int(np.max(m)) if np.size(m) else 0
+        if need > self._w.shape[1]:
+            self._w = _frequencies(max(need, 64, 2 * self._w.shape[1]), self.deps)
+            for i, p in enumerate(self.plants):  # the plants' own caches agree (fallbacks use them)
+                p._cache["omega"] = self._w[i]
+        return self._w[idx, np.asarray(m) - 1]
+
+    def count_omega(self, idx, radius):
+        """``RobustPlant._count_omega`` per plant."""
+        radius = np.asarray(radius, dtype=float)
+        out = np.zeros(idx.size, np.int64)
+        pos = radius > 0
+        if not np.any(pos):
+            return out
+        guess = np.zeros(idx.size, np.int64)
+        with np.errstate(invalid="ignore"):
+            guess[pos] = (np.sqrt(radius[pos]) / math.pi).astype(np.int64) + 3
+        top = int(guess.max())
+        self.omega(idx[:1], np.array([top]))
+        w = self._w[idx, :top]
+        cols = np.arange(top)[None, :]
+        out[pos] = np.sum((w[pos] <= radius[pos, None]) & (cols < guess[pos, None]), axis=1)
+        return out
+
+    def mode_count(self, idx, radius):
+        n = self.n_real[idx] + self.count_omega(idx, np.minimum(radius, self.cut[idx]))
+        return np.minimum(n, self.max_modes[idx])
+
+    def poles(self, idx, n):
+        n = np.asarray(n, dtype=np.int64)
+        out = np.zeros(n.shape, complex)
+        m = n - self.n_real[idx]
+        osc = m >= 1
+        if np.any(osc):
+            w = self.omega(idx[osc], m[osc])
+            cut = self.cut[idx[osc]]
+            w = np.where(np.isfinite(cut) & ~(w <= cut * 1.0000001), np.inf, w)
+            c = self.c[idx[osc]]
+            zeta = 0.5 * c * w
+            with np.errstate(invalid="ignore"):
+                dam = w * (-zeta + 1j * np.sqrt(1.0 - zeta * zeta))
+            dam = np.where(np.isfinite(w), dam, 1j * np.inf)
+            with np.errstate(invalid="ignore"):
+                out[osc] = np.where(c == 0, 1j * w, dam)
+        r = self.n_real[idx] > 0
+        out[r & (n == 1)] = self.p1[idx[r & (n == 1)]]
+        out[r & (n == 2)] = self.p2[idx[r & (n == 2)]]
+        return out
+
+    # -- the transfer function ---------------------------------------------------------
+    def _num_den(self, idx, s, derivative):
+        """``RobustPlant.num_den`` (no delay) with per-element parameters."""
+        s = np.asarray(s, dtype=complex)
+        c = self.c[idx]
+        damped = c > 0
+        wsq = np.sqrt(1.0 + c * s)
+        se = np.where(damped, s / wsq, s)
+        dse = np.where(damped, (1.0 + 0.5 * c * s) / wsq**3, 1.0)
+        beta = beta_from_shat(se)
+        t = terms(beta)
+        scale = np.exp(-t.log_scale)
+        ke, g, de, l = self.keff[idx], self.g[idx], self.deps[idx], self.l[idx]
+        z2 = se * se
+        num = g * (2.0 * scale + (1.0 - ke) * t.Pr2 + ke * t.Qr2)
+        den = 2.0 * l * (t.Sr + 0.5 * de * z2 * t.Rr)
+        if not derivative:
+            return num, den
+        d = reduced_derivatives(se, beta, t, scale)
+        dnum = g * ((1.0 - ke) * d["Pr"] + ke * d["Qr"]) * dse
+        dden = 2.0 * l * (d["Sr"] + 0.5 * de * (2.0 * se * t.Rr + z2 * d["Rr"])) * dse
+        return num, den, dnum, dden
+
+    def chi(self, idx, s, K):
+        """``(chi, dchi/ds, dchi/dK)`` of :func:`flexarm.control.continuation.characteristic`."""
+        num, den, dnum, dden = self._num_den(idx, s, True)
+        l = self.l[idx]
+        return s * den + K * l * num, den + s * dden + K * l * dnum, l * num
+
+    def residues(self, idx, n):
+        p = self.poles(idx, n)
+        out = np.full(p.shape, np.nan + 0j)
+        ok = np.isfinite(p)
+        if np.any(ok):
+            num, _, _, dden = self._num_den(idx[ok], p[ok], True)
+            out[ok] = num / dden
+        return out
+
+    # -- high modes ----------------------------------------------------------------------
+    def _asym_parts(self, idx, beta, sigma):
+        x = 0.5 * self.deps[idx] * beta**3
+        u = np.arctan2(-x, 1.0 - x) + 0.25 * math.pi
+        ke = self.keff[idx]
+        return self.g[idx] * np.cos(u) * (2.0 * (1.0 - ke) * np.sin(u) + _SQRT2 * sigma * ke)
+
+    def _profile(self, idx, K, beta):
+        """``RobustPlant._profile`` (no delay); ``idx``, ``K`` broadcast against ``beta``."""
+        Kg = K * self.g[idx]
+        with np.errstate(divide="ignore"):
+            marg = np.where(beta >= 3.0 * Kg, (6.0 + 4.0 * Kg) / beta, np.inf)
+        w = beta * beta
+        zw = 0.5 * self.c[idx] * w * w
+        out = np.full(beta.shape, np.inf)
+        for sig in (-1.0, 1.0):
+            d = K * self._asym_parts(idx, beta, sig)
+            with np.errstate(invalid="ignore", over="ignore"):
+                v = d - marg * np.abs(d)
+            v = np.where(np.isfinite(marg), v, -np.inf) + zw
+            out = np.minimum(out, v)
+        return out
+
+    def _grid(self, idx, beta_from):
+        """``RobustPlant._grid`` per plant as a masked (plants, n) array (n: the longest grid)."""
+        cut = self.cut[idx]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            # the grid is increasing: its points <= sqrt(omega_cut) are a prefix
+            n = np.where(np.isfinite(cut), np.searchsorted(_GRID, np.sqrt(cut) / beta_from, side="right"),
+                         _GRID.size)
+        width = max(int(n.max()), 1) if n.size else 1
+        g = beta_from[:, None] * _GRID[None, :width]
+        # the same comparison as the plant's (beta_from * ratio <= sqrt(cut)) decides the last point
+        with np.errstate(invalid="ignore"):
+            mask = ~np.isfinite(cut)[:, None] | (g <= np.sqrt(cut)[:, None])
+        empty = ~mask.any(axis=1)
+        mask[empty, 0] = True  # an empty grid is [beta_from]
+        return g, mask
+
+    def _beyond_cut(self, idx, K):
+        with np.errstate(divide="ignore"):
+            return 0.98 / self.c[idx] - 3.0 * K * self.g[idx]
+
+    def tail(self, idx, K, n_from):
+        """``RobustPlant.tail`` (no delay, not sensor-only): ``(infimum, attained, above_cut)`` per plant."""
+        inf = np.zeros(idx.size)
+        att = np.zeros(idx.size, bool)
+        cutk = np.zeros(idx.size, bool)
+        m_from = np.maximum(n_from - self.n_real[idx], 1)
+        damped = self.damped[idx]
+        first = self.omega(idx, m_from)
+        beyond = damped & ((n_from > self.max_modes[idx]) | (first > self.cut[idx]))
+        b = np.where(damped, self._beyond_cut(idx, K), np.inf)
+        inf[beyond], cutk[beyond] = b[beyond], True
+        rest = np.flatnonzero(~beyond)
+        for lo in range(0, rest.size, 2000):  # bounded memory: 2000 plants x 3000 grid points at a time
+            r = rest[lo:lo + 2000]
+            ii = idx[r]
+            b0 = np.maximum(np.sqrt(first[r]), (m_from[r] - 0.75) * math.pi)
+            grid, mask = self._grid(ii, b0)
+            prof = self._profile(ii[:, None], K[r][:, None], grid)
+            L = np.min(np.where(mask, prof, np.inf), axis=1)
+            dm = damped[r]
+            bb = b[r]
+            use_cut = dm & (bb < L)
+            lim_ok = ~dm & (L >= 0.0)  # dI != 0 undamped: the decay rates tend to 0
+            inf[r] = np.where(use_cut, bb, np.where(lim_ok, 0.0, L))
+            att[r] = ~use_cut & ~lim_ok
+            cutk[r] = use_cut
+        return inf, att, cutk
+
+    def tail_modes_needed(self, idx, K, best):
+        """``RobustPlant.tail_modes_needed`` (no delay, not sensor-only) per plant."""
+        out = np.zeros(idx.size, np.int64)
+        for lo in range(0, idx.size, 2000):
+            sl = slice(lo, lo + 2000)
+            ii = idx[sl]
+            grid, mask = self._grid(ii, np.full(ii.size, math.pi))
+            prof = self._profile(ii[:, None], K[sl][:, None], grid)
+            prof = np.where(mask, prof, np.inf)
+            bad = prof < best[sl][:, None]
+            anyb = bad.any(axis=1)
+            last = grid.shape[1] - 1 - np.argmax(bad[:, ::-1], axis=1)
+            amin = np.argmin(prof, axis=1)
+            rows = np.arange(ii.size)
+            b = np.minimum(grid[rows, last] * 1.01, 2.0 * grid[rows, amin])
+            m = np.ceil(b / math.pi).astype(np.int64) + 2
+            n = np.minimum(np.minimum(self.n_real[ii] + m, TAIL_NMAX), self.max_modes[ii])
+            out[sl] = np.where(anyb, n, self.n_real[ii] + 2)
+        return out
+
+
+def _frequencies(count, deps):
+    """``robust._perturbed_frequencies(count, d_eps)`` for every d_eps at once: shape (plants, count)."""
+    P = deps.size
+    m = np.arange(1, count + 1, dtype=float)
+    out = np.tile((m * np.pi) ** 2, (P, 1))
+    nz = np.flatnonzero(deps != 0)
+    if nz.size == 0:
+        return out
+    c = clamped_pinned_values(count)
+    de = np.repeat(deps[nz], count)
+    mm = np.tile(m, nz.size)
+    cc = np.tile(c, nz.size)
+    cprev = np.tile(np.concatenate([[0.0], c[:-1]]), nz.size)
+    pos = de > 0
+    lo = np.where(pos, cprev, mm * np.pi)
+    hi = np.where(pos, mm * np.pi, cc)
+    sign_lo = np.where(pos & (mm == 1), 1.0, -((-1.0) ** mm))
+    b = mm * np.pi
+    for _ in range(3):
+        x = 0.5 * de * b**3
+        b = mm * np.pi + np.arctan2(-x, 1.0 - x)
+    b = np.clip(b, lo + 1e-12 * hi, hi - 1e-12 * hi)
+
+    def fun(xv, i):
+        t = terms_real(xv)
+        e = de[i]
+        b3 = xv**3
+        D = 2.0 * t.S - e * b3 * t.R
+        dD = 2.0 * t.P - 3.0 * e * xv * xv * t.R - 2.0 * e * b3 * t.S
+        return D, D / dD
+
+    beta = newton_bracketed(fun, lo, hi, b, sign_lo, with_index=True)
+    out[nz] = (beta * beta).reshape(nz.size, count)
+    return out
+
+
+def _real_poles(deps, c, which):
+    """The real open-loop pole pair of ``RobustPlant._real_poles`` (dI < 0) for every plant in ``which``:
+    ``sigma`` of ``robust._real_root`` by a vectorised bracket and bisection to the last bit."""
+    p1, p2 = np.zeros(deps.size), np.zeros(deps.size)
+    i = np.flatnonzero(which)
+    if i.size == 0:
+        return p1, p2
+    a = np.abs(deps[i])
+
+    def f(sig):
+        t = terms(beta_from_shat(sig + 0j))
+        return (t.Sr - 0.5 * a * sig * sig * t.Rr).real
+
+    s0 = (_SQRT2 / a) ** (2.0 / 3.0)
+    lo, hi = 0.25 * s0, 4.0 * s0
+    for _ in range(60):
+        bad = f(lo) <= 0
+        if not np.any(bad):
+            break
+        lo = np.where(bad, 0.25 * lo, lo)
+    for _ in range(60):
+        bad = f(hi) >= 0
+        if not np.any(bad):
+            break
+        hi = np.where(bad, 4.0 * hi, hi)
+    for _ in range(200):  # f(lo) > 0 > f(hi)
+        mid = 0.5 * (lo + hi)
+        if not np.any((mid > lo) & (mid < hi)):
+            break
+        pos = f(mid) > 0
+        lo, hi = np.where(pos, mid, lo), np.where(pos, hi, mid)
+    sig = 0.5 * (lo + hi)
+    cc = c[i]
+    aa = cc * sig * sig  # roots of s^2 - c sig^2 s - sig^2 = 0
+    r = np.sqrt(aa * aa + 4.0 * sig * sig)
+    p1[i] = np.where(cc == 0, sig, 0.5 * (aa + r))
+    p2[i] = np.where(cc == 0, -sig, -2.0 * sig * sig / (aa + r))
+    return p1, p2
+
+
+def _solve_modes(fam, K, own, n, integrator, failed):
+    """:func:`flexarm.control.continuation.solve_modes` for the modes ``n`` of plants ``own`` (flattened,
+    increasing n per plant), all plants together. Returns ``(owner, label, pole)`` sorted by (owner, label)."""
+    Ko = K[own]
+    p_open = fam.poles(own, n)
+    below = np.where(n == 1, 0.0, fam.poles(own, np.maximum(n - 1, 1)))
+    above = fam.poles(own, n + 1)
+    with np.errstate(invalid="ignore"):
+        gap = np.minimum(np.abs(p_open - below), np.abs(above - p_open))
+        shift = np.abs(Ko * fam.l[own] * fam.residues(own, n) / p_open)
+        easy = shift < 0.08 * gap
+    out = np.zeros(n.size, complex)
+    e = np.flatnonzero(easy)
+    if e.size:
+        pe_ = p_open[e]
+        g = pe_ - Ko[e] * fam.l[own[e]] * fam.residues(own[e], n[e]) / pe_
+        on_axis = pe_.imag == 0
+        g = np.where(on_axis, g.real + 0j, g)
+        oe = own[e]
+        pe, conv = newton_batch(lambda i, s, kv: fam.chi(oe[i], s, kv), g, Ko[e], maxstep=0.1 * gap[e],
+                                real=on_axis if np.any(on_axis) else None)
+        moved = ~conv | (np.abs(pe - g) > 0.2 * gap[e])
+        out[e] = pe
+        easy[e[moved]] = False
+    hard = np.flatnonzero(~easy)
+    ho, hl, hv = np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, complex)
+    plants = np.unique(own) if integrator else np.unique(own[hard])
+    if plants.size:
+        # per plant: [integrator] + hard modes + conjugates of the complex ones (the order of solve_modes)
+        parts_o, parts_l, parts_z, parts_s = [], [], [], []
+        if integrator:
+            first = np.flatnonzero(np.r_[True, own[1:] != own[:-1]])  # n = 1 of each plant
+            parts_o.append(own[first])
+            parts_l.append(np.zeros(first.size, np.int64))
+            parts_z.append(np.zeros(first.size, complex))
+            parts_s.append(np.abs(p_open[first]))
+        cj = hard[p_open[hard].imag != 0]
+        parts_o += [own[hard], own[cj]]
+        parts_l += [n[hard], n[cj]]
+        parts_z += [p_open[hard], np.conj(p_open[cj])]
+        parts_s += [gap[hard], gap[cj]]
+        o_all = np.concatenate(parts_o)
+        l_all = np.concatenate(parts_l)
+        z_all = np.concatenate(parts_z)
+        s_all = np.concatenate(parts_s)
+        rows, inv = np.unique(o_all, return_inverse=True)
+        order = np.argsort(inv, kind="stable")
+        cnt = np.bincount(inv, minlength=rows.size)
+        slot = np.empty(inv.size, np.int64)
+        slot[order] = np.arange(inv.size) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        width = int(cnt.max())
+        Z = np.zeros((rows.size, width), complex)
+        S = np.ones((rows.size, width))
+        M = np.zeros((rows.size, width), bool)
+        Lb = np.zeros((rows.size, width), np.int64)
+        Z[inv, slot], S[inv, slot], M[inv, slot], Lb[inv, slot] = z_all, s_all, True, l_all
+        Zc, ok = continuation_batch(lambda r, s, kv: fam.chi(rows[r], s, kv), np.zeros(rows.size), K[rows], Z, M, S)
+        ok &= _conjugate_closed(Zc, M)
+        failed[rows[~ok]] = True
+        keep = M & (Zc.imag >= 0)
+        rr, cc = np.nonzero(keep)
+        ho, hl, hv = rows[rr], Lb[rr, cc], Zc[rr, cc]
+    eo, el, ev = own[easy], n[easy], out[easy]
+    o_all = np.concatenate([ho, eo])
+    l_all = np.concatenate([hl, el])
+    v_all = np.concatenate([hv, ev])
+    srt = np.lexsort((l_all, o_all))
+    return o_all[srt], l_all[srt], v_all[srt]
+
+
+def _family_stability_degrees(fam, K):
+    """:func:`flexarm.control.stability.stability_degree` for every plant of ``fam`` at its gain ``K``."""
+    P = fam.P
+    idx = np.arange(P)
+    failed = np.zeros(P, bool)
+    n_base = np.maximum(fam.mode_count(idx, np.maximum(200.0, 4.0 * K * K)), 2)
+    own, n = _pairs(n_base)
+    o, lab, val = _solve_modes(fam, K, own, n, True, failed)
+    who, best = _first_minimum(o, -val.real, P)
+    label = np.where(who >= 0, lab[np.maximum(who, 0)], 0)
+    nmax = np.zeros(P, np.int64)
+    np.maximum.at(nmax, o, lab)
+    tinf, tatt, tcut = fam.tail(idx, K, nmax + 1)
+    loop = ~failed & ~((tinf >= best) | ~tatt | (nmax >= TAIL_NMAX))
+    while np.any(loop):
+        i = np.flatnonzero(loop)
+        need = fam.tail_modes_needed(i, K[i], best[i])
+        top = np.minimum(np.minimum(np.maximum(need, 2 * nmax[i]), TAIL_NMAX), fam.max_modes[i])
+        cnt = np.maximum(top - nmax[i], 0)
+        if np.any(cnt):
+            oo, nn = _pairs(cnt, nmax[i])
+            o2, l2, v2 = _solve_modes(fam, K, i[oo], nn, False, failed)
+            w2, d2 = _first_minimum(o2, -v2.real, P)
+            better = (w2 >= 0) & (d2 < best)
+            best[better] = d2[better]
+            label[better] = l2[w2[better]]
+        nmax[i] = top
+        tinf[i], tatt[i], tcut[i] = fam.tail(i, K[i], nmax[i] + 1)
+        loop[i] = ~failed[i] & ~((tinf[i] >= best[i]) | ~tatt[i] | (nmax[i] >= TAIL_NMAX))
+    return best, label, nmax, tinf, tatt, tcut, failed
+
+
+def robust_stability_degrees(plants, ki, *, group=None) -> list:
+    """:func:`~flexarm.control.robust.robust_stability_degree` of every plant at its gain, computed together.
+
+    Parameters
+    ----------
+    plants : sequence of RobustPlant
+    ki : float or array_like
+        Integral gain per plant (broadcast).
+    group : array_like, optional
+        Per plant: the sensor-only plants are continued in k_I only within a group
+        (:func:`flexarm.control.batch.yu_stability_degrees`).
+
+    Returns
+    -------
+    list of StabilityDegree
+        The same numbers as ``[robust_stability_degree(p, k) for p, k in zip(plants, ki)]`` (to
+        rounding: value, attained, limited_by, modes_computed); ``tail`` is None for the plants solved
+        together (``limited_by`` says what bounds the value).
+    """
+    plants = list(plants)
+    P = len(plants)
+    K = np.broadcast_to(np.asarray(ki, dtype=float), (P,)).copy()
+    for p in plants:
+        if not isinstance(p, RobustPlant):
+            raise TypeError(f"robust_stability_degrees needs RobustPlant objects, got {type(p).__name__}")
+    out: list = [None] * P
+    # a delay (box count, region search) and gains the exact solver refuses go one by one
+    alone = [i for i, p in enumerate(plants) if p.tau_hat != 0 or not (math.isfinite(K[i]) and K[i] > 0)]
+    sensor = [i for i, p in enumerate(plants) if p._sensor_only and i not in alone]
+    family = [i for i, p in enumerate(plants) if not p._sensor_only and i not in alone]
+    if sensor:
+        s = np.array(sensor)
+        ke = np.array([plants[i].k_eff for i in s])
+        g = np.array([plants[i].gain for i in s])
+        b = yu_stability_degrees(ke, K[s] * g, np.array([plants[i].length for i in s]), certify=False,
+                                 base_ki=K[s], group=None if group is None else np.asarray(group)[s])
+        for j, i in enumerate(s):
+            if b.failed[j]:
+                alone.append(int(i))
+                continue
+            T = plants[i].arm.T
+            out[i] = StabilityDegree(float(b.value[j]), float(b.value[j]) / T, bool(b.attained[j]), b.limited_by(j),
+                                     int(b.modes_computed[j]), None)
+    if family:
+        f = np.array(family)
+        fam = _Family([plants[i] for i in f])
+        best, label, nmax, tinf, tatt, tcut, failed = _family_stability_degrees(fam, K[f])
+        for j, i in enumerate(f):
+            if failed[j]:
+                alone.append(int(i))
+                continue
+            value, attained = float(best[j]), True
+            who = "integrator" if label[j] == 0 else f"mode {int(label[j])}"
+            if tinf[j] < best[j]:
+                value, attained = float(tinf[j]), bool(tatt[j])
+                who = f"tail bound beyond mode {int(nmax[j])} (lower bound)" if tatt[j] else "high-mode limit"
+                if tcut[j]:
+                    attained, who = False, _CUT_NOTE
+            T = plants[i].arm.T
+            out[i] = StabilityDegree(value, value / T, attained, who, int(nmax[j]), None)
+    for i in sorted(alone):
+        out[i] = robust_stability_degree(plants[i], float(K[i]))
+    return out
