@@ -47,6 +47,12 @@ CERTIFY_EXTRA = 4096
 # ---------------------------------------------------------------------------
 
 
+def _cplx(re, im):
+    z = np.empty(re.shape, complex)
+    z.real, z.imag = re, im
+    return z
+
+
 def yu_chi(s, k, K, l, derivative=False):
     r"""Scaled ``chi = s den + K l num`` of G_yu with per-element ``k``, ``K`` (may be complex), ``l``.
 
@@ -54,44 +60,39 @@ def yu_chi(s, k, K, l, derivative=False):
     :meth:`flexarm.model.transfer.ExactTF.num_den`, ``exp(-(|Re beta| + |Im beta|))``.
     """
     s = np.asarray(s, dtype=complex)
-    k = np.broadcast_to(np.asarray(k, dtype=float), s.shape)
-    K = np.broadcast_to(np.asarray(K), s.shape)
-    l = np.broadcast_to(np.asarray(l, dtype=float), s.shape)
     beta = np.sqrt(-1j * s)
     x, y = beta.real, beta.imag  # x >= 0 on the principal branch
     ay = np.abs(y)
     cy, sy, cx, sx = np.cos(y), np.sin(y), np.cos(x), np.sin(x)
     e2x, e2y = np.exp(-2.0 * x), np.exp(-2.0 * ay)
-    # e^{beta} e^{-x} = e^{jy}; e^{-beta} e^{-x} = e^{-2x} e^{-jy}
-    chs = 0.5 * ((cy + e2x * cy) + 1j * (sy - e2x * sy))
-    shs = 0.5 * ((cy - e2x * cy) + 1j * (sy + e2x * sy))
-    # e^{j beta} e^{-|y|}, e^{-j beta} e^{-|y|}
-    up = y >= 0
-    f1r = np.where(up, e2y, 1.0)
-    f2r = np.where(up, 1.0, e2y)
-    sns = ((f1r * sx + f2r * sx) - 1j * (f1r * cx - f2r * cx)) * 0.5  # (f1 - f2)/(2j)
-    css = 0.5 * ((f1r * cx + f2r * cx) + 1j * (f1r * sx - f2r * sx))
+    px, mx = 0.5 * (1.0 + e2x), 0.5 * (1.0 - e2x)
+    py = 0.5 * (1.0 + e2y)
+    my = np.where(y >= 0, -0.5, 0.5) * (1.0 - e2y)  # (f1 - f2)/2 with f1 = e^{j beta - |y|}, f2 = e^{-j beta - |y|}
+    chs = _cplx(cy * px, sy * mx)  # cosh(beta) e^{-x}
+    shs = _cplx(cy * mx, sy * px)  # sinh(beta) e^{-x}
+    sns = _cplx(sx * py, -cx * my)  # sin(beta) e^{-|y|}
+    css = _cplx(cx * py, sx * my)  # cos(beta) e^{-|y|}
     ex, ey = np.exp(-x), np.exp(-ay)
     S = sns * shs
     P = chs * sns + css * shs
     Q = sns * ex + shs * ey
     N = (1.0 - k) * P + k * Q
     small = np.abs(beta) <= SERIES_RADIUS
+    any_small = bool(np.any(small))
     with np.errstate(divide="ignore", invalid="ignore"):  # beta = 0 is in the series region
-        chi = l * (2j * S + K * (N / beta))
-        if not derivative:
-            if np.any(small):
-                chi[small] = _chi_series(s[small], k[small], K[small], l[small])[0]
-            return chi
-        C = chs * css
-        Qp = css * ex + chs * ey
-        dN = (1.0 - k) * 2.0 * C + k * Qp
-        dbeta = -0.5j / beta
         num = N / beta
-        dchi = l * (2j * P + K * (dN / beta - num / beta)) * dbeta
+        chi = l * (2j * S + K * num)
+        if not derivative:
+            if any_small:
+                kb, Kb, lb = (np.broadcast_to(np.asarray(v), s.shape)[small] for v in (k, K, l))
+                chi[small] = _chi_series(s[small], kb, Kb, lb)[0]
+            return chi
+        dN = (1.0 - k) * 2.0 * (chs * css) + k * (css * ex + chs * ey)
+        dchi = l * (2j * P + K * ((dN - num) / beta)) * (-0.5j / beta)
         dk = l * num
-    if np.any(small):
-        c0, c1, c2 = _chi_series(s[small], k[small], K[small], l[small], derivative=True)
+    if any_small:
+        kb, Kb, lb = (np.broadcast_to(np.asarray(v), s.shape)[small] for v in (k, K, l))
+        c0, c1, c2 = _chi_series(s[small], kb, Kb, lb, derivative=True)
         chi[small], dchi[small], dk[small] = c0, c1, c2
     return chi, dchi, dk
 
@@ -247,7 +248,7 @@ def continuation_batch(chi, K0, K1, Z, mask, scale):
         acc = np.flatnonzero(row_ok)
         rej = np.flatnonzero(active & ~row_ok)
         if acc.size:
-            am = np.isin(er, acc)
+            am = row_ok[er]
             Z[er[am], ec[am]] = q[am]
             t[acc] = tnew[acc]
             h[acc] *= 2.0

@@ -16,7 +16,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from .. import paper
 from ..model.arm import PAPER_ARM, Arm
@@ -34,6 +33,8 @@ def _optimise(fun, lo, hi, n_scan=41):
     v = np.array([fun(xi) for xi in x])
     i = int(np.argmax(v))
     a, b = x[max(i - 1, 0)], x[min(i + 1, n_scan - 1)]
+    from scipy.optimize import minimize_scalar  # here: importing scipy.optimize takes ~1 s
+
     r = minimize_scalar(lambda t: -fun(t), bounds=(a, b), method="bounded", options={"xatol": 1e-10 * b})
     xo, vo = float(r.x), float(-r.fun)
     if v[i] > vo:

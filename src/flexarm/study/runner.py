@@ -6,8 +6,11 @@ unit that is stored and resumed). A *task* is a run of consecutive chunks evalua
 :func:`flexarm.study.metrics.evaluate_points`), so its size decides how well the points are
 vectorised; it is sized from a measured per-point cost (:func:`plan_tasks`):
 
-1. the first tasks run in this process, growing (1 chunk, then doubling) until one takes
-   :data:`PILOT_S` seconds or the study is done -- the measured cost per point;
+1. the first tasks run in this process, growing (:data:`PILOT_POINTS` points of whole chunks for the
+   exact metrics alone -- they are vectorised, a small batch would overstate their cost -- or one
+   chunk with extra metrics, then 4 times larger each) until one takes
+   :data:`PILOT_S` seconds or the study is done -- the measured cost per point of the largest (a
+   batch's cost per point falls with its size, so this is an upper bound for the larger tasks);
 2. the rest goes to Dask -- a local cluster sized to the machine (processes,
    :data:`DEFAULT_PROCESSES`), an existing one (``scheduler=ADDRESS``) or a given ``client`` -- in
    tasks of at least :data:`MIN_TASK_S` seconds, at least :data:`TASKS_PER_WORKER` per worker when the
@@ -38,11 +41,14 @@ from .result import SweepResult
 from .spec import StudySpec
 from .store import chunk_path, concat_tables, parquet_bytes, prepare_out, write_manifest
 
-__all__ = ["DEFAULT_PROCESSES", "LOCAL_STARTUP_S", "MIN_TASK_S", "PILOT_S", "SweepError", "SweepPointError",
-           "TASKS_PER_WORKER", "plan_tasks", "run_chunk", "run_chunks", "run_study"]
+__all__ = ["DEFAULT_PROCESSES", "LOCAL_STARTUP_S", "MAX_TASK_POINTS", "MAX_TASK_S", "MIN_TASK_S", "PILOT_POINTS",
+           "PILOT_S",
+           "SweepError", "SweepPointError", "TASKS_PER_WORKER", "plan_tasks", "run_chunk", "run_chunks", "run_study"]
 
 #: a pilot task in this process is grown until it takes this long (seconds): the measured cost per point
 PILOT_S = 0.5
+#: points of the first pilot task when only the exact (vectorised) metrics are asked for
+PILOT_POINTS = 2048
 #: smallest task sent to Dask (seconds of measured work): scheduling and transfer stay small against it
 MIN_TASK_S = 1.0
 #: tasks per worker when the study is large enough (load balance, progress)
@@ -51,6 +57,8 @@ TASKS_PER_WORKER = 4
 LOCAL_STARTUP_S = 3.0
 #: most points in one task (memory: a few kB per point in the batch)
 MAX_TASK_POINTS = 20_000
+#: longest task (seconds of measured work): each finished chunk is written, so this bounds the work lost
+MAX_TASK_S = 10.0
 
 
 class SweepPointError(RuntimeError):
@@ -147,27 +155,40 @@ def timed_run_chunks(chunks, metrics=(), options=None, varied=()):
 def plan_tasks(chunks, chunk_points, seconds_per_point: float, workers: int) -> list:
     """Cut the chunk indices ``chunks`` (in order) into tasks of consecutive chunks for ``workers`` workers.
 
-    A task holds at least :data:`MIN_TASK_S` seconds of work at the measured ``seconds_per_point``
-    and, when the study is large enough, there are at least :data:`TASKS_PER_WORKER` tasks per worker;
-    at most :data:`MAX_TASK_POINTS` points each. ``chunk_points[c]`` is the size of chunk c.
+    ``chunk_points[c]`` is the size of chunk c. With workers (Dask) a task holds at least
+    :data:`MIN_TASK_S` seconds of work at the measured ``seconds_per_point`` and, when the study is
+    large enough, there are at least :data:`TASKS_PER_WORKER` tasks per worker; in this process
+    (``workers=0``) a task is as large as allowed. Always at most :data:`MAX_TASK_S` seconds and
+    :data:`MAX_TASK_POINTS` points (but at least one chunk).
     """
     chunks = list(chunks)
     if not chunks:
         return []
-    total = sum(chunk_points[c] for c in chunks)
-    by_balance = total / max(1, TASKS_PER_WORKER * max(1, workers))
-    by_cost = MIN_TASK_S / max(seconds_per_point, 1e-9)
-    target = int(min(MAX_TASK_POINTS, max(by_cost, by_balance, 1)))
+    c = max(float(seconds_per_point or 0.0), 1e-9)
+    total = sum(chunk_points[k] for k in chunks)
+    top = min(MAX_TASK_POINTS, MAX_TASK_S / c)
+    if workers <= 0:
+        target = top
+    else:
+        target = min(top, max(MIN_TASK_S / c, total / (TASKS_PER_WORKER * workers)))
+    target = max(1, int(target))
     tasks, cur, size = [], [], 0
-    for c in chunks:
-        cur.append(c)
-        size += chunk_points[c]
-        if size >= target:
+    for k in chunks:
+        if cur and size + chunk_points[k] > target:
             tasks.append(cur)
             cur, size = [], 0
+        cur.append(k)
+        size += chunk_points[k]
     if cur:
         tasks.append(cur)
     return tasks
+
+
+def _import_matplotlib():
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot  # noqa: F401
 
 
 def _progress(total_chunks, total_points, enabled):
@@ -246,6 +267,12 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
         done = prepare_out(outp, spec, cols, resume)
     todo = [c for c in range(spec.n_chunks) if c not in done]
     metrics, options = spec.metrics, {m: spec.response for m in spec.metrics}
+    preload = None
+    if outp is not None and figures:  # import matplotlib beside the computation (about 1 s of the command)
+        import threading
+
+        preload = threading.Thread(target=_import_matplotlib, daemon=True)
+        preload.start()
     t0 = time.perf_counter()
     results, failures = dict(done), []
     prog = _progress(spec.n_chunks, n, progress)
@@ -288,13 +315,15 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
     try:
         # 1. the pilot: tasks in this process, growing until one takes PILOT_S (an existing cluster: there)
         if queue and not (executor == "dask" and remote):
-            size = 1
+            c0 = chunk_args(queue[0])  # warm up (imports, caches) on one point, untimed
+            evaluate_points({name: c0[2][name][:1] for name in COLUMNS})
+            size = 1 if metrics else max(1, PILOT_POINTS // cs)
             while queue:
                 tk, queue = queue[:size], queue[size:]
                 cost = run_here(tk)
                 if cost * sum(chunk_points[c] for c in tk) >= PILOT_S:
                     break
-                size *= 2
+                size *= 4
         # 2. the rest: here, or on Dask when a cluster is given or a local one pays for its start-up
         nw = workers or (os.cpu_count() or 1)
         rest = sum(chunk_points[c] for c in queue)
@@ -303,7 +332,7 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
             if executor == "dask":
                 info["plan"] = (f"a local cluster would not pay: {rest} points left at {cost * 1e3:.3g} ms each, "
                                 f"start-up ~{LOCAL_STARTUP_S:g} s")
-            for tk in plan_tasks(queue, chunk_points, cost, 1):
+            for tk in plan_tasks(queue, chunk_points, cost, 0):
                 run_here(tk)
         elif queue:
             own = client is None
@@ -336,7 +365,7 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
                         break
                     pts = sum(chunk_points[c] for c in tk)
                     cost = sec / max(1, pts)
-                    size = 0 if sec >= PILOT_S else 2 * size
+                    size = 0 if sec >= PILOT_S else 4 * size
                 tasks = plan_tasks(queue, chunk_points, cost if cost is not None else 1e-3, max(1, nwk))
                 info.update(tasks=len(tasks))
                 futs = {submit(t): t for t in tasks}
@@ -372,6 +401,8 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
         if not failures:
             write_atomic(outp / "results.parquet", parquet_bytes(table))
             if figures:
+                if preload is not None:
+                    preload.join()
                 res.save_figures(outp / "figures")
         write_manifest(outp, spec, status="complete" if not failures else "incomplete")
     if failures:
