@@ -56,12 +56,14 @@ def _param_options(func):
 @click.option("--workers", type=int, default=None, help="Workers of the local cluster (default: the cores).")
 @click.option("--threads", "threads", is_flag=True, help="Local cluster: one in-process worker with threads "
               "(default: processes, measured faster for this workload).")
+@click.option("--task-points", type=int, default=None, metavar="N",
+              help="Points per Dask task (whole chunks; default: planned from the measured cost per point).")
 @click.option("--serial", is_flag=True, help="No Dask: run the chunks in this process.")
 @click.option("--no-figures", is_flag=True, help="Do not write figures.")
 @click.option("--no-progress", is_flag=True, help="No progress bar on stderr.")
 @arm_options
-def sweep_cmd(spec_path, samples, seed, dists, chunk_size, metrics, out, resume, scheduler, workers, threads, serial,
-              no_figures, no_progress, arm, as_json, **param_ranges):
+def sweep_cmd(spec_path, samples, seed, dists, chunk_size, metrics, out, resume, scheduler, workers, threads,
+              task_points, serial, no_figures, no_progress, arm, as_json, **param_ranges):
     """Grid or Monte-Carlo study of the exact closed loop (stability degree over all modes) on Dask.
 
     Examples: `flexarm sweep --k 0.3:0.6:31 --ki 1:20:39 --out study`;
@@ -99,10 +101,12 @@ def sweep_cmd(spec_path, samples, seed, dists, chunk_size, metrics, out, resume,
         raise InputError("--scheduler uses an existing cluster unchanged: drop --workers/--threads")
     if serial and (scheduler or threads or workers):
         raise InputError("--serial runs without Dask: drop --scheduler/--workers/--threads")
+    if task_points is not None and task_points < 1:
+        raise InputError(f"--task-points must be an integer >= 1, got {task_points}")
     try:
         res = run_study(spec, out, executor="serial" if serial else "dask", scheduler=scheduler, workers=workers,
                         processes=False if threads else None, resume=resume, progress=not no_progress,
-                        figures=not no_figures)
+                        figures=not no_figures, task_points=task_points)
     except SweepError as e:
         raise click.ClickException(str(e)) from None
     if as_json:

@@ -40,6 +40,8 @@ _GAMMA = 0.318309886  # the imaginary detour of the gain path (as flexarm.contro
 _PI2 = math.pi**2
 #: the certificate adds modes (Newton from the asymptotics) up to this many beyond the computed ones
 CERTIFY_EXTRA = 4096
+#: longest run of points continued one from the other (longer rows are cut into segments side by side)
+ROW_SEGMENT = 64
 
 
 # ---------------------------------------------------------------------------
@@ -432,6 +434,10 @@ class YuBatch:
         return f"tail bound beyond mode {int(self.modes_computed[i])} (lower bound)"
 
 
+_FIELDS = ("value", "attained", "label", "modes_computed", "tail_infimum", "tail_attained", "failed", "lens_modes",
+           "lens_count", "tail_from", "tail_bound", "lower_bound", "certified")
+
+
 class _Roots:
     """The upper-half roots found for each point (flattened): point index, label, value."""
 
@@ -509,6 +515,15 @@ def yu_stability_degrees(k, ki, length, *, certify: bool = True, base_ki=None, g
     K = np.ascontiguousarray(np.atleast_1d(np.asarray(ki, dtype=float)))
     Kb = K if base_ki is None else np.broadcast_to(np.asarray(base_ki, dtype=float), K.shape)
     l = np.ascontiguousarray(np.broadcast_to(np.asarray(length, dtype=float), k.shape)).copy()
+    g = np.zeros(k.shape) if group is None else np.broadcast_to(np.asarray(group, dtype=float), k.shape)
+    key = np.stack([k, K, l, Kb, g])
+    uniq, first_of, inv = np.unique(key, axis=1, return_index=True, return_inverse=True)
+    if uniq.shape[1] < k.size:  # the same point more than once: solve it once
+        u = first_of
+        b = yu_stability_degrees(k[u], K[u], l[u], certify=certify, base_ki=Kb[u], group=g[u])
+        inv = inv.ravel()
+        return YuBatch(**{f: (getattr(b, f)[inv] if f not in ("k", "ki", "length") else v)
+                          for f, v in (("k", k), ("ki", K), ("length", l), *((f, None) for f in _FIELDS))})
     P = k.size
     failed = np.zeros(P, bool)
     best = np.full(P, np.inf)
@@ -520,10 +535,16 @@ def yu_stability_degrees(k, ki, length, *, certify: bool = True, base_ki=None, g
         return YuBatch(k, K, l, z, z.astype(bool), z.astype(int), z.astype(int), z, z.astype(bool), z.astype(bool),
                        z.astype(int), z.astype(int), z.astype(int), z, z, z.astype(bool))
 
-    # rows: equal (k, l), sorted by k_I; column j holds the j-th point of every row
-    keys = np.stack([k, l] if group is None else [k, l, np.broadcast_to(np.asarray(group, float), k.shape)])
-    _, row = np.unique(keys, axis=1, return_inverse=True)
+    # rows: equal (k, l, group), sorted by k_I, cut into segments of at most ROW_SEGMENT points (the
+    # segments run side by side); column j holds the j-th point of every row
+    _, row = np.unique(np.stack([k, l, g]), axis=1, return_inverse=True)
     row = row.ravel()
+    order = np.lexsort((K, row))
+    cnt0 = np.bincount(row)
+    pos = np.empty(P, np.int64)
+    pos[order] = np.arange(P) - np.repeat(np.cumsum(cnt0) - cnt0, cnt0)
+    seg = np.cumsum(-(-cnt0 // ROW_SEGMENT)) - (-(-cnt0 // ROW_SEGMENT))  # first segment id of each row
+    row = seg[row] + pos // ROW_SEGMENT
     order = np.lexsort((K, row))
     R = int(row.max()) + 1
     cnt = np.bincount(row, minlength=R)

@@ -171,17 +171,19 @@ def plan_tasks(chunks, chunk_points, seconds_per_point: float, workers: int) -> 
         target = top
     else:
         target = min(top, max(MIN_TASK_S / c, total / (TASKS_PER_WORKER * workers)))
-    target = max(1, int(target))
+    return _fixed_tasks(chunks, chunk_points, max(1, int(target)))
+
+
+def _fixed_tasks(chunks, chunk_points, points):
+    """Consecutive chunks in tasks of about ``points`` points (at least one chunk each)."""
     tasks, cur, size = [], [], 0
-    for k in chunks:
-        if cur and size + chunk_points[k] > target:
+    for c in chunks:
+        if cur and size + chunk_points[c] > points:
             tasks.append(cur)
             cur, size = [], 0
-        cur.append(k)
-        size += chunk_points[k]
-    if cur:
-        tasks.append(cur)
-    return tasks
+        cur.append(c)
+        size += chunk_points[c]
+    return tasks + ([cur] if cur else [])
 
 
 def _import_matplotlib():
@@ -222,7 +224,7 @@ DEFAULT_PROCESSES = True
 
 def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: str | None = None,
               workers: int | None = None, processes: bool | None = None, resume: bool = False,
-              progress: bool = False, client=None, figures: bool = True) -> SweepResult:
+              progress: bool = False, client=None, figures: bool = True, task_points: int | None = None) -> SweepResult:
     """Run a study: chunks on Dask (or serially), each written at once; returns a SweepResult.
 
     Parameters
@@ -244,6 +246,9 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
         Continue the study in ``out`` (same spec hash), computing only missing chunks.
     client : distributed.Client, optional
         Use this client (not closed).
+    task_points : int, optional
+        Points per task (whole chunks, at least one) instead of the size planned from the measured
+        cost (:func:`plan_tasks`); with Dask every task is then sent to the cluster (no pilot here).
 
     Raises
     ------
@@ -257,6 +262,8 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
         raise InputError(f"executor must be 'dask' or 'serial', got {executor!r}")
     if workers is not None:
         workers = check_count("workers", workers, maximum=4096)
+    if task_points is not None:
+        task_points = check_count("task_points", task_points, maximum=10_000_000)
     processes = DEFAULT_PROCESSES if processes is None else bool(processes)
     cols = spec.points()
     n, cs = spec.n_points, spec.chunk_size
@@ -314,7 +321,7 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
     queue, cost, startup = list(todo), None, 0.0
     try:
         # 1. the pilot: tasks in this process, growing until one takes PILOT_S (an existing cluster: there)
-        if queue and not (executor == "dask" and remote):
+        if queue and not (executor == "dask" and (remote or task_points)):
             c0 = chunk_args(queue[0])  # warm up (imports, caches) on one point, untimed
             evaluate_points({name: c0[2][name][:1] for name in COLUMNS})
             size = 1 if metrics else max(1, PILOT_POINTS // cs)
@@ -327,12 +334,14 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
         # 2. the rest: here, or on Dask when a cluster is given or a local one pays for its start-up
         nw = workers or (os.cpu_count() or 1)
         rest = sum(chunk_points[c] for c in queue)
-        pays = remote or (nw > 1 and cost is not None and LOCAL_STARTUP_S + cost * rest / nw < 0.8 * cost * rest)
+        pays = remote or bool(task_points) or (nw > 1 and cost is not None
+                                               and LOCAL_STARTUP_S + cost * rest / nw < 0.8 * cost * rest)
         if queue and (executor == "serial" or not pays):
             if executor == "dask":
                 info["plan"] = (f"a local cluster would not pay: {rest} points left at {cost * 1e3:.3g} ms each, "
                                 f"start-up ~{LOCAL_STARTUP_S:g} s")
-            for tk in plan_tasks(queue, chunk_points, cost, 0):
+            for tk in (_fixed_tasks(queue, chunk_points, task_points) if task_points else
+                       plan_tasks(queue, chunk_points, cost, 0)):
                 run_here(tk)
         elif queue:
             own = client is None
@@ -354,7 +363,7 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
                     return client.submit(timed_run_chunks, [chunk_args(c) for c in task], metrics, options,
                                          spec.varied, key=f"flexarm-sweep-{h}-{task[0]}-{task[-1]}-{run}", pure=False)
 
-                size = 1 if cost is None else 0  # no pilot here (an existing cluster): on the cluster itself
+                size = 1 if (cost is None and not task_points) else 0  # no pilot yet: on the cluster itself
                 while queue and size:
                     tk, queue = queue[:size], queue[size:]
                     try:
@@ -366,7 +375,8 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
                     pts = sum(chunk_points[c] for c in tk)
                     cost = sec / max(1, pts)
                     size = 0 if sec >= PILOT_S else 4 * size
-                tasks = plan_tasks(queue, chunk_points, cost if cost is not None else 1e-3, max(1, nwk))
+                tasks = (_fixed_tasks(queue, chunk_points, task_points) if task_points else
+                         plan_tasks(queue, chunk_points, cost if cost is not None else 1e-3, max(1, nwk)))
                 info.update(tasks=len(tasks))
                 futs = {submit(t): t for t in tasks}
                 try:
