@@ -421,6 +421,7 @@ class YuBatch:
     tail_bound: np.ndarray
     lower_bound: np.ndarray
     certified: np.ndarray
+    roots: tuple | None = None
 
     def limited_by(self, i: int) -> str:
         """The ``limited_by`` text of :class:`~flexarm.control.stability.StabilityDegree` for point i."""
@@ -502,7 +503,8 @@ def _solve_modes_batch(k, K, l, owner, n, roots=None, failed=None):
     return out
 
 
-def yu_stability_degrees(k, ki, length, *, certify: bool = True, base_ki=None, group=None) -> YuBatch:
+def yu_stability_degrees(k, ki, length, *, certify: bool = True, base_ki=None, group=None, n_first=None,
+                         keep_roots: bool = False) -> YuBatch:
     """Exact stability degrees of G_yu (Eq. 20) at the points ``(k[i], ki[i])`` (arm length ``length[i]``).
 
     The numbers of :func:`flexarm.control.stability.stability_degree` point by point (to rounding),
@@ -518,9 +520,10 @@ def yu_stability_degrees(k, ki, length, *, certify: bool = True, base_ki=None, g
     g = np.zeros(k.shape) if group is None else np.broadcast_to(np.asarray(group, dtype=float), k.shape)
     key = np.stack([k, K, l, Kb, g])
     uniq, first_of, inv = np.unique(key, axis=1, return_index=True, return_inverse=True)
-    if uniq.shape[1] < k.size:  # the same point more than once: solve it once
+    if uniq.shape[1] < k.size and not keep_roots:  # the same point more than once: solve it once
         u = first_of
-        b = yu_stability_degrees(k[u], K[u], l[u], certify=certify, base_ki=Kb[u], group=g[u])
+        b = yu_stability_degrees(k[u], K[u], l[u], certify=certify, base_ki=Kb[u], group=g[u],
+                                 n_first=None if n_first is None else np.broadcast_to(n_first, k.shape)[u])
         inv = inv.ravel()
         return YuBatch(**{f: (getattr(b, f)[inv] if f not in ("k", "ki", "length") else v)
                           for f, v in (("k", k), ("ki", K), ("length", l), *((f, None) for f in _FIELDS))})
@@ -570,7 +573,7 @@ def yu_stability_degrees(k, ki, length, *, certify: bool = True, base_ki=None, g
         Kc = K[pa]
         kc, lc = rk[act], rl[act]
         fresh = prev_K[act] == 0.0
-        nb = _n_base(Kb[pa])
+        nb = _n_base(Kb[pa]) if n_first is None else np.broadcast_to(np.asarray(n_first, np.int64), k.shape)[pa]
         own, n = _pairs(nb)
         p_open, gap, easy = _classify(kc[own], Kc[own], lc[own], n)
         e = np.flatnonzero(easy)
@@ -716,7 +719,10 @@ def yu_stability_degrees(k, ki, length, *, certify: bool = True, base_ki=None, g
                 tail_bound=np.full(P, -np.inf), lower_bound=np.full(P, -np.inf), certified=np.zeros(P, bool))
     if certify:
         cert = _certify(k, K, l, nmax, value, label, roots, failed)
-    return YuBatch(k, K, l, value, attained, label, nmax, tail_inf, tail_att, failed, **cert)
+    out = YuBatch(k, K, l, value, attained, label, nmax, tail_inf, tail_att, failed, **cert)
+    if keep_roots:
+        out.roots = roots.arrays()
+    return out
 
 
 def gap_of(n):

@@ -18,7 +18,7 @@ from ..model.arm import PAPER_ARM, Arm
 from ..model.roots import output_zero_roots
 from ..validation import InputError, check_count, check_k, check_positive
 from .plant import truncated_plant
-from .poles import closed_loop_poles
+from .poles import closed_loop_poles_many
 from .regime import K_PASSIVE, check_ki
 
 __all__ = ["GainRootLocus", "gain_root_locus", "output_zero_omega"]
@@ -169,7 +169,7 @@ def gain_root_locus(k: float, ki_values=None, *, pairs=(1, 2, 6), radius: float 
         raise InputError("ki_values must not be empty")
     radius = check_positive("radius", radius)
     pairs = [check_count("pairs", N, maximum=2000) for N in pairs]
-    exact = [closed_loop_poles(k, x, radius=radius, arm=arm) for x in ki]
+    exact = closed_loop_poles_many(k, ki, radius=radius, arm=arm)  # the gains continued one from the other
     sd = np.array([r.stability_degree.value for r in exact])
     trunc, tsd = {}, {}
     for N in pairs:

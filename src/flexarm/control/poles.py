@@ -28,7 +28,7 @@ from ..analysis.contour import ContourError, circle, rectangle, winding_number
 from ..model.arm import PAPER_ARM, Arm
 from ..validation import check_count, check_positive
 from .continuation import PoleCountError, characteristic, mode_poles, newton, relative_residual
-from .highmodes import yu_asymptotic_decay, yu_mode_constants
+from .highmodes import yu_asymptotic_decay, yu_mode_constants, yu_tail
 from .plant import YuPlant, as_plant
 from .regime import check_ki, k_regime
 from .stability import StabilityDegree, stability_degree
@@ -37,6 +37,7 @@ __all__ = [
     "ClosedLoopPoles",
     "HighModeStudy",
     "closed_loop_poles",
+    "closed_loop_poles_many",
     "count_zeros",
     "high_mode_study",
     "search_missing",
@@ -309,6 +310,64 @@ def closed_loop_poles(plant_or_k, ki: float, *, radius: float = 2000.0, arm: Arm
     sd = stability_degree(plant, ki, arm=arm, poles=keep_all)
     return ClosedLoopPoles(poles, labels, res, ki, radius, T, check, sd, plant.describe(),
                            getattr(plant, "k", None), msgs, info)
+
+
+def closed_loop_poles_many(plant_or_k, ki_values, *, radius: float = 2000.0, arm: Arm = PAPER_ARM) -> list:
+    """:func:`closed_loop_poles` at many gains of one plant: ``[closed_loop_poles(plant, ki) for ki in ki_values]``.
+
+    For G_yu the gains are solved together (:func:`flexarm.control.batch.yu_stability_degrees`: each
+    gain continued in k_I from its neighbour), with the same modes, the same argument-principle count
+    on ``|s_hat| = radius`` and the same stability degree (poles to rounding); a gain whose count
+    disagrees (or that the batch cannot finish) is solved alone by :func:`closed_loop_poles`. Other
+    plants are solved gain by gain.
+    """
+    from .batch import yu_stability_degrees
+
+    plant = as_plant(plant_or_k, arm)
+    kis = [check_ki(x) for x in np.atleast_1d(ki_values)]
+    radius = check_positive("radius", radius)
+    if not isinstance(plant, YuPlant) or not kis:
+        return [closed_loop_poles(plant, x, radius=radius, arm=arm) for x in kis]
+    T = plant.arm.T
+    l = plant.length
+    nmax = np.array([plant.mode_count(radius * 1.05 + 4.0 * x * l * 2.0 + 50.0) + 2 for x in kis])
+    b = yu_stability_degrees(np.full(len(kis), plant.k), np.array(kis), l, certify=False, n_first=nmax,
+                             keep_roots=True)
+    pt, lab, val = b.roots
+    msgs = _plant_warnings(plant)
+    out = []
+    for i, ki in enumerate(kis):
+        mine = (pt == i) & (lab <= nmax[i])
+        if b.failed[i] or not np.any(mine):
+            out.append(closed_loop_poles(plant, ki, radius=radius, arm=arm))
+            continue
+        o = np.argsort(lab[mine], kind="stable")  # the order of mode_poles: by label
+        poles_all, labels_all = val[mine][o], lab[mine][o]
+        r_used, w = radius, None
+        for attempt in range(4):
+            try:
+                w = count_zeros(plant, ki, circle(0.0, r_used), n0=max(512, 8 * (2 * int(nmax[i]) + 1)))
+                break
+            except ContourError:
+                r_used = radius * (1.0 + 1e-4 * (attempt + 1))
+        sel = np.abs(poles_all) <= r_used
+        poles, labels = poles_all[sel], labels_all[sel]
+        counted = int(2 * np.sum(poles.imag > 0) + np.sum(poles.imag == 0))
+        if w is None or w.count != counted:  # the region search of closed_loop_poles decides
+            out.append(closed_loop_poles(plant, ki, radius=radius, arm=arm))
+            continue
+        check = {"radius": float(r_used), "winding_number": int(w.count), "winding_raw": float(w.raw),
+                 "poles_counted": counted, "agree": True, "contour_points": int(w.points),
+                 "min_rel_abs": float(w.min_rel_abs), "found_by_search": 0}
+        order = np.lexsort((poles.real, np.abs(poles.imag)))
+        poles, labels = poles[order], labels[order]
+        res = relative_residual(plant, poles, ki) if poles.size else np.zeros(0)
+        n = int(b.modes_computed[i])
+        sd = StabilityDegree(float(b.value[i]), float(b.value[i]) / T, bool(b.attained[i]), b.limited_by(i), n,
+                             yu_tail(plant.k, ki, n + 1))
+        out.append(ClosedLoopPoles(poles, labels, res, ki, radius, T, check, sd, plant.describe(), plant.k, msgs,
+                                   {"solved_with_neighbours": True}))
+    return out
 
 
 # ---------------------------------------------------------------------------
