@@ -49,7 +49,7 @@ from fractions import Fraction
 import numpy as np
 
 from .. import paper
-from ..model.roots import clamped_pinned_roots, force_zero_roots, output_zero_roots
+from ..model.roots import clamped_pinned_roots, force_zero_roots, output_zero_roots, output_zero_roots_many
 from ..model.special import output_zero_coefficient, terms, terms_real
 from ..validation import check_count, check_k
 from .contour import ContourError, winding_number
@@ -716,7 +716,7 @@ def zeros_root_locus(pairs: int = 6, exact: bool = True, k=None, exact_count: in
     eb = None
     if exact:
         m = check_count("exact_count", exact_count or 2 * pairs, maximum=10_000)
-        eb = np.array([output_zero_roots(m, v).complex_beta for v in ks])
+        eb = np.array([r.complex_beta for r in output_zero_roots_many(m, ks)])
     return ZerosRootLocus(ks, pairs, tz, eb, six_pair_breakaways(pairs), breakaway_points(3), break_in_points(2))
 
 

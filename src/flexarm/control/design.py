@@ -22,15 +22,16 @@ from ..model.arm import PAPER_ARM, Arm
 from ..validation import InputError, check_count, check_k
 from .plant import truncated_plant
 from .regime import check_ki, k_regime
-from .stability import stability_degree
+from .stability import stability_degree, stability_degrees
 
 __all__ = ["GainDesign", "design_ki", "sd_curve"]
 
 
-def _optimise(fun, lo, hi, n_scan=41):
-    """Maximise ``fun`` on [lo, hi]: log-spaced scan, then Brent in the bracket around the best point."""
+def _optimise(fun, lo, hi, n_scan=41, scan=None):
+    """Maximise ``fun`` on [lo, hi]: log-spaced scan (``scan(x)`` evaluates it at once, if given), then Brent in
+    the bracket around the best point (``fun``)."""
     x = np.geomspace(lo, hi, n_scan)
-    v = np.array([fun(xi) for xi in x])
+    v = np.asarray(scan(x), dtype=float) if scan is not None else np.array([fun(xi) for xi in x])
     i = int(np.argmax(v))
     a, b = x[max(i - 1, 0)], x[min(i + 1, n_scan - 1)]
     from scipy.optimize import minimize_scalar  # here: importing scipy.optimize takes ~1 s
@@ -109,9 +110,13 @@ class GainDesign:
 
 
 def sd_curve(k, ki_values, *, pairs=None, kind="pairs", arm: Arm = PAPER_ARM) -> np.ndarray:
-    """Stability degree at each k_I (exact, or of the ``pairs``-truncation)."""
-    plant = k if pairs is None else truncated_plant(k, pairs, kind=kind, arm=arm)
-    return np.array([stability_degree(plant, check_ki(x), arm=arm).value for x in np.atleast_1d(ki_values)])
+    """Stability degree at each k_I (exact -- all gains at once, :func:`~flexarm.control.stability.stability_degrees`
+    -- or of the ``pairs``-truncation)."""
+    kis = np.array([check_ki(x) for x in np.atleast_1d(ki_values)], dtype=float)
+    if pairs is None:
+        return stability_degrees(np.full(kis.size, check_k(k)), kis, arm=arm, certify=False).value
+    plant = truncated_plant(k, pairs, kind=kind, arm=arm)
+    return np.array([stability_degree(plant, x, arm=arm).value for x in kis])
 
 
 def design_ki(k: float, *, pairs=(1, 2, 4, 6), kind: str = "pairs", ki_range=(0.1, 200.0),
@@ -147,7 +152,10 @@ def design_ki(k: float, *, pairs=(1, 2, 4, 6), kind: str = "pairs", ki_range=(0.
     def exact(x):
         return stability_degree(k, x, arm=arm).value
 
-    xo, vo, (xs, vs) = _optimise(exact, lo, hi)
+    def exact_scan(xs):  # the scan's gains together, each continued from its neighbour
+        return stability_degrees(np.full(xs.size, k), xs, arm=arm, certify=False).value
+
+    xo, vo, (xs, vs) = _optimise(exact, lo, hi, scan=exact_scan)
     sd_o = stability_degree(k, xo, arm=arm)
     lower = exact(xo * 0.99)
     upper = exact(xo * 1.01)

@@ -56,6 +56,7 @@ class _Family:
         self.cut = f([p.omega_cut for p in plants], dtype=float)
         self.damped = np.isfinite(self.cut)
         self._w = np.zeros((self.P, 0))
+        self._needed_cache = {}
         self.max_modes = np.where(self.damped, 0, TAIL_NMAX + 10).astype(np.int64)
         d = np.flatnonzero(self.damped)
         if d.size:
@@ -153,11 +154,16 @@ class _Family:
         return out
 
     # -- high modes ----------------------------------------------------------------------
-    def _asym_parts(self, idx, beta, sigma):
+    def _asym_both(self, idx, beta):
+        """``RobustPlant._asym_parts`` for both parities ``(odd, even)``, without trigonometry: with
+        ``u = atan2(-x, 1 - x) + pi/4``, ``cos u = 1/(sqrt2 r)`` and ``sin u = (1 - 2x)/(sqrt2 r)``,
+        ``r^2 = x^2 + (1 - x)^2`` (the same function; rounding differs)."""
         x = 0.5 * self.deps[idx] * beta**3
-        u = np.arctan2(-x, 1.0 - x) + 0.25 * math.pi
-        ke = self.keff[idx]
-        return self.g[idx] * np.cos(u) * (2.0 * (1.0 - ke) * np.sin(u) + _SQRT2 * sigma * ke)
+        r2 = x * x + (1.0 - x) * (1.0 - x)
+        ke, g = self.keff[idx], self.g[idx]
+        a = g * (1.0 - ke) * (1.0 - 2.0 * x) / r2
+        b = g * ke / np.sqrt(r2)
+        return a - b, a + b
 
     def _profile(self, idx, K, beta):
         """``RobustPlant._profile`` (no delay); ``idx``, ``K`` broadcast against ``beta``."""
@@ -166,13 +172,13 @@ class _Family:
             marg = np.where(beta >= 3.0 * Kg, (6.0 + 4.0 * Kg) / beta, np.inf)
         w = beta * beta
         zw = 0.5 * self.c[idx] * w * w
-        out = np.full(beta.shape, np.inf)
-        for sig in (-1.0, 1.0):
-            d = K * self._asym_parts(idx, beta, sig)
+        out = None
+        for parts in self._asym_both(idx, beta):
+            d = K * parts
             with np.errstate(invalid="ignore", over="ignore"):
                 v = d - marg * np.abs(d)
             v = np.where(np.isfinite(marg), v, -np.inf) + zw
-            out = np.minimum(out, v)
+            out = v if out is None else np.minimum(out, v)
         return out
 
     def _grid(self, idx, beta_from):
@@ -224,14 +230,18 @@ class _Family:
         return inf, att, cutk
 
     def tail_modes_needed(self, idx, K, best):
-        """``RobustPlant.tail_modes_needed`` (no delay, not sensor-only) per plant."""
+        """``RobustPlant.tail_modes_needed`` (no delay, not sensor-only) per plant (the profile on the grid from
+        pi does not depend on ``best``: computed once per plant and gain)."""
         out = np.zeros(idx.size, np.int64)
         for lo in range(0, idx.size, 2000):
             sl = slice(lo, lo + 2000)
             ii = idx[sl]
-            grid, mask = self._grid(ii, np.full(ii.size, math.pi))
-            prof = self._profile(ii[:, None], K[sl][:, None], grid)
-            prof = np.where(mask, prof, np.inf)
+            key = (ii.tobytes(), np.asarray(K[sl]).tobytes())
+            if key not in self._needed_cache:
+                grid, mask = self._grid(ii, np.full(ii.size, math.pi))
+                prof = np.where(mask, self._profile(ii[:, None], K[sl][:, None], grid), np.inf)
+                self._needed_cache = {key: (grid, prof)}
+            grid, prof = self._needed_cache[key]
             bad = prof < best[sl][:, None]
             anyb = bad.any(axis=1)
             last = grid.shape[1] - 1 - np.argmax(bad[:, ::-1], axis=1)

@@ -30,6 +30,7 @@ correct to machine precision.
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -45,7 +46,9 @@ __all__ = [
     "force_pole_roots",
     "force_zero_roots",
     "output_zero_roots",
+    "output_zero_roots_many",
     "pinned_roots",
+    "remembered_roots",
     "find_roots",
     "newton_bracketed",
 ]
@@ -396,6 +399,65 @@ def output_zero_roots(count: int, k: float) -> RootSet:
     """
     count = check_count("count", count, maximum=MAX_COUNT)
     k = check_k(k, allow_minus_inf=True)
+    if _MEMO is not None and (count, k) in _MEMO:
+        return _MEMO[(count, k)]
+    part = _output_zeros_real(count, k)
+    if part["nonreal"].size:
+        part["cbeta"][part["nonreal"]] = _locate_complex_pairs(part["nonreal"], part["cj"], k)
+    return _remember(count, k, _output_zeros_result(part))
+
+
+#: the RootSets of :func:`output_zero_roots` by ``(count, k)`` while :func:`remembered_roots` is active
+_MEMO: dict | None = None
+
+
+@contextmanager
+def remembered_roots():
+    """Within the block :func:`output_zero_roots` computes each ``(count, k)`` once and returns the same
+    (read-only) RootSet again: a study that asks for the same roots in several places (the report) shares them."""
+    global _MEMO
+    outer = _MEMO
+    if outer is None:
+        _MEMO = {}
+    try:
+        yield
+    finally:
+        _MEMO = outer
+
+
+def _remember(count, k, rs):
+    if _MEMO is not None:
+        for name in ("n", "beta", "omega", "status", "complex_beta", "residual"):
+            getattr(rs, name).flags.writeable = False
+        _MEMO[(count, k)] = rs
+    return rs
+
+
+def output_zero_roots_many(count: int, ks) -> list:
+    """:func:`output_zero_roots` ``(count, k)`` for every k of ``ks``: the same RootSets, computed together.
+
+    The pairs that left the real axis (each followed by continuation in k from its merge point) are
+    followed for all k at once, each k with its own steps and stopping rule, so every RootSet is the
+    one :func:`output_zero_roots` returns, to the bit.
+    """
+    count = check_count("count", count, maximum=MAX_COUNT)
+    ks = [check_k(v, allow_minus_inf=True) for v in np.atleast_1d(ks)]
+    known = {k: _MEMO[(count, k)] for k in ks if _MEMO is not None and (count, k) in _MEMO}
+    todo = list(dict.fromkeys(k for k in ks if k not in known))
+    parts = [_output_zeros_real(count, k) for k in todo]
+    groups = [(p["nonreal"], k) for p, k in zip(parts, todo, strict=True) if p["nonreal"].size]
+    if groups:
+        vals = iter(_locate_complex_pairs_groups(groups, parts[0]["cj"]))
+        for p in parts:
+            if p["nonreal"].size:
+                p["cbeta"][p["nonreal"]] = next(vals)
+    for k, p in zip(todo, parts, strict=True):
+        known[k] = _remember(count, k, _output_zeros_result(p))
+    return [known[k] for k in ks]
+
+
+def _output_zeros_real(count, k) -> dict:
+    """The real roots of :func:`output_zero_roots` and where the complex ones are (``nonreal``)."""
     cpar = output_zero_coefficient(k)
     cj, gj = breakaway_values(count)
     lo, hi = cj[:-1], cj[1:]
@@ -429,8 +491,14 @@ def output_zero_roots(count: int, k: float) -> RootSet:
     status[nonreal] = "complex"
     cbeta = np.where(np.isfinite(beta), beta, np.nan).astype(complex)
     cbeta[~np.isfinite(beta)] = complex(np.nan, np.nan)
-    if nonreal.size:
-        cbeta[nonreal] = _locate_complex_pairs(nonreal, cj, k)
+    return {"k": k, "cpar": cpar, "cj": cj, "lo": lo, "hi": hi, "tol": tol, "beta": beta, "status": status,
+            "cbeta": cbeta, "nonreal": nonreal}
+
+
+def _output_zeros_result(part) -> RootSet:
+    """The RootSet of :func:`output_zero_roots` from :func:`_output_zeros_real` with the complex roots filled in."""
+    k, cpar, cj, lo, hi, tol = (part[n] for n in ("k", "cpar", "cj", "lo", "hi", "tol"))
+    beta, status, cbeta = part["beta"], part["status"], part["cbeta"]
     F, dF = output_zero_function(np.where(np.isfinite(beta), beta, 1.0), k, derivative=True)
     res = np.where(status == "simple", _rel_residual(F, dF, beta), 0.0)
     # a double root is known only to within the rounding of g(c_j) + c: the two
@@ -496,36 +564,65 @@ def _locate_complex_pairs(nonreal, cj, k, maxiter=8, max_steps=4000):
     their brackets. A pair that cannot be followed within ``max_steps`` steps
     is NaN (its status stays ``"complex"``).
     """
-    cpar = output_zero_coefficient(k)
-    n = nonreal + 1
-    j = np.where(n % 2 == 1, n, n - 1)
-    uj, inv = np.unique(j, return_inverse=True)
+    return _locate_complex_pairs_groups([(nonreal, k)], cj, maxiter, max_steps)[0]
+
+
+def _locate_complex_pairs_groups(groups, cj, maxiter=8, max_steps=4000):
+    """:func:`_locate_complex_pairs` for several ``(nonreal, k)`` groups at once (one array pass).
+
+    Every group keeps its own stopping rules (a corrector stops when all of *its* pairs have
+    converged, as when it runs alone), so each group's roots are the bits of a call of its own.
+    """
+    n_all, j_all, grp_pairs = [], [], []
+    uj_l, inv_l, kt_l, cp_l = [], [], [], []
+    for gi, (nonreal, k) in enumerate(groups):
+        n = nonreal + 1
+        j = np.where(n % 2 == 1, n, n - 1)
+        uj, inv = np.unique(j, return_inverse=True)
+        n_all.append(n)
+        j_all.append(j)
+        uj_l.append(uj)
+        inv_l.append(inv)
+        kt_l.append(np.full(uj.size, float(k)))
+        cp_l.append(np.full(uj.size, output_zero_coefficient(k)))
+        grp_pairs.append(np.full(uj.size, gi))
+    uj = np.concatenate(uj_l)
+    grp = np.concatenate(grp_pairs)
+    kt = np.concatenate(kt_l)
+    cpv = np.concatenate(cp_l)
     cc = cj[uj]
     t0 = terms_real(cc)
     cstar = -t0.P / t0.Q  # -g(c_j): the c at which pair j is double
     kstar = cstar / (1.0 + cstar)
-    kt = float(k)
     # break-in on the real s-axis at k_j^b = cosh(j pi)/(1 + cosh(j pi)) = 1/(1 + sech(j pi))
     kb = 1.0 / (1.0 + 2.0 * np.exp(-uj * np.pi) / (1.0 + np.exp(-2.0 * uj * np.pi)))
     ray = np.flatnonzero(kt >= kb)  # at k = k_j^b exactly: the double zero j pi (1 + i) itself
     dk = kt - kstar  # > 0: the pair has merged
 
-    def corrector(z, kk):
+    def corrector(z, kk, g):
         # Newton until the step is below 16 ulp or below the rounding level of
-        # N (|P| + |c| |Q|) eps / |N'|, which near a double root exceeds 16 ulp
+        # N (|P| + |c| |Q|) eps / |N'|, which near a double root exceeds 16 ulp; a group iterates until all
+        # of its pairs have converged (the rule of one group alone)
         c = kk / (1.0 - kk)
         ok = np.zeros(z.shape, dtype=bool)
+        live = np.ones(z.shape, dtype=bool)
         with np.errstate(all="ignore"):
             for _ in range(maxiter):
-                t = terms(z)
-                F = z * (2.0 * (1.0 + c) * np.exp(-t.log_scale) + t.Pr2 + c * t.Qr2)
-                dF = 2.0 * t.C + c * t.Qp
-                step = F / dF
-                z = z - step
-                noise = 64 * _EPS * (np.abs(t.P) + np.abs(c * t.Q)) / np.abs(dF)
-                ok = np.isfinite(z) & (np.abs(step) <= np.maximum(16 * _EPS * np.abs(z), noise))
-                if np.all(ok | ~np.isfinite(z)):
+                i = np.flatnonzero(live)
+                if i.size == 0:
                     break
+                zi, ci = z[i], c[i]
+                t = terms(zi)
+                F = zi * (2.0 * (1.0 + ci) * np.exp(-t.log_scale) + t.Pr2 + ci * t.Qr2)
+                dF = 2.0 * t.C + ci * t.Qp
+                step = F / dF
+                zi = zi - step
+                noise = 64 * _EPS * (np.abs(t.P) + np.abs(ci * t.Q)) / np.abs(dF)
+                z[i] = zi
+                ok[i] = np.isfinite(zi) & (np.abs(step) <= np.maximum(16 * _EPS * np.abs(zi), noise))
+                settled = ok[i] | ~np.isfinite(zi)
+                busy = np.unique(g[i][~settled])
+                live[i] = np.isin(g[i], busy)
         return z, ok
 
     m = uj.size
@@ -551,7 +648,7 @@ def _locate_complex_pairs(nonreal, cj, k, maxiter=8, max_steps=4000):
             sec = beta[active] + (beta[active] - beta_prev[active]) * (un - ua) / np.where(
                 first, 1.0, ua - u_prev[active])
         pred = np.where(first, quad, sec)
-        z, ok = corrector(pred.copy(), kn)
+        z, ok = corrector(pred.copy(), kn, grp[active])
         move = np.abs(pred - beta[active])
         ok &= np.abs(z - pred) <= 0.25 * move + 1e-12 * np.abs(pred)
         ok &= (z.imag > 0) & (z.real > 0)
@@ -574,33 +671,42 @@ def _locate_complex_pairs(nonreal, cj, k, maxiter=8, max_steps=4000):
         a = force_zero_roots(int(uj[ray].max()) + 1).beta
         w = np.exp(0.25j * np.pi)
         rb = np.sqrt(2.0) * jr * np.pi
+        cr = cpv[ray]
 
-        def phi(r):  # (P + cQ)/beta on the ray: real there (a real series in z = beta^4 = -r^4)
+        def phi(r, i=None):  # (P + cQ)/beta on the ray: real there (a real series in z = beta^4 = -r^4)
+            c = cr if i is None else cr[i]
             t = terms(r * w)
-            f = t.Pr + cpar * t.Qr
-            df = w * ((2.0 * t.C + cpar * t.Qp) - f) / (r * w)  # d f(r w)/dr = w (F' - f)/beta
+            f = t.Pr + c * t.Qr
+            df = w * ((2.0 * t.C + c * t.Qp) - f) / (r * w)  # d f(r w)/dr = w (F' - f)/beta
             return f.real, f.real / df.real
 
         for lo, hi, member in ((np.sqrt(2.0) * a[uj[ray] - 1], rb, 0), (rb, np.sqrt(2.0) * a[uj[ray]], 1)):
             sign_lo = np.sign(phi(lo)[0])
-            r = newton_bracketed(phi, lo, hi, 0.5 * (lo + hi), sign_lo)
+            r = newton_bracketed(phi, lo, hi, 0.5 * (lo + hi), sign_lo, with_index=True)
             fr, step = phi(r)
             ok = np.isfinite(step) & (np.abs(step) <= 1e-10 * r)  # Newton distance to the root
             val = np.where(ok, r * w, complex(np.nan, np.nan))
-            val = np.where(kt == kb[ray], rb * w, val)
+            val = np.where(kt[ray] == kb[ray], rb * w, val)
             if member == 0:
                 beta[ray] = val
             else:
                 partner[ray] = np.conj(val)
-    # two pairs followed to the same root would be a failure: keep neither
+    # two pairs of one group followed to the same root would be a failure: keep neither
     fin = np.flatnonzero(np.isfinite(beta))
     if fin.size:
         key = np.round(beta[fin] * 1e9)
-        _, kinv, cnt = np.unique(key, return_inverse=True, return_counts=True)
+        _, kinv, cnt = np.unique(np.stack([grp[fin].astype(complex), key]), axis=1, return_inverse=True,
+                                 return_counts=True)
+        kinv = kinv.ravel()
         bad = fin[cnt[kinv] > 1]
         beta[bad] = complex(np.nan, np.nan)
         partner[bad] = complex(np.nan, np.nan)
-    return np.where(n % 2 == 1, beta[inv], partner[inv])
+    out, start = [], 0
+    for n, inv, ujg in zip(n_all, inv_l, uj_l, strict=True):
+        sl = slice(start, start + ujg.size)
+        out.append(np.where(n % 2 == 1, beta[sl][inv], partner[sl][inv]))
+        start += ujg.size
+    return out
 
 
 def find_roots(family: str, count: int, *, k: float | None = None, epsilon: float | None = None) -> RootSet:

@@ -19,7 +19,7 @@ import numpy as np
 
 from .. import paper
 from ..validation import check_count, check_k
-from .roots import RootSet, output_zero_roots
+from .roots import RootSet, output_zero_roots_many
 
 __all__ = ["Table1", "table1"]
 
@@ -159,7 +159,7 @@ def table1(extra_k=(), count: int = 6) -> Table1:
     count = check_count("count", count, maximum=100_000)
     ks = list(paper.TABLE1)
     extra = sorted({check_k(k, allow_minus_inf=True) for k in extra_k} - set(ks))
-    rows = [output_zero_roots(count, k) for k in ks + extra]
+    rows = output_zero_roots_many(count, ks + extra)
     comparisons = []
     for r in rows[: len(ks)]:
         comparisons += _compare(r, paper.TABLE1[r.parameter["k"]])

@@ -161,7 +161,7 @@ def _check_number(path: str, v):
         _check_number(path, v.tolist())
 
 
-def _validate(step: Step, res, seen_claims: dict, records: dict) -> None:
+def _validate(step: Step, res, seen_claims: dict, records: dict, deferred: list | None = None) -> None:
     if not isinstance(res, StepResult):
         raise TypeError(f"step {step.name!r} must return a StepResult, got {type(res).__name__}")
     for kind, items, cls in (("table", res.tables, Table), ("figure", res.figures, Plot)):
@@ -185,26 +185,55 @@ def _validate(step: Step, res, seen_claims: dict, records: dict) -> None:
         if fig:
             owner, _, fname = fig.rpartition("/")
             owner = owner or step.name
-            ok = (fname in res.figures) if owner == step.name else (
-                owner in records and fname in records[owner].images)
-            if not ok:
-                raise ValueError(f"claim {c.id!r} refers to figure {fig!r}, which does not exist")
+            if deferred is not None and owner != step.name and owner not in records:
+                deferred.append((c.id, fig, owner, fname))  # a step of the other lane: checked when both are in
+            else:
+                ok = (fname in res.figures) if owner == step.name else (
+                    owner in records and fname in records[owner].images)
+                if not ok:
+                    raise ValueError(f"claim {c.id!r} refers to figure {fig!r}, which does not exist")
             c.evidence["figure"] = f"{owner}/{fname}"
         c.step = step.name
 
 
-def run_steps(ctx: Context, steps, *, progress: bool = True) -> list:
+def run_steps(ctx: Context, steps, *, progress: bool = True, lanes: int | None = None) -> list:
     """Run ``steps`` in order; return their :class:`StepRecord` list.
 
     Each step's exceptions are caught (status ``"failed"``, error and
     traceback kept) so the other steps still run; warnings raised in a step
     are recorded with it. ``KeyboardInterrupt`` stops the run.
+
+    With a second core (and ``fork``) the steps run in two *lanes*: this process and one forked
+    worker take *units* -- the steps of one module of :mod:`flexarm.report.steps` with the steps
+    they need, in report order -- from a shared counter, and each lane draws its own figures. The
+    records are then checked across lanes in report order (claim ids, figures named by claims,
+    failed dependencies), so the report is the one a single lane would produce. ``lanes=1`` runs
+    everything here, with the figures drawn in a second process (:class:`_Renderer`).
     """
+    from ..model.roots import remembered_roots
+
     steps = list(steps)
+    units = _units(steps)
+    if lanes is None:
+        lanes = 2 if (os.cpu_count() or 1) > 1 and "fork" in multiprocessing.get_all_start_methods() else 1
+    display = _Progress(len(steps)) if progress else None
+    try:
+        with remembered_roots():  # the steps share the roots they ask for more than once
+            if lanes > 1 and len(units) > 1:
+                records = _run_lanes(ctx, steps, units, display)
+            else:
+                records = _run_here(ctx, steps, display)
+    finally:
+        if display:
+            display.stop()
+    return records
+
+
+def _run_here(ctx: Context, steps, display) -> list:
+    """Every step in this process, the figures drawn beside (:class:`_Renderer`)."""
     seen_claims: dict = {}
     records = []
     renderer = _Renderer()
-    display = _Progress(len(steps)) if progress else None
     try:
         for st in steps:
             rec = StepRecord(st.name, st.title, section=st.section)
@@ -218,13 +247,177 @@ def run_steps(ctx: Context, steps, *, progress: bool = True) -> list:
         for rec in records:
             _collect_images(rec)
     finally:
-        if display:
-            display.stop()
         renderer.close()
     return records
 
 
-def _run_one(st: Step, rec: StepRecord, ctx: Context, seen_claims: dict, renderer: _Renderer) -> None:
+def _units(steps) -> list:
+    """The steps in groups that run in one lane: one module's steps and the steps they need (report order)."""
+    unit_of: dict = {}
+    groups: list = []
+    by_module: dict = {}
+    for i, st in enumerate(steps):
+        mod = getattr(st.func, "__module__", None)
+        join = {unit_of[n] for n in st.needs if n in unit_of}
+        if mod in by_module:
+            join.add(by_module[mod])
+        if join:
+            u = min(join)
+            for v in sorted(join - {u}):  # merge (a step needs steps of two groups)
+                groups[u] += groups[v]
+                for j in groups[v]:
+                    unit_of[steps[j].name] = u
+                groups[v] = []
+                by_module.update({m: u for m, x in by_module.items() if x == v})
+        else:
+            u = len(groups)
+            groups.append([])
+        groups[u].append(i)
+        unit_of[st.name] = u
+        by_module[mod] = u
+    return [sorted(g) for g in groups if g]
+
+
+class _Drawn:
+    """A figure drawn in the lane that computed it, when its step's images are collected (after the step's time)."""
+
+    def __init__(self, fig):
+        self.fig = fig
+
+    def result(self) -> dict:
+        fig, self.fig = self.fig, None
+        return _render(fig)
+
+
+class _InLane:
+    """The renderer of a lane (:func:`_run_unit`)."""
+
+    @staticmethod
+    def submit(fig) -> _Drawn:
+        return _Drawn(fig)
+
+
+def _run_unit(ctx: Context, steps, unit, display=None) -> list:
+    """The steps of one unit, in order, with their figures drawn: ``[(index, record, deferred refs)]``."""
+    seen_claims: dict = {}
+    out = []
+    for i in unit:
+        st = steps[i]
+        rec = StepRecord(st.name, st.title, section=st.section)
+        deferred: list = []
+        if display:
+            display.start(st)
+        _run_one(st, rec, ctx, seen_claims, _InLane, deferred)
+        _collect_images(rec)
+        ctx.records[st.name] = rec
+        out.append((i, rec, deferred))
+    return out
+
+
+def _lane(ctx, steps, units, counter, results):  # pragma: no cover - runs in the forked worker
+    try:
+        while True:
+            u = _take(counter, len(units))
+            if u is None:
+                break
+            try:
+                results.put((u, _run_unit(ctx, steps, units[u])))
+            except BaseException as e:  # noqa: BLE001 -- the main lane marks the unit failed
+                results.put((u, f"{type(e).__name__}: {e}"))
+    finally:
+        results.put(("done", None))
+
+
+def _take(counter, n):
+    with counter.get_lock():
+        u = counter.value
+        counter.value += 1
+    return u if u < n else None
+
+
+def _run_lanes(ctx: Context, steps, units, display) -> list:
+    """Two lanes (this process and a forked worker) take the units from a shared counter."""
+    mp = multiprocessing.get_context("fork")
+    counter = mp.Value("i", 0)
+    results = mp.Queue()
+    worker = mp.Process(target=_lane, args=(ctx, steps, units, counter, results), daemon=True)
+    worker.start()
+    got: dict = {}
+    try:
+        while True:
+            u = _take(counter, len(units))
+            if u is None:
+                break
+            for i, rec, deferred in _run_unit(ctx, steps, units[u], display):
+                got[i] = (rec, deferred)
+                if display:
+                    display.done(rec)
+        done = False
+        while not done:
+            try:
+                u, payload = results.get(timeout=1.0)
+            except Exception:  # noqa: BLE001 -- queue.Empty: is the worker still alive?
+                if not worker.is_alive():
+                    break
+                continue
+            if u == "done":
+                done = True
+                continue
+            if isinstance(payload, str):  # the unit itself broke (not a step: those are recorded)
+                for i in units[u]:
+                    got[i] = (_lost(steps[i], payload), [])
+                continue
+            for i, rec, deferred in payload:
+                got[i] = (rec, deferred)
+                if display:
+                    display.done(rec)
+    finally:
+        if worker.is_alive():
+            worker.join(timeout=5.0)
+        if worker.is_alive():
+            worker.kill()
+            worker.join()
+    for i, st in enumerate(steps):  # a unit the worker took and never returned (the process died)
+        if i not in got:
+            got[i] = (_lost(st, f"the second lane ended (exit code {worker.exitcode}) before this step"), [])
+    return _check_across_lanes(ctx, steps, got)
+
+
+def _lost(st, why) -> StepRecord:
+    rec = StepRecord(st.name, st.title, section=st.section)
+    rec.status, rec.error = "failed", f"RuntimeError: {why}"
+    return rec
+
+
+def _check_across_lanes(ctx: Context, steps, got) -> list:
+    """In report order: claim ids unique across lanes, figures named by claims present, failed dependencies."""
+    seen: dict = {}
+    records = []
+    ctx.records.clear()
+    for i, st in enumerate(steps):
+        rec, deferred = got[i]
+        if rec.status == "ok":
+            try:
+                for n in st.needs:
+                    ctx.result(n)
+                for c in rec.result.claims:
+                    if c.id in seen:
+                        raise ValueError(f"claim id {c.id!r} is already used by step {seen[c.id]!r}")
+                for cid, fig, owner, fname in deferred:
+                    if not (owner in ctx.records and fname in ctx.records[owner].images):
+                        raise ValueError(f"claim {cid!r} refers to figure {fig!r}, which does not exist")
+            except Exception as e:  # noqa: BLE001 -- as if the step had raised it
+                rec.status, rec.result, rec.images = "failed", None, {}
+                rec.error, rec.traceback = f"{type(e).__name__}: {e}", None
+            else:
+                for c in rec.result.claims:
+                    seen[c.id] = st.name
+        ctx.records[st.name] = rec
+        records.append(rec)
+    return records
+
+
+def _run_one(st: Step, rec: StepRecord, ctx: Context, seen_claims: dict, renderer, deferred=None) -> None:
     if st.certified and not ctx.certified:
         rec.status, rec.note = "skipped", "runs only with --certified"
         return
@@ -246,7 +439,7 @@ def _run_one(st: Step, rec: StepRecord, ctx: Context, seen_claims: dict, rendere
             for n in st.needs:
                 ctx.result(n)
             res = st.func(ctx)
-            _validate(st, res, seen_claims, ctx.records)
+            _validate(st, res, seen_claims, ctx.records, deferred)
             images = {n: {"future": renderer.submit(p.figure), "caption": p.caption} for n, p in res.figures.items()}
         except Exception as e:  # noqa: BLE001 -- isolation is the point: record it, go on
             rec.status = "failed"

@@ -15,8 +15,9 @@ vectorised; it is sized from a measured per-point cost (:func:`plan_tasks`):
    :data:`DEFAULT_PROCESSES`), an existing one (``scheduler=ADDRESS``) or a given ``client`` -- in
    tasks of at least :data:`MIN_TASK_S` seconds, at least :data:`TASKS_PER_WORKER` per worker when the
    study is large enough; a local cluster is started only when the estimate says it finishes sooner
-   than this process alone would (start-up :data:`LOCAL_STARTUP_S` included), otherwise the rest runs
-   here too, so a local cluster is never slower than serial. ``executor="serial"`` never uses Dask.
+   than this process alone would (start-up :data:`LOCAL_STARTUP_S` included, workers limited to the
+   cores the load average leaves idle), otherwise the rest runs here too, so a local cluster is never
+   slower than serial. ``executor="serial"`` never uses Dask.
 
 The driver writes each finished chunk into the output directory (:mod:`flexarm.study.store`), so
 ``resume=True`` computes only the missing ones. A failing point raises :class:`SweepPointError` naming
@@ -172,6 +173,17 @@ def plan_tasks(chunks, chunk_points, seconds_per_point: float, workers: int) -> 
     else:
         target = min(top, max(MIN_TASK_S / c, total / (TASKS_PER_WORKER * workers)))
     return _fixed_tasks(chunks, chunk_points, max(1, int(target)))
+
+
+def _idle_cores() -> int:
+    """Cores not busy with other work (from the 1-minute load average, this process counted idle): a local
+    cluster on a machine that others keep busy only adds its start-up."""
+    n = os.cpu_count() or 1
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):  # pragma: no cover - no load average on this platform
+        return n
+    return max(1, min(n, int(round(n - load + 1.0))))
 
 
 def _fixed_tasks(chunks, chunk_points, points):
@@ -332,14 +344,14 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
                     break
                 size *= 4
         # 2. the rest: here, or on Dask when a cluster is given or a local one pays for its start-up
-        nw = workers or (os.cpu_count() or 1)
+        nw = min(workers or (os.cpu_count() or 1), _idle_cores())
         rest = sum(chunk_points[c] for c in queue)
         pays = remote or bool(task_points) or (nw > 1 and cost is not None
                                                and LOCAL_STARTUP_S + cost * rest / nw < 0.8 * cost * rest)
         if queue and (executor == "serial" or not pays):
             if executor == "dask":
                 info["plan"] = (f"a local cluster would not pay: {rest} points left at {cost * 1e3:.3g} ms each, "
-                                f"start-up ~{LOCAL_STARTUP_S:g} s")
+                                f"start-up ~{LOCAL_STARTUP_S:g} s, {nw} idle core(s)")
             for tk in (_fixed_tasks(queue, chunk_points, task_points) if task_points else
                        plan_tasks(queue, chunk_points, cost, 0)):
                 run_here(tk)
