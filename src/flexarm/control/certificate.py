@@ -95,6 +95,7 @@ def yu_cell_bounds(k, ki, M, parity):
     k, K, M = np.broadcast_arrays(np.asarray(k, dtype=float), np.asarray(ki, dtype=float),
                                   np.asarray(M, dtype=float))
     sig = -1.0 if parity == "odd" else 1.0
+    M = np.maximum(M, 1.0)  # mode 0 is no cell (the caller's M > n_c >= 0 anyway)
     a = 1.0 - k
     b = k * sig
     c = a + b

@@ -158,7 +158,7 @@ class _Family:
         """``RobustPlant._asym_parts`` for both parities ``(odd, even)``, without trigonometry: with
         ``u = atan2(-x, 1 - x) + pi/4``, ``cos u = 1/(sqrt2 r)`` and ``sin u = (1 - 2x)/(sqrt2 r)``,
         ``r^2 = x^2 + (1 - x)^2`` (the same function; rounding differs)."""
-        x = 0.5 * self.deps[idx] * beta**3
+        x = (0.5 * self.deps[idx]) * (beta * beta * beta)
         r2 = x * x + (1.0 - x) * (1.0 - x)
         ke, g = self.keff[idx], self.g[idx]
         a = g * (1.0 - ke) * (1.0 - 2.0 * x) / r2
