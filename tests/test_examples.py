@@ -144,8 +144,60 @@ INDEPENDENT = {
 }
 
 
+def _extra_fig4(ns):
+    # headline: exact stability degree at the paper's k_I, held against a 200-pair model
+    from flexarm.control.plant import truncated_plant
+    from flexarm.control.stability import stability_degree
+
+    assert ns["SD_PAPER"] == pytest.approx(stability_degree(truncated_plant(0.4, 200), 7.533).value, abs=1e-6)
+    assert len(ns["visualize"]().axes) == 2
+
+
+def _extra_fig2(ns):
+    from flexarm.analysis.minphase import K_LIMIT
+
+    assert round(ns["six_pair_first_breakaway"], 3) == 15.449
+    assert round(ns["exact_first_breakaway"], 6) == 15.418206
+    assert ns["minimum_phase_k_max"] == K_LIMIT
+    assert int(np.sum(~np.isfinite(ns["locus"].exact_beta))) == 0
+    assert len(ns["visualize"]().axes) == 2
+
+
+def _extra_fig5(g):
+    from flexarm import paper, static_solution
+
+    s = static_solution(1.0)
+    assert g["final_values"]["theta"] == pytest.approx(s.theta, rel=1e-9)
+    assert round(g["final_values"]["vxx0"], 3) == pytest.approx(paper.FINAL_VALUES["vxx0"])
+    assert g["min_contact_force"] < -0.05  # the contact force dips below zero (Sec. 3 does not mention it)
+    assert g["product_vs_modal"][4]["lambda"] < 5e-3  # N = 4 products vs exact, lambda
+    assert len(g["visualize"]().axes) == 3
+    assert len(g["visualize_products"]().axes[0].lines) == 7  # 3 signals x (vs exact, vs N + 1) + the threshold
+
+
+def _extra_fig6(g):
+    from flexarm import static_solution
+
+    assert g["FIG6_READING"] == "smooth"
+    assert g["theta_final"] == pytest.approx(static_solution(1.0).theta, abs=1e-5)
+    mins = g["input_step_min_lambda"]
+    assert mins[256] < mins[16] < 0  # input-step reading: lambda < 0 and N-dependent
+    assert all(conv for _, conv in g["convergence"]["smooth"].values())
+    assert len(g["visualize"]().axes) >= 3  # panels (a)-(c)
+    assert len(g["visualize_input_step"]().axes[0].lines) == 3  # lambda(t) for N = 16, 64, 256
+
+
+#: script stem -> more checks of its results (each script runs once, here; tests/conftest.py)
+EXTRA = {
+    "fig4_gain_root_locus": _extra_fig4,
+    "fig2_zeros_root_locus": _extra_fig2,
+    "fig5_force_regulation": _extra_fig5,
+    "fig6_disturbance_rejection": _extra_fig6,
+}
+
+
 def test_examples_found():
-    assert {p.stem for p in EXAMPLES} >= set(INDEPENDENT), "examples/ is missing scripts this test knows"
+    assert {p.stem for p in EXAMPLES} >= set(INDEPENDENT) | set(EXTRA), "examples/ is missing scripts this test knows"
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
@@ -166,6 +218,8 @@ def test_example(path, tmp_path, monkeypatch):
         fn, rtol = INDEPENDENT[path.stem]
         ref = fn()
         assert value == pytest.approx(ref, rel=rtol, abs=1e-300), f"{head['name']}: {value!r} vs independent {ref!r}"
+    if path.stem in EXTRA:
+        EXTRA[path.stem](ns)
     out = ns["visualize"]()
     fig = getattr(out, "figure", out) if not hasattr(out, "savefig") else out
     assert hasattr(fig, "savefig") and fig.axes, f"{path.name}: visualize() must return a Figure (or Axes) with axes"

@@ -2,8 +2,6 @@
 
 import json
 import math
-import runpy
-from pathlib import Path
 
 import mpmath as mp
 import numpy as np
@@ -26,8 +24,6 @@ from flexarm.analysis.minphase import (
 from flexarm.model.roots import breakaway_values, clamped_pinned_roots, force_zero_roots, output_zero_roots
 from flexarm.model.special import output_zero_function, terms_real
 from flexarm.validation import InputError
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_breakaways_solve_the_2x2_system():
@@ -238,13 +234,3 @@ def test_cli_rootlocus_zeros(run_cli, tmp_path):
     bad = tmp_path / "fig2.txt"
     code, out, err = run_cli("rootlocus", "zeros", "--out", bad)
     assert code == 2 and not bad.exists()
-
-
-def test_example_fig2():
-    ns = runpy.run_path(str(ROOT / "examples" / "fig2_zeros_root_locus.py"))
-    assert round(ns["six_pair_first_breakaway"], 3) == 15.449
-    assert round(ns["exact_first_breakaway"], 6) == 15.418206
-    assert ns["minimum_phase_k_max"] == K_LIMIT
-    assert int(np.sum(~np.isfinite(ns["locus"].exact_beta))) == 0
-    fig = ns["visualize"]()
-    assert len(fig.axes) == 2

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import runpy
-from pathlib import Path
 
 import mpmath as mp
 import numpy as np
@@ -20,8 +18,6 @@ from flexarm.control.poles import closed_loop_poles, high_mode_study
 from flexarm.control.regime import K_MINIMUM_PHASE, k_regime
 from flexarm.control.stability import stability_degree
 from flexarm.fileio import json_ready
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.mark.parametrize("k", [0.4, 0.0, -2.0, 0.45])
@@ -216,15 +212,6 @@ def test_cli_closedloop(run_cli, tmp_path):
     assert fig.stat().st_size > 1000
     code, out, err = run_cli("rootlocus", "gain", "--k", "0.4", "--out", tmp_path / "bad.txt", "--points", "3")
     assert code == 2 and not (tmp_path / "bad.txt").exists()
-
-
-def test_example_fig4():
-    ns = runpy.run_path(str(ROOT / "examples" / "fig4_gain_root_locus.py"))
-    # headline: exact stability degree at the paper's k_I, held against a 200-pair model
-    tp = truncated_plant(0.4, 200)
-    assert ns["SD_PAPER"] == pytest.approx(stability_degree(tp, 7.533).value, abs=1e-6)
-    fig = ns["visualize"]()
-    assert len(fig.axes) == 2
 
 
 def test_grid_equals_pointwise():

@@ -70,13 +70,6 @@ def _parse(path):
     return p
 
 
-@pytest.fixture(scope="module")
-def quick_report(tmp_path_factory):
-    out = tmp_path_factory.mktemp("rep") / "report"
-    code = _run("--out", out, "--quick")
-    return code, out, json.loads((out / "results.json").read_text())
-
-
 # ---------------------------------------------------------------------------
 # the report's content
 # ---------------------------------------------------------------------------
@@ -512,7 +505,12 @@ def test_failing_step_is_isolated(tmp_path, monkeypatch, capsys):
     def boom(ctx):
         raise RuntimeError("simulated failure in the breakaway step")
 
-    monkeypatch.setattr(steps.STEPS.get("breakaway"), "func", boom)
+    # the steps before and after the failing one (the whole study is checked by the quick_report tests)
+    small = StepList()
+    for name in ("arm", "table1", "breakaway", "final_values"):
+        st = steps.STEPS.get(name)
+        small.add(st.name, st.title, needs=st.needs)(boom if name == "breakaway" else st.func)
+    monkeypatch.setattr(steps, "STEPS", small)
     out = tmp_path / "report"
     code = _run("--out", out, "--quick")
     err = capsys.readouterr().err

@@ -179,13 +179,13 @@ def test_term_convolution_matches_quadrature(re, im, zr, zi, m, t0, tt):
     term = Term(1.0, t0, m, complex(zr, zi))
     ref = ExpPolyReference((term,))
     got = mode_response(np.array([p]), ref, np.array([0.0, tt]), 1.0)[0, 1]
-    mp.mp.dps = 30
+    mp.mp.dps = 20  # Gauss-Legendre at 20 digits on pieces of ~3 radians: the reference to ~1e-25
     if tt <= t0:
         assert got == 0
         return
     f = lambda s: mp.exp(mp.mpc(p) * (tt - s)) * (s - t0) ** m * mp.exp(mp.mpc(term.rate) * (s - t0))  # noqa: E731
-    n = max(2, int(abs(im) * (tt - t0)))
-    want = complex(mp.quad(f, mp.linspace(t0, tt, n + 1)))
+    n = max(2, int(abs(im) * (tt - t0) / 3))
+    want = complex(mp.quad(f, mp.linspace(t0, tt, n + 1), method="gauss-legendre"))
     assert abs(got - want) <= 1e-11 * max(abs(want), 1e-3)
 
 

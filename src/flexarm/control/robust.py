@@ -48,6 +48,7 @@ tends to 0. See :class:`RobustPlant.tail`.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -547,11 +548,17 @@ def _lambertw_real(x):
     return np.where(np.isfinite(x), out, np.inf)
 
 
+@functools.lru_cache(maxsize=256)
 def _perturbed_frequencies(count: int, deps: float) -> np.ndarray:
-    """``w_m = beta_m^2``, beta_m the m-th positive root of ``D = 2S - d_eps beta^3 R`` (m = 1..count)."""
+    """``w_m = beta_m^2``, beta_m the m-th positive root of ``D = 2S - d_eps beta^3 R`` (m = 1..count).
+
+    Remembered (read-only) by ``(count, d_eps)``: plants that differ only in damping, delay or sensor gains
+    (a damping threshold, a Monte Carlo over gains) share them."""
     m = np.arange(1, count + 1, dtype=float)
     if deps == 0:
-        return (m * np.pi) ** 2
+        w = (m * np.pi) ** 2
+        w.flags.writeable = False
+        return w
     c = clamped_pinned_values(count)
     if deps > 0:
         lo = np.concatenate([[0.0], c[:-1]]) if count > 1 else np.array([0.0])
@@ -572,7 +579,9 @@ def _perturbed_frequencies(count: int, deps: float) -> np.ndarray:
         return D, D / dD
 
     beta = newton_bracketed(fun, lo, hi, b, sign_lo)
-    return beta * beta
+    w = beta * beta
+    w.flags.writeable = False
+    return w
 
 
 def _real_root(deps: float) -> float:
