@@ -90,33 +90,15 @@ def relative_residual(plant, s, ki):
 
 
 def newton(plant, ki, s, *, maxstep=None, maxiter=40, real=None, tol=_NEWTON_TOL):
-    """Vectorised Newton on chi; returns (s, converged). ``real`` marks roots kept on the real axis."""
-    s = np.array(s, dtype=complex, copy=True)
-    conv = np.zeros(s.shape, bool)
-    active = np.arange(s.size)
-    for _ in range(maxiter):
-        if active.size == 0:
-            break
-        sa = s[active]
-        chi, dchi, _, _ = characteristic(plant, sa, ki, derivative=True)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = chi / dchi
-        bad = ~np.isfinite(step)
-        step[bad] = 0.0
-        if maxstep is not None:
-            ms = maxstep[active]
-            big = np.abs(step) > ms
-            step[big] *= ms[big] / np.abs(step[big])
-        sn = sa - step
-        if real is not None:
-            ra = real[active]
-            sn[ra] = sn[ra].real
-        s[active] = sn
-        done = (np.abs(step) <= tol * np.maximum(1.0, np.abs(sn))) & ~bad
-        conv[active[done]] = True
-        stop = done | bad
-        active = active[~stop]
-    return s, conv
+    """Vectorised Newton on chi; returns (s, converged). ``real`` marks roots kept on the real axis.
+
+    The iteration of :func:`flexarm.control.batch.newton_batch` (per element: a step limited to
+    ``maxstep``, stopped at ``|step| <= tol max(1, |s|)``), on the plant's :func:`characteristic`.
+    """
+    from .batch import newton_batch
+
+    return newton_batch(lambda idx, z, k: characteristic(plant, z, k, derivative=True), s, ki, maxstep=maxstep,
+                        maxiter=maxiter, real=real, tol=tol)
 
 
 # ---------------------------------------------------------------------------

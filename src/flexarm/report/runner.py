@@ -20,7 +20,6 @@ previous report did not write) is refused, never overwritten.
 
 from __future__ import annotations
 
-import csv
 import ctypes
 import ctypes.util
 import datetime as _dt
@@ -31,7 +30,6 @@ import multiprocessing
 import os
 import pickle
 import platform
-import re
 import shutil
 import sys
 import time
@@ -39,13 +37,13 @@ import traceback
 import uuid
 import warnings
 from concurrent.futures import Future, ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
-from ..model.arm import PAPER_ARM, Arm
-from .claims import FINDING, VERDICTS, Claim
 from ..fileio import json_ready
+from ..model.arm import PAPER_ARM, Arm
 from ..validation import InputError
+from .claims import FINDING, VERDICTS, Claim
 from .step import Context, Plot, Step, StepRecord, StepResult, Table, _check_name
 
 __all__ = [
@@ -216,24 +214,32 @@ def run_steps(ctx: Context, steps, *, progress: bool = True, lanes: int | None =
     units = _units(steps)
     if lanes is None:
         lanes = 2 if (os.cpu_count() or 1) > 1 and "fork" in multiprocessing.get_all_start_methods() else 1
-    display = _Progress(len(steps)) if progress else None
+    display = None
+
+    def show():  # the progress display starts after every fork (its thread must not be forked)
+        nonlocal display
+        if progress:
+            display = _Progress(len(steps))
+        return display
+
     try:
         with remembered_roots():  # the steps share the roots they ask for more than once
             if lanes > 1 and len(units) > 1:
-                records = _run_lanes(ctx, steps, units, display)
+                records = _run_lanes(ctx, steps, units, show)
             else:
-                records = _run_here(ctx, steps, display)
+                records = _run_here(ctx, steps, show)
     finally:
         if display:
             display.stop()
     return records
 
 
-def _run_here(ctx: Context, steps, display) -> list:
+def _run_here(ctx: Context, steps, show) -> list:
     """Every step in this process, the figures drawn beside (:class:`_Renderer`)."""
     seen_claims: dict = {}
     records = []
     renderer = _Renderer()
+    display = show()
     try:
         for st in steps:
             rec = StepRecord(st.name, st.title, section=st.section)
@@ -335,13 +341,15 @@ def _take(counter, n):
     return u if u < n else None
 
 
-def _run_lanes(ctx: Context, steps, units, display) -> list:
+def _run_lanes(ctx: Context, steps, units, show) -> list:
     """Two lanes (this process and a forked worker) take the units from a shared counter."""
     mp = multiprocessing.get_context("fork")
     counter = mp.Value("i", 0)
     results = mp.Queue()
-    worker = mp.Process(target=_lane, args=(ctx, steps, units, counter, results), daemon=True)
+    # not a daemon: a step may start processes of its own; stopped in the finally below in any case
+    worker = mp.Process(target=_lane, args=(ctx, steps, units, counter, results))
     worker.start()
+    display = show()
     got: dict = {}
     try:
         while True:
