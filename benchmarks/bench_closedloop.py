@@ -1,7 +1,8 @@
 """Closed-loop poles and stability-degree grids: flexarm (exact) vs numpy eigenvalues and mpmath.findroot.
 
-Targets: all closed-loop poles in |s_hat| <= 2000 in under 1 s; a 50 x 50 (k, k_I) grid of
-stability degrees in under 30 s on the 2-core machine. Peers, timed in the same run:
+Targets: all closed-loop poles in |s_hat| <= 2000 in at most 10 ms; a 50 x 50 (k, k_I) grid of exact
+stability degrees (``stability_degree_grid``: all points at once) faster than the 20-pair eigenvalue grid.
+Peers, timed in the same run:
   * numpy.linalg.eigvals of the equivalent N-mode state-space model (Eq. 26 truncation; 2N+1 states)
     -- same number of poles in the region (N = 14) and a large model (N = 400), with its error;
   * mpmath.findroot (double precision) polishing the same poles of the exact equation from flexarm's
@@ -80,8 +81,8 @@ def main():
                  "peer_s": t_grid_tr, "ratio_peer_over_flexarm": t_grid_tr / t_grid,
                  "peer_max_error": float(np.max(np.abs(grid_tr - grid)))})
     report("closedloop", rows, notes=(
-        f"targets: poles in |s_hat| <= 2000 < 1 s (measured {t_flex:.4f} s, {len(exact)} upper-half poles, "
-        f"count {cl.count_check['winding_number']}); 50x50 grid < 30 s (measured {t_grid:.2f} s, "
+        f"targets: poles in |s_hat| <= 2000 <= 10 ms (measured {t_flex * 1e3:.2f} ms, {len(exact)} upper-half poles, "
+        f"count {cl.count_check['winding_number']}); 50x50 grid faster than the 20-pair peer (measured {t_grid:.2f} s, "
         f"k in [-1, 0.45], k_I in [0.5, 30]; grid vs point-by-point max diff {spot:.1e}); "
         "peer_max_error = distance of the peer's poles / stability "
         "degrees from the exact ones"))

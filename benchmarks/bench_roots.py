@@ -1,6 +1,6 @@
 """Root finding: flexarm vs mpmath.findroot on the same roots at the same tolerance.
 
-Target: 10,000 roots of N(beta, 0.4) in under 50 ms, at least 100x
+Target: 10,000 roots of N(beta, 0.4) in at most 10 ms, at least 100x
 faster than mpmath per root.
 """
 
@@ -59,7 +59,7 @@ def main():
         fn()
         rows.append({"case": name, "flexarm_s": best_of(fn, repeat=7), "flexarm_per_root_s": best_of(fn, 3) / count,
                      "mpmath_per_root_s": float("nan"), "ratio_per_root": float("nan"), "max_rel_diff": float("nan")})
-    report("roots", rows, notes=f"target: 10000 roots < 0.05 s (measured {t_flex:.4f} s); "
+    report("roots", rows, notes=f"target: 10000 roots <= 10 ms (measured {t_flex * 1e3:.2f} ms); "
            f">= 100x faster per root than mpmath (measured {per_mp / per_flex:.0f}x)")
 
 

@@ -209,7 +209,9 @@ def run_steps(ctx: Context, steps, *, progress: bool = True, lanes: int | None =
     everything here, with the figures drawn in a second process (:class:`_Renderer`).
     """
     from ..model.roots import remembered_roots
+    from ..study.runner import keep_freed_memory
 
+    keep_freed_memory()  # before the second lane is forked: both keep their temporaries' memory
     steps = list(steps)
     units = _units(steps)
     if lanes is None:

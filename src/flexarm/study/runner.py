@@ -43,7 +43,7 @@ from .spec import StudySpec
 from .store import chunk_path, concat_tables, parquet_bytes, prepare_out, write_manifest
 
 __all__ = ["DEFAULT_PROCESSES", "LOCAL_STARTUP_S", "MAX_TASK_POINTS", "MAX_TASK_S", "MIN_TASK_S", "PILOT_POINTS",
-           "PILOT_S",
+           "PILOT_S", "keep_freed_memory",
            "SweepError", "SweepPointError", "TASKS_PER_WORKER", "plan_tasks", "run_chunk", "run_chunks", "run_study"]
 
 #: a pilot task in this process is grown until it takes this long (seconds): the measured cost per point
@@ -102,6 +102,7 @@ def run_chunks(chunks, metrics=(), options=None, varied=()) -> list:
     evaluated one by one, and a chunk with a failing point returns the :class:`SweepPointError` naming
     it (the other chunks their columns).
     """
+    keep_freed_memory()
     cols = {name: np.concatenate([np.asarray(c[2][name], dtype=float) for c in chunks]) for name in COLUMNS}
     group = np.concatenate([np.full(len(c[2]["k"]), c[0]) for c in chunks])
     try:
@@ -144,6 +145,36 @@ def run_chunks(chunks, metrics=(), options=None, varied=()) -> list:
             table[c] = np.array(vals, dtype=object if isinstance(vals[0] if vals else 0.0, str) else None)
         out.append((chunk, table))
     return out
+
+
+_MALLOC_TUNED = [False]
+
+
+def keep_freed_memory() -> None:
+    """glibc: keep freed memory for reuse (trim and mmap thresholds of 256 and 64 MB), once per process.
+
+    The batched computations allocate many temporary arrays of a few MB; by default glibc maps each
+    from the system and unmaps it again (and Dask starts its workers with ``MALLOC_TRIM_THRESHOLD_=65536``),
+    so every one is faulted in anew: a 6000-sample Monte Carlo took 2.4x longer in this process and
+    2-3x longer in a Dask worker than with the memory kept for reuse. Called by the study's tasks and
+    the report's runner; nothing happens without glibc.
+    """
+    if _MALLOC_TUNED[0]:
+        return
+    _MALLOC_TUNED[0] = True
+    try:
+        import ctypes
+        import ctypes.util
+
+        name = ctypes.util.find_library("c")
+        if not name or "libc" not in name:
+            return
+        libc = ctypes.CDLL(name)
+        if hasattr(libc, "mallopt"):
+            libc.mallopt(-1, 256 * 1024 * 1024)  # M_TRIM_THRESHOLD
+            libc.mallopt(-3, 64 * 1024 * 1024)  # M_MMAP_THRESHOLD
+    except (OSError, AttributeError, ValueError):  # pragma: no cover - not glibc
+        pass
 
 
 def timed_run_chunks(chunks, metrics=(), options=None, varied=()):
