@@ -56,7 +56,6 @@ class _Family:
         self.cut = f([p.omega_cut for p in plants], dtype=float)
         self.damped = np.isfinite(self.cut)
         self._w = np.zeros((self.P, 0))
-        self._needed_cache = {}
         self.max_modes = np.where(self.damped, 0, TAIL_NMAX + 10).astype(np.int64)
         d = np.flatnonzero(self.damped)
         if d.size:
@@ -181,21 +180,67 @@ class _Family:
             out = v if out is None else np.minimum(out, v)
         return out
 
-    def _grid(self, idx, beta_from):
-        """``RobustPlant._grid`` per plant as a masked (plants, n) array (n: the longest grid)."""
+    def _rest_bound(self, idx, K, beta):
+        """Lower bound of the profile at every grid point ``>= beta`` (per plant): the margin and the first-order
+        decay shrink beyond it, the damping term grows (``-inf`` where no bound is known)."""
+        Kg = K * self.g[idx]
+        ke = self.keff[idx]
+        x = 0.5 * np.abs(self.deps[idx]) * beta * beta * beta
+        with np.errstate(divide="ignore", invalid="ignore"):
+            marg = (6.0 + 4.0 * Kg) / beta
+            # |x| >= 1: |(1 - 2x)/r^2| <= 3/|x|, 1/r <= 1/|x|; dI = 0: the decay k_I g c of each parity, constant
+            dmax = np.where(self.deps[idx] == 0, Kg * (np.abs(1.0 - ke) + np.abs(ke)) * 2.0,
+                            Kg * (3.0 * np.abs(1.0 - ke) + np.abs(ke)) / x)
+            d0 = np.where(self.deps[idx] == 0, np.minimum(K * self.g[idx] * (1.0 - 2.0 * ke), K * self.g[idx]), -np.inf)
+            zw = 0.5 * self.c[idx] * beta**4
+            bound = np.where(self.deps[idx] == 0, d0 - marg * np.abs(dmax) * 0.5, -(1.0 + marg) * dmax) + zw
+        ok = (beta >= 3.0 * Kg) & ((self.deps[idx] == 0) | (x >= 1.0)) & np.isfinite(bound)
+        return np.where(ok, bound - 1e-6 * np.abs(bound), -np.inf)
+
+    def _scan(self, idx, K, beta_from, best=None):
+        """The minimum of the profile on each plant's grid from ``beta_from`` (and, with ``best``, the last grid point
+        below it and the first point of the minimum), evaluated in blocks of 128 points until :meth:`_rest_bound`
+        shows that the rest of the grid can change neither. Returns ``(L, beta_last_bad, beta_argmin)``."""
+        n = idx.size
+        L = np.full(n, np.inf)
+        at_min = np.full(n, np.nan)
+        last_bad = np.full(n, np.nan)
+        alive = np.arange(n)
         cut = self.cut[idx]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            # the grid is increasing: its points <= sqrt(omega_cut) are a prefix
-            n = np.where(np.isfinite(cut), np.searchsorted(_GRID, np.sqrt(cut) / beta_from, side="right"),
-                         _GRID.size)
-        width = max(int(n.max()), 1) if n.size else 1
-        g = beta_from[:, None] * _GRID[None, :width]
-        # the same comparison as the plant's (beta_from * ratio <= sqrt(cut)) decides the last point
-        with np.errstate(invalid="ignore"):
-            mask = ~np.isfinite(cut)[:, None] | (g <= np.sqrt(cut)[:, None])
-        empty = ~mask.any(axis=1)
-        mask[empty, 0] = True  # an empty grid is [beta_from]
-        return g, mask
+        with np.errstate(invalid="ignore", divide="ignore"):  # past the last point <= sqrt(omega_cut): no more
+            stop = np.where(np.isfinite(cut), np.searchsorted(_GRID, np.sqrt(cut) / beta_from, side="right") + 1,
+                            _GRID.size)
+        for lo in range(0, _GRID.size, 128):
+            alive = alive[stop[alive] > lo]
+            if alive.size == 0:
+                break
+            hi = min(lo + 128, _GRID.size)
+            ii = idx[alive]
+            g = beta_from[alive, None] * _GRID[None, lo:hi]
+            with np.errstate(invalid="ignore"):  # the plant's own test of each point
+                valid = ~np.isfinite(cut[alive])[:, None] | (g <= np.sqrt(cut[alive])[:, None])
+            if lo == 0:
+                valid[:, 0] = True  # the first point, beta_from (a grid with no point below the cut is [beta_from])
+            v = np.where(valid, self._profile(ii[:, None], K[alive][:, None], g), np.inf)
+            j = np.argmin(v, axis=1)
+            vm = v[np.arange(alive.size), j]
+            new = vm < L[alive]
+            at_min[alive[new]] = g[np.flatnonzero(new), j[new]]
+            L[alive] = np.minimum(L[alive], vm)
+            if best is not None:
+                bad = v < best[alive, None]
+                has = bad.any(axis=1)
+                lastc = bad.shape[1] - 1 - np.argmax(bad[:, ::-1], axis=1)
+                rows = np.flatnonzero(has)
+                last_bad[alive[rows]] = g[rows, lastc[rows]]
+            if hi >= _GRID.size:
+                break
+            rest = self._rest_bound(ii, K[alive], beta_from[alive] * _GRID[hi])
+            done = rest > L[alive]
+            if best is not None:
+                done &= rest >= best[alive]
+            alive = alive[~done]
+        return L, last_bad, at_min
 
     def _beyond_cut(self, idx, K):
         with np.errstate(divide="ignore"):
@@ -213,45 +258,28 @@ class _Family:
         b = np.where(damped, self._beyond_cut(idx, K), np.inf)
         inf[beyond], cutk[beyond] = b[beyond], True
         rest = np.flatnonzero(~beyond)
-        for lo in range(0, rest.size, 2000):  # bounded memory: 2000 plants x 3000 grid points at a time
-            r = rest[lo:lo + 2000]
-            ii = idx[r]
-            b0 = np.maximum(np.sqrt(first[r]), (m_from[r] - 0.75) * math.pi)
-            grid, mask = self._grid(ii, b0)
-            prof = self._profile(ii[:, None], K[r][:, None], grid)
-            L = np.min(np.where(mask, prof, np.inf), axis=1)
-            dm = damped[r]
-            bb = b[r]
+        if rest.size:
+            ii = idx[rest]
+            b0 = np.maximum(np.sqrt(first[rest]), (m_from[rest] - 0.75) * math.pi)
+            L = self._scan(ii, K[rest], b0)[0]
+            dm = damped[rest]
+            bb = b[rest]
             use_cut = dm & (bb < L)
             lim_ok = ~dm & (L >= 0.0)  # dI != 0 undamped: the decay rates tend to 0
-            inf[r] = np.where(use_cut, bb, np.where(lim_ok, 0.0, L))
-            att[r] = ~use_cut & ~lim_ok
-            cutk[r] = use_cut
+            inf[rest] = np.where(use_cut, bb, np.where(lim_ok, 0.0, L))
+            att[rest] = ~use_cut & ~lim_ok
+            cutk[rest] = use_cut
         return inf, att, cutk
 
     def tail_modes_needed(self, idx, K, best):
-        """``RobustPlant.tail_modes_needed`` (no delay, not sensor-only) per plant (the profile on the grid from
-        pi does not depend on ``best``: computed once per plant and gain)."""
-        out = np.zeros(idx.size, np.int64)
-        for lo in range(0, idx.size, 2000):
-            sl = slice(lo, lo + 2000)
-            ii = idx[sl]
-            key = (ii.tobytes(), np.asarray(K[sl]).tobytes())
-            if key not in self._needed_cache:
-                grid, mask = self._grid(ii, np.full(ii.size, math.pi))
-                prof = np.where(mask, self._profile(ii[:, None], K[sl][:, None], grid), np.inf)
-                self._needed_cache = {key: (grid, prof)}
-            grid, prof = self._needed_cache[key]
-            bad = prof < best[sl][:, None]
-            anyb = bad.any(axis=1)
-            last = grid.shape[1] - 1 - np.argmax(bad[:, ::-1], axis=1)
-            amin = np.argmin(prof, axis=1)
-            rows = np.arange(ii.size)
-            b = np.minimum(grid[rows, last] * 1.01, 2.0 * grid[rows, amin])
-            m = np.ceil(b / math.pi).astype(np.int64) + 2
-            n = np.minimum(np.minimum(self.n_real[ii] + m, TAIL_NMAX), self.max_modes[ii])
-            out[sl] = np.where(anyb, n, self.n_real[ii] + 2)
-        return out
+        """``RobustPlant.tail_modes_needed`` (no delay, not sensor-only) per plant."""
+        _, last, at_min = self._scan(idx, K, np.full(idx.size, math.pi), best)
+        anyb = np.isfinite(last)
+        with np.errstate(invalid="ignore"):
+            b = np.minimum(last * 1.01, 2.0 * at_min)
+            m = np.where(anyb, np.ceil(b / math.pi), 0).astype(np.int64) + 2
+        n = np.minimum(np.minimum(self.n_real[idx] + m, TAIL_NMAX), self.max_modes[idx])
+        return np.where(anyb, n, self.n_real[idx] + 2)
 
 
 def _frequencies(count, deps):
