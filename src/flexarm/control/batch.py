@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.special import REDUCED_SERIES, SERIES_RADIUS, terms
+from ..model.special import REDUCED_SERIES, SERIES_RADIUS
 from .certificate import yu_lens_modes, yu_tail_certificate
 from .highmodes import TAIL_NMAX
 
@@ -133,18 +133,6 @@ def _chi_series(s, k, K, l, derivative=False):
     dnum = ((1.0 - k) * _horner(_DSER["Pr"], z) + k * _horner(_DSER["Qr"], z)) * dz
     dden = 2.0 * l * _horner(_DSER["Sr"], z) * dz
     return chi, den + s * dden + K * l * dnum, l * num
-
-
-def yu_residual(s, k, K, l):
-    """``|chi| / (|s den| + K l |num|)``, the residual of :func:`flexarm.control.continuation.relative_residual`."""
-    beta = np.sqrt(-1j * np.asarray(s, dtype=complex))
-    t = terms(beta)
-    scale = np.exp(-t.log_scale)
-    num = 2.0 * scale + (1.0 - k) * t.Pr2 + k * t.Qr2
-    den = 2.0 * l * t.Sr
-    with np.errstate(divide="ignore", invalid="ignore"):
-        r = np.abs(s * den + K * l * num) / (np.abs(s * den) + K * l * np.abs(num))
-    return np.where(np.isfinite(r), r, np.inf)
 
 
 # ---------------------------------------------------------------------------

@@ -31,6 +31,7 @@ from .roots import (
     force_pole_roots,
     force_zero_roots,
     output_zero_roots,
+    output_zero_roots_many,
     pinned_roots,
 )
 from .static import StaticSolution, static_solution
@@ -72,6 +73,7 @@ __all__ = [
     "force_zero_roots",
     "load_arm",
     "output_zero_roots",
+    "output_zero_roots_many",
     "pinned_roots",
     "static_solution",
     "table1",
