@@ -406,33 +406,57 @@ def run_study(spec: StudySpec, out=None, *, executor: str = "dask", scheduler: s
                     return client.submit(timed_run_chunks, [chunk_args(c) for c in task], metrics, options,
                                          spec.varied, key=f"flexarm-sweep-{h}-{task[0]}-{task[-1]}-{run}", pure=False)
 
-                size = 1 if (cost is None and not task_points) else 0  # no pilot yet: on the cluster itself
-                while queue and size:
-                    tk, queue = queue[:size], queue[size:]
-                    try:
-                        r, sec = submit(tk).result()
-                        collect(r)
-                    except Exception as e:  # a worker died, a cancelled task, ...
-                        failures.extend(SweepPointError(f"chunk {c}: {type(e).__name__}: {e}", c) for c in tk)
-                        break
-                    pts = sum(chunk_points[c] for c in tk)
-                    cost = sec / max(1, pts)
-                    size = 0 if sec >= PILOT_S else 4 * size
-                tasks = (_fixed_tasks(queue, chunk_points, task_points) if task_points else
-                         plan_tasks(queue, chunk_points, cost if cost is not None else 1e-3, max(1, nwk)))
-                info.update(tasks=len(tasks))
-                futs = {submit(t): t for t in tasks}
+                pending: dict = {}
+                done_chunks = as_completed([], loop=client.loop)
+                n_tasks = [0]
+
+                def put(tk):
+                    fut = submit(tk)
+                    pending[fut] = tk
+                    done_chunks.add(fut)
+                    n_tasks[0] += 1
+
+                def plan_rest():
+                    nonlocal queue
+                    tasks = (_fixed_tasks(queue, chunk_points, task_points) if task_points else
+                             plan_tasks(queue, chunk_points, cost if cost is not None else 1e-3, max(1, nwk)))
+                    queue = []
+                    for t in tasks:
+                        put(t)
+
+                planned = cost is not None or bool(task_points)
+                if planned:
+                    plan_rest()
+                else:  # no cost measured yet: a pilot task on every worker, each growing until one takes PILOT_S
+                    for _ in range(max(1, nwk)):
+                        if queue:
+                            put(queue[:1])
+                            queue = queue[1:]
                 try:
-                    for fut in as_completed(list(futs), loop=client.loop):
-                        tk = futs[fut]
+                    for fut in done_chunks:
+                        tk = pending.pop(fut)
+                        sec = None
                         try:
-                            collect(fut.result()[0])
+                            r, sec = fut.result()
+                            collect(r)
                         except Exception as e:  # a worker died, a cancelled task, ...
                             failures.extend(SweepPointError(f"chunk {c}: {type(e).__name__}: {e}", c) for c in tk)
+                        if planned or not queue:
+                            continue
+                        if sec is not None:
+                            cost = sec / max(1, sum(chunk_points[c] for c in tk))
+                            if sec < PILOT_S:  # this worker's next pilot task: 4 times larger
+                                n4 = 4 * len(tk)
+                                put(queue[:n4])
+                                queue = queue[n4:]
+                                continue
+                        plan_rest()  # the cost is known (or a pilot failed): the rest, sized from it
+                        planned = True
                 except BaseException:
-                    for fut in futs:
+                    for fut in pending:
                         fut.cancel()
                     raise
+                info.update(tasks=n_tasks[0])
             finally:
                 if own:
                     client.close()
