@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from ..model.roots import clamped_pinned_values, newton_bracketed
-from ..model.special import beta_from_shat, terms, terms_real
+from ..model.special import SERIES_RADIUS, beta_from_shat, terms, terms_real
 from ..model.transfer import reduced_derivatives
 from .batch import _conjugate_closed, _first_minimum, _pairs, continuation_batch, newton_batch, yu_stability_degrees
 from .highmodes import TAIL_NMAX
@@ -66,8 +66,8 @@ class _Family:
     def omega(self, idx, m):
         """``w_m`` of the oscillatory modes m (1-based) of plants idx (all plants' frequencies at once)."""
         need = int(np.max(m)) if np.size(m) else 0
-        if need > self._w.shape[1]:
-            self._w = _frequencies(max(need, 64, 2 * self._w.shape[1]), self.deps)
+        if need > self._w.shape[1]:  # each mode's value does not depend on how many are computed
+            self._w = _frequencies(max(need, 2 * self._w.shape[1]), self.deps)
             for i, p in enumerate(self.plants):  # the plants' own caches agree (fallbacks use them)
                 p._cache["omega"] = self._w[i]
         return self._w[idx, np.asarray(m) - 1]
@@ -116,25 +116,22 @@ class _Family:
 
     # -- the transfer function ---------------------------------------------------------
     def _num_den(self, idx, s, derivative):
-        """``RobustPlant.num_den`` (no delay) with per-element parameters."""
+        """``RobustPlant.num_den`` (no delay) with per-element parameters (:func:`_reduced`: the same functions)."""
         s = np.asarray(s, dtype=complex)
         c = self.c[idx]
         damped = c > 0
         wsq = np.sqrt(1.0 + c * s)
         se = np.where(damped, s / wsq, s)
         dse = np.where(damped, (1.0 + 0.5 * c * s) / wsq**3, 1.0)
-        beta = beta_from_shat(se)
-        t = terms(beta)
-        scale = np.exp(-t.log_scale)
+        t, d = _reduced(se, derivative)
         ke, g, de, l = self.keff[idx], self.g[idx], self.deps[idx], self.l[idx]
         z2 = se * se
-        num = g * (2.0 * scale + (1.0 - ke) * t.Pr2 + ke * t.Qr2)
-        den = 2.0 * l * (t.Sr + 0.5 * de * z2 * t.Rr)
+        num = g * (2.0 * t["scale"] + (1.0 - ke) * t["Pr2"] + ke * t["Qr2"])
+        den = 2.0 * l * (t["Sr"] + 0.5 * de * z2 * t["Rr"])
         if not derivative:
             return num, den
-        d = reduced_derivatives(se, beta, t, scale)
         dnum = g * ((1.0 - ke) * d["Pr"] + ke * d["Qr"]) * dse
-        dden = 2.0 * l * (d["Sr"] + 0.5 * de * (2.0 * se * t.Rr + z2 * d["Rr"])) * dse
+        dden = 2.0 * l * (d["Sr"] + 0.5 * de * (2.0 * se * t["Rr"] + z2 * d["Rr"])) * dse
         return num, den, dnum, dden
 
     def chi(self, idx, s, K):
@@ -280,6 +277,59 @@ class _Family:
             m = np.where(anyb, np.ceil(b / math.pi), 0).astype(np.int64) + 2
         n = np.minimum(np.minimum(self.n_real[idx] + m, TAIL_NMAX), self.max_modes[idx])
         return np.where(anyb, n, self.n_real[idx] + 2)
+
+
+def _cplx(re, im):
+    z = np.empty(np.shape(re), complex)
+    z.real, z.imag = re, im
+    return z
+
+
+def _reduced(s, derivative):
+    """The reduced functions ``S/beta^2, P/beta - 2, Q/beta - 2, R/beta^3`` of :func:`flexarm.model.special.terms`
+    (scaled) at ``beta = sqrt(-j s)`` and, with ``derivative``, their s-derivatives of
+    :func:`flexarm.model.transfer.reduced_derivatives`: the closed forms from four real exponentials and
+    sines for ``|beta| > 2`` (to rounding the same), those functions themselves for ``|beta| <= 2``."""
+    beta = beta_from_shat(s)
+    x, y = beta.real, beta.imag
+    ay = np.abs(y)
+    cy, sy, cx, sx = np.cos(y), np.sin(y), np.cos(x), np.sin(x)
+    e2x, e2y = np.exp(-2.0 * x), np.exp(-2.0 * ay)
+    px, mx, py = 0.5 * (1.0 + e2x), 0.5 * (1.0 - e2x), 0.5 * (1.0 + e2y)
+    my = np.where(y >= 0, -0.5, 0.5) * (1.0 - e2y)
+    chs, shs = _cplx(cy * px, sy * mx), _cplx(cy * mx, sy * px)
+    sns, css = _cplx(sx * py, -cx * my), _cplx(cx * py, sx * my)
+    ex, ey = np.exp(-x), np.exp(-ay)
+    scale = ex * ey
+    P = chs * sns + css * shs
+    R = chs * sns - css * shs
+    S = sns * shs
+    Q = sns * ex + shs * ey
+    with np.errstate(divide="ignore", invalid="ignore"):  # beta = 0 is in the series region
+        b2 = beta * beta
+        b3 = b2 * beta
+        Pr, Qr = P / beta, Q / beta
+        t = {"scale": scale, "Sr": S / b2, "Rr": R / b3, "Pr2": Pr - 2.0 * scale, "Qr2": Qr - 2.0 * scale}
+        d = None
+        if derivative:
+            C = chs * css
+            Qp = css * ex + chs * ey
+            b4 = b2 * b2
+            f = -0.5j
+            d = {"Sr": f * (P / b3 - 2.0 * S / b4), "Pr": f * (2.0 * C / b2 - P / b3),
+                 "Qr": f * (Qp / b2 - Q / b3), "Rr": f * (2.0 * S / b4 - 3.0 * R / (b4 * beta))}
+    small = np.abs(beta) <= SERIES_RADIUS
+    if np.any(small):
+        ts = terms(beta[small])
+        sc = np.exp(-ts.log_scale)
+        for name, v in (("scale", sc), ("Sr", ts.Sr), ("Rr", ts.Rr), ("Pr2", ts.Pr2), ("Qr2", ts.Qr2)):
+            t[name] = np.array(t[name], copy=True) if np.ndim(t[name]) else t[name]
+            t[name][small] = v
+        if derivative:
+            ds = reduced_derivatives(s[small], beta[small], ts, sc)
+            for name in d:
+                d[name][small] = ds[name]
+    return t, d
 
 
 def _frequencies(count, deps):
