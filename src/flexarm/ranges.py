@@ -53,6 +53,7 @@ __all__ = [
     "ROOT_COUNT_RANGE",
     "SAMPLES_RANGE",
     "SEED_RANGE",
+    "TASK_POINTS_RANGE",
     "SIM_KI_RANGE",
     "TABLE1_COUNT_RANGE",
     "REAL_ARM_RANGES",
@@ -173,6 +174,8 @@ SAMPLES_RANGE = Range(1, 1_000_000, integer=True, why="the manifest and the tabl
 CHUNK_SIZE_RANGE = Range(1, 100_000, integer=True, why="one chunk is one task and one Parquet file")
 #: workers of the local Dask cluster
 WORKERS_RANGE = Range(1, 4096, integer=True, why="one process (or thread) each")
+#: points per Dask task of a study (whole chunks)
+TASK_POINTS_RANGE = Range(1, 10_000_000, integer=True, why="a task holds whole chunks of the study")
 #: the seed of a Monte-Carlo study
 SEED_RANGE = Range(0, 2**63 - 1, integer=True, why="numpy's default_rng takes a non-negative integer")
 

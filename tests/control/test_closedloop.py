@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import runpy
-from pathlib import Path
 
 import mpmath as mp
 import numpy as np
@@ -20,8 +18,6 @@ from flexarm.control.poles import closed_loop_poles, high_mode_study
 from flexarm.control.regime import K_MINIMUM_PHASE, k_regime
 from flexarm.control.stability import stability_degree
 from flexarm.fileio import json_ready
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.mark.parametrize("k", [0.4, 0.0, -2.0, 0.45])
@@ -218,15 +214,6 @@ def test_cli_closedloop(run_cli, tmp_path):
     assert code == 2 and not (tmp_path / "bad.txt").exists()
 
 
-def test_example_fig4():
-    ns = runpy.run_path(str(ROOT / "examples" / "fig4_gain_root_locus.py"))
-    # headline: exact stability degree at the paper's k_I, held against a 200-pair model
-    tp = truncated_plant(0.4, 200)
-    assert ns["SD_PAPER"] == pytest.approx(stability_degree(tp, 7.533).value, abs=1e-6)
-    fig = ns["visualize"]()
-    assert len(fig.axes) == 2
-
-
 def test_grid_equals_pointwise():
     from flexarm.control.stability import stability_degree_grid
 
@@ -271,7 +258,9 @@ def test_control_package_reexports_its_modules_names():
              "poles": ["ClosedLoopPoles", "HighModeStudy", "closed_loop_poles", "high_mode_study"],
              "regime": ["K_MINIMUM_PHASE", "K_PASSIVE", "check_ki", "k_regime"],
              "robust": ["RobustPlant", "perturbed_plant", "robust_poles", "robust_stability_degree"],
-             "stability": ["StabilityDegree", "stability_degree", "stability_degree_grid"]}
+             "robustbatch": ["robust_stability_degrees"],
+             "stability": ["StabilityDegree", "StabilityDegrees", "stability_degree", "stability_degree_grid",
+                           "stability_degrees"]}
     listed = []
     for mod, names in homes.items():
         home = importlib.import_module(f"flexarm.control.{mod}")

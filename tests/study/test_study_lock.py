@@ -17,17 +17,22 @@ from flexarm.study.runner import run_study
 from flexarm.study.spec import make_spec
 from flexarm.study.store import LOCK_NAME, StudyLock, chunk_path, chunk_spec_hash, load_result
 
-#: a sweep in its own process whose first point waits for a gate file, so that a second process meets it mid-run
+#: a sweep in its own process whose first points wait for a gate file, so that a second process meets it mid-run
 SLOW_SWEEP = """
 import os, sys, time
 import flexarm.study.runner as runner
-real = runner.evaluate_point
-def gated(point, metrics=(), options=None):
+real, real_batch = runner.evaluate_point, runner.evaluate_points
+def wait():
     t0 = time.time()
     while not os.path.exists(os.environ["GATE"]) and time.time() - t0 < 120:
         time.sleep(0.02)
+def gated(point, metrics=(), options=None):
+    wait()
     return real(point, metrics, options)
-runner.evaluate_point = gated
+def gated_batch(columns, metrics=(), options=None, **kw):
+    wait()
+    return real_batch(columns, metrics, options, **kw)
+runner.evaluate_point, runner.evaluate_points = gated, gated_batch
 from flexarm.cli import main
 sys.exit(main(sys.argv[1:]))
 """

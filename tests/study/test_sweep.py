@@ -144,17 +144,18 @@ def test_resume_after_interruption(tmp_path, monkeypatch, client):
     clean = run_study(spec, executor="serial")
     calls = []
     real = sw.evaluate_point
-    real_chunk = runner.run_chunk
+    real_batch = sw.evaluate_points
+    real_chunks = runner.run_chunks
 
-    def flaky_chunk(chunk, *args, **kwargs):  # a lost worker: the whole chunk fails
-        if chunk == 1:
+    def flaky_chunks(chunks, *args, **kwargs):  # a lost worker: the whole task fails
+        if any(c[0] == 1 for c in chunks):
             raise RuntimeError("simulated worker crash")
-        return real_chunk(chunk, *args, **kwargs)
+        return real_chunks(chunks, *args, **kwargs)
 
-    monkeypatch.setattr(runner, "run_chunk", flaky_chunk)
+    monkeypatch.setattr(runner, "run_chunks", flaky_chunks)
     out = tmp_path / "study"
     with pytest.raises(SweepError) as e:
-        run_study(spec, out, executor="dask", client=client)
+        run_study(spec, out, executor="dask", client=client, task_points=2)  # one chunk per task
     msg = str(e.value)
     assert "simulated worker crash" in msg and "chunk 1" in msg
     assert "--resume" in msg
@@ -163,15 +164,17 @@ def test_resume_after_interruption(tmp_path, monkeypatch, client):
     assert not (out / "results.parquet").exists()
     summ = json.loads((out / "summary.json").read_text())
     assert summ["complete"] is False and summ["n_done"] == 6 and "chunk 1" in summ["failures"][0]
-    monkeypatch.setattr(runner, "run_chunk", real_chunk)
+    monkeypatch.setattr(runner, "run_chunks", real_chunks)
     part = load_result(out)
     assert len(part) == 6 and not part.complete
     # resume (the crash is gone): only the failed chunk is computed
     monkeypatch.setattr(runner, "evaluate_point", real)
+    monkeypatch.setattr(runner, "evaluate_points", real_batch)
     with pytest.raises(InputError, match="--resume"):
         run_study(spec, out, executor="serial")
     calls.clear()
     monkeypatch.setattr(runner, "evaluate_point", lambda *a, **k: (calls.append(a[0]["k"]), real(*a, **k))[1])
+    monkeypatch.setattr(runner, "evaluate_points", lambda c, *a, **k: (calls.extend(c["k"]), real_batch(c, *a, **k))[1])
     res = run_study(spec, out, executor="dask", client=client, resume=True)
     assert len(calls) == 2 and res.info["chunks_resumed"] == 3
     assert res.complete and len(np.unique(res.table["point"])) == len(res) == 8
@@ -194,7 +197,11 @@ def test_failed_point_is_recorded_with_its_reason(monkeypatch, tmp_path):
             raise ValueError("bad point")
         return {c: 0.5 for c in sw.BASE_METRICS} | {"limited_by": "x", "stable": True}
 
+    def boom_batch(cols, metrics=(), options=None, **kw):  # the batch of a chunk fails where one of its points does
+        return [boom({name: float(cols[name][i]) for name in cols}) for i in range(len(cols["k"]))]
+
     monkeypatch.setattr(runner, "evaluate_point", boom)
+    monkeypatch.setattr(runner, "evaluate_points", boom_batch)
     res = run_study(spec, tmp_path / "s", executor="serial")
     assert res.complete and len(res) == 4  # the chunk with the failed point is complete
     fp = res.failed_points
@@ -376,13 +383,14 @@ def test_study_package_reexports_its_modules_names():
 
     homes = {"params": ["Axis", "COLUMNS", "Distribution", "PARAMETERS", "Param", "canonical_name",
                              "parse_distribution", "parse_range"],
-             "metrics": ["BASE_METRICS", "METRICS", "Metric", "evaluate_point", "metric_columns",
+             "metrics": ["BASE_METRICS", "METRICS", "Metric", "evaluate_point", "evaluate_points", "metric_columns",
                               "register_metric", "step_metrics"],
              "spec": ["StudySpec", "load_spec", "make_spec"],
              "figures": ["curve_figure", "heatmap_figure", "histogram_figure", "stable_region_figure"],
              "result": ["SweepResult", "wilson_interval"],
              "store": ["load_result"],
-             "runner": ["DEFAULT_PROCESSES", "SweepError", "SweepPointError", "run_chunk", "run_study"],
+             "runner": ["DEFAULT_PROCESSES", "SweepError", "SweepPointError", "plan_tasks", "run_chunk", "run_chunks",
+                        "run_study"],
              "robustness": ["RobustnessStudy", "robustness_study"]}
     listed = []
     for mod, names in homes.items():

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from ..ranges import CHUNK_SIZE_RANGE, SAMPLES_RANGE, SEED_RANGE, WORKERS_RANGE
+from ..ranges import CHUNK_SIZE_RANGE, SAMPLES_RANGE, SEED_RANGE, TASK_POINTS_RANGE, WORKERS_RANGE
 from ..validation import InputError
 from ._common import arm_options, emit, force_option, number_option, output_path, within_budget
 
@@ -66,13 +66,15 @@ def _param_options(func):
 @number_option("--workers", rng=WORKERS_RANGE, default=None, help="Workers of the local cluster (default: the cores).")
 @click.option("--threads", "threads", is_flag=True, help="Local cluster: one in-process worker with threads "
               "(default: processes, measured faster for this workload).")
+@number_option("--task-points", rng=TASK_POINTS_RANGE, default=None,
+               help="Points per Dask task (whole chunks; default: planned from the measured cost per point).")
 @click.option("--serial", is_flag=True, help="No Dask: run the chunks in this process.")
 @click.option("--no-figures", is_flag=True, help="Do not write figures.")
 @click.option("--no-progress", is_flag=True, help="No progress bar on stderr.")
 @force_option
 @arm_options
-def sweep_cmd(spec_path, samples, seed, dists, chunk_size, metrics, out, resume, scheduler, workers, threads, serial,
-              no_figures, no_progress, force, arm, as_json, **param_ranges):
+def sweep_cmd(spec_path, samples, seed, dists, chunk_size, metrics, out, resume, scheduler, workers, threads,
+              task_points, serial, no_figures, no_progress, force, arm, as_json, **param_ranges):
     """Grid or Monte-Carlo study of the exact closed loop (stability degree over all modes) on Dask.
 
     Examples: `flexarm sweep --k 0.3:0.6:31 --ki 1:20:39 --out study`;
@@ -117,7 +119,7 @@ def sweep_cmd(spec_path, samples, seed, dists, chunk_size, metrics, out, resume,
     try:
         res = run_study(spec, out, executor="serial" if serial else "dask", scheduler=scheduler, workers=workers,
                         processes=False if threads else None, resume=resume, progress=not no_progress,
-                        figures=not no_figures)
+                        figures=not no_figures, task_points=task_points)
     except SweepError as e:
         raise click.ClickException(str(e)) from None
     if as_json:

@@ -20,7 +20,7 @@ from ..model.roots import output_zero_roots
 from ..ranges import PAIRS_RANGE, RADIUS_RANGE
 from ..validation import InputError, check_k
 from .plant import truncated_plant
-from .poles import closed_loop_poles
+from .poles import closed_loop_poles_many
 from .regime import K_PASSIVE, check_ki
 
 __all__ = ["GainRootLocus", "gain_root_locus", "output_zero_omega"]
@@ -175,7 +175,7 @@ def gain_root_locus(k: float, ki_values=None, *, pairs=(1, 2, 6), radius: float 
         raise InputError("ki_values must not be empty")
     radius = RADIUS_RANGE.check("radius", radius)
     pairs = [PAIRS_RANGE.check("pairs", N) for N in pairs]
-    exact = [closed_loop_poles(k, x, radius=radius, arm=arm) for x in ki]
+    exact = closed_loop_poles_many(k, ki, radius=radius, arm=arm)  # the gains continued one from the other
     sd = np.array([r.stability_degree.value for r in exact])
     trunc, tsd = {}, {}
     for N in pairs:

@@ -20,7 +20,7 @@ import numpy as np
 from .. import paper
 from ..display import TableDisplay
 from ..validation import check_count, check_k
-from .roots import RootSet, output_zero_roots
+from .roots import RootSet, output_zero_roots_many
 
 __all__ = ["Table1", "table1"]
 
@@ -179,7 +179,7 @@ def table1(extra_k=(), count: int = 6) -> Table1:
     count = check_count("count", count, maximum=100_000)
     ks = list(paper.TABLE1)
     extra = sorted({check_k(k, allow_minus_inf=True) for k in extra_k} - set(ks))
-    rows = [output_zero_roots(count, k) for k in sorted(ks + extra)]
+    rows = output_zero_roots_many(count, sorted(ks + extra))
     comparisons = []
     for r in rows:
         if r.parameter["k"] in paper.TABLE1:
