@@ -743,5 +743,5 @@ def fig2_figure(locus: ZerosRootLocus):
     ax1.legend(loc="lower left", fontsize=8, markerscale=4)
     _draw_locus(locus, ax2, window=(-40, 40, 0, 125))
     ax2.set_title("zoom: breakaways (o exact, x truncated), break-in (square)")
-    fig.tight_layout()
+    fig.set_layout_engine("tight")  # laid out when drawn (once)
     return fig

@@ -148,7 +148,7 @@ class GainRootLocus(TableDisplay):
         b.set_ylabel("stability degree -max Re p (1/T)")
         b.legend(fontsize="small")
         b.set_title("stability degree")
-        fig.tight_layout()
+        fig.set_layout_engine("tight")  # laid out when drawn (once)
         return fig
 
 

@@ -597,7 +597,7 @@ def fig5_convergence_figure(product_rel, product_step_rel, *, threshold: float, 
     ax.set_ylabel("max over t, relative to full scale")
     ax.set_title("The paper's N-pair products against the exact Fig. 5 response", fontsize=10)
     ax.legend(fontsize=6, ncol=2, loc="lower left")
-    fig.tight_layout()
+    fig.set_layout_engine("tight")  # laid out when drawn (once)
     return fig
 
 
@@ -661,7 +661,7 @@ def fig6_input_step_figure(runs=None, *, arm=None, modes=(16, 64, 256), t_end: f
     ax.set_ylabel("lambda [N]")
     ax.set_title("input-step reading: lambda(t) depends on N (no limit)", fontsize=10)
     ax.legend(fontsize=8, loc="upper right")
-    fig.tight_layout()
+    fig.set_layout_engine("tight")  # laid out when drawn (once)
     return fig
 
 

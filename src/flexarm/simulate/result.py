@@ -199,7 +199,7 @@ class SimulationResult(TableDisplay):
             ax.grid(True, alpha=0.3)
             ax.legend(fontsize=8, loc="best")
         fig.suptitle(f"k = {self.k:g}, k_I = {self.ki:g}; {self.reference}", fontsize=10)
-        fig.tight_layout()
+        fig.set_layout_engine("tight")  # laid out when drawn (once)
         return fig
 
     def _res_text(self):

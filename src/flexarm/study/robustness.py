@@ -97,7 +97,7 @@ class RobustnessStudy(TableDisplay):
         self.inertia.plot(axs[0, 1])
         heatmap_figure(self.inertia_damping, "damping", "inertia_error_ratio", ax=axs[1, 0])
         histogram_figure(self.montecarlo, ax=axs[1, 1])
-        fig.tight_layout()
+        fig.set_layout_engine("tight")  # laid out when drawn (once)
         return fig
 
 
