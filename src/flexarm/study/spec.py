@@ -372,18 +372,53 @@ def load_spec(path, *, arm: Arm | None = None, overrides: dict | None = None) ->
 
 #: bytes per point of a study held in memory (the parameter table, the results, the manifest's values)
 STUDY_BYTES_PER_POINT = 400.0
-#: seconds per point beyond its stability degree (the arm, the regime, the row; measured 13-29 ms per point serially)
-STUDY_SECONDS_PER_POINT = 0.03
+#: seconds per point of a batched study beyond the continuation in k_I (the batch's Newton and tail bounds, the
+#: table, the chunk's Parquet; measured 0.15 ms for a 100 x 100 grid, 0.17 ms for the 10,000-sample Monte Carlo
+#: with damping and an inertia error, 0.32 ms for undamped inertia errors)
+STUDY_SECONDS_PER_POINT = 1e-3
+#: seconds per point evaluated alone -- a digital controller, a real arm, a loop delay -- beyond its own estimate
+#: (the point's plant and verdicts; measured 0.04-0.09 s per point)
+STUDY_SECONDS_PER_ALONE_POINT = 0.1
+#: the loop gain up to which a batch's continuation costs no more than its per-point overhead (measured: a
+#: 100 x 100 grid with k_I up to 20 at 0.15 ms a point)
+BATCH_FREE_GAIN = 20.0
+
+
+def _point_seconds(cols, i, nominal) -> float:
+    """Estimated seconds of point ``i`` of a study (how :func:`flexarm.study.metrics.evaluate_points` solves it)."""
+    from ..control.cost import sampled_poles_cost, stability_degree_cost
+    from ..model.sampling import SampleHold
+    from .metrics import _arm_of
+
+    k = float(cols["k"][i])
+    g = (1.0 - k) * cols["g_shear"][i] + k * cols["g_lambda"][i]
+    ki = float(min(max(cols["ki"][i] * g, 1e-6), 1e6))
+    point = {name: float(cols[name][i]) for name in cols}
+    arm = _arm_of(point)
+    if point.get("sample_rate", 0.0) > 0:  # a digital controller: the sampled loop, point by point
+        hold = SampleHold(point["sample_rate"], "average", point["delay"])
+        return sampled_poles_cost(k, hold, damping=point["damping"], arm=arm, certify=False).seconds \
+            + STUDY_SECONDS_PER_ALONE_POINT
+    if not arm.rigid_contact or arm.tip_inertia > 0:  # a real arm: its general engine, point by point
+        return stability_degree_cost(k, ki, arm=arm).seconds + STUDY_SECONDS_PER_ALONE_POINT
+    if point["delay"] > 0:  # a loop delay: solved alone, without the high-mode asymptotics of G_yu
+        return 3.0 * stability_degree_cost(k, ki).seconds + STUDY_SECONDS_PER_ALONE_POINT
+    # batched: the continuation in k_I beyond what the batch absorbs (three times for a perturbed plant)
+    extra = stability_degree_cost(k, ki).seconds - stability_degree_cost(k, min(ki, BATCH_FREE_GAIN)).seconds
+    return max(extra, 0.0) * (1.0 if nominal else 3.0) + STUDY_SECONDS_PER_POINT
 
 
 def estimate_cost(spec: StudySpec, *, workers: int = 1):
     """Estimated cost of running ``spec`` on ``workers`` cores: a :class:`flexarm.budget.Cost` (wall seconds).
 
-    Each point costs one exact stability degree (:func:`flexarm.control.cost.stability_degree_cost`, at the
-    point's k and k_I; three times that under implementation errors, whose plants are solved without the
-    high-mode asymptotics of G_yu) plus, with the response metric, one simulation
-    (:func:`flexarm.simulate.cost.simulation_cost`). The cost is estimated on up to 64 points spread over
-    the study and scaled to all of them.
+    As :func:`flexarm.study.metrics.evaluate_points` solves them: the points of the paper's boundary without
+    a digital controller or a delay are solved in batches, each at :data:`STUDY_SECONDS_PER_POINT` plus its
+    continuation in k_I beyond :data:`BATCH_FREE_GAIN` (:func:`flexarm.control.cost.stability_degree_cost`;
+    three times that under implementation errors); a point with a digital controller
+    (:func:`flexarm.control.cost.sampled_poles_cost`), on a real arm or with a delay is solved alone, at its
+    own estimate plus :data:`STUDY_SECONDS_PER_ALONE_POINT`. The response metric adds one simulation per
+    point (:func:`flexarm.simulate.cost.simulation_cost`). The cost is estimated on up to 64 points spread
+    over the study and scaled to all of them.
     """
     from ..budget import Cost
     from ..control.cost import stability_degree_cost
@@ -397,11 +432,10 @@ def estimate_cost(spec: StudySpec, *, workers: int = 1):
     per, peak = [], 0.0
     for i in idx:
         g = (1.0 - cols["k"][i]) * cols["g_shear"][i] + cols["k"][i] * cols["g_lambda"][i]
-        c = stability_degree_cost(float(cols["k"][i]), float(min(max(cols["ki"][i] * g, 1e-6), 1e6)))
-        sec = c.seconds * (1.0 if nominal[i] else 3.0)
-        peak = max(peak, c.bytes)
-        per.append(sec)
-    seconds = (float(np.mean(per)) + STUDY_SECONDS_PER_POINT) * n if per else 0.0
+        peak = max(peak, stability_degree_cost(float(cols["k"][i]),
+                                               float(min(max(cols["ki"][i] * g, 1e-6), 1e6))).bytes)
+        per.append(_point_seconds(cols, i, bool(nominal[i])))
+    seconds = float(np.mean(per)) * n if per else 0.0
     if "response" in spec.metrics:
         opts = spec.response
         engine = opts.get("engine") or "modal"
