@@ -46,6 +46,7 @@ __all__ = [
     "check_finite",
     "check_k",
     "check_ki",
+    "check_nonnegative",
     "check_positive",
     "check_result",
     "format_number",
@@ -306,6 +307,14 @@ def check_positive(name: str, value) -> float:
     x = check_finite(name, value)
     if x <= 0:
         raise InputError(f"{name} must be > 0 (finite), got {value!r}", name)
+    return x
+
+
+def check_nonnegative(name: str, value, unit: str = "") -> float:
+    """Return ``value`` as a finite float >= 0 or raise :class:`InputError` (``unit`` is named in the message)."""
+    x = check_finite(name, value)
+    if x < 0:
+        raise InputError(f"{name} must be >= 0{f' [{unit}]' if unit else ''}, got {value!r}", name)
     return x
 
 

@@ -60,7 +60,7 @@ from ..model.arm import PAPER_ARM, Arm
 from ..model.roots import clamped_pinned_values, newton_bracketed
 from ..model.special import beta_from_shat, force_pole_function, terms
 from ..model.transfer import reduced_derivatives
-from ..validation import InputError, check_finite, check_k, check_positive
+from ..validation import InputError, check_finite, check_k, check_nonnegative, check_positive
 from .continuation import PoleCountError, characteristic, mode_poles, solve_modes
 from .highmodes import TAIL_NMAX, TailBound, yu_asymptotic_pole, yu_tail
 from .plant import YuPlant
@@ -112,13 +112,6 @@ def effective_weight(k: float, g_lambda: float = 1.0, g_shear: float = 1.0) -> t
         raise InputError(f"the effective sensor gain (1-k) g_shear + k g_lambda is 0 (k = {k:g}, "
                          f"g_lambda = {gl:g}, g_shear = {gs:g}): the loop is open")
     return k * gl / g, g
-
-
-def _check_nonneg(name, value, unit):
-    x = check_finite(name, value)
-    if x < 0:
-        raise InputError(f"{name} must be >= 0 [{unit}], got {value!r}")
-    return x
 
 
 @dataclass(frozen=True)
@@ -173,8 +166,8 @@ class RobustPlant:
             raise InputError(f"delta_inertia = I_h - I_h_hat must be <= I_h = {self.arm.hub_inertia:g} kg m^2 "
                              f"(the estimate I_h_hat cannot be negative), got {self.delta_inertia!r}")
         object.__setattr__(self, "delta_inertia", dI)
-        object.__setattr__(self, "delay", _check_nonneg("delay", self.delay, "s"))
-        z = _check_nonneg("damping", self.damping, "damping ratio of mode 1")
+        object.__setattr__(self, "delay", check_nonnegative("delay", self.delay, "s"))
+        z = check_nonnegative("damping", self.damping, "damping ratio of mode 1")
         if z > MAX_DAMPING:
             raise InputError(f"damping (zeta_1) must be <= {MAX_DAMPING:g}, got {self.damping!r}")
         object.__setattr__(self, "damping", z)

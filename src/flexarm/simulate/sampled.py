@@ -30,7 +30,7 @@ import numpy as np
 
 from ..model.arm import Arm
 from ..model.sampling import SampleHold, modal_damping, oscillator_maps
-from ..validation import InputError, check_finite
+from ..validation import InputError, check_finite, check_nonnegative
 from .modal import modal_plant
 
 __all__ = [
@@ -51,13 +51,6 @@ ANTI_WINDUP = ("conditional", "back-calculation", "none")
 MAX_PERIODS = 500_000
 #: at most modes x samples per run (bounds the time of the per-period loop)
 MAX_WORK = 5.0e8
-
-
-def _nonneg(name, value, unit):
-    x = check_finite(name, value)
-    if x < 0:
-        raise InputError(f"{name} must be >= 0 {unit}, got {value!r}")
-    return x
 
 
 @dataclass(frozen=True)
@@ -117,8 +110,8 @@ class SampledController:
             if x <= 0:
                 raise InputError(f"tracking_time must be > 0 s, got {self.tracking_time!r}")
             object.__setattr__(self, "tracking_time", x)
-        object.__setattr__(self, "noise_lambda", _nonneg("noise_std (lambda)", self.noise_lambda, "N"))
-        object.__setattr__(self, "noise_shear", _nonneg("noise_std (shear)", self.noise_shear, "N"))
+        object.__setattr__(self, "noise_lambda", check_nonnegative("noise_std (lambda)", self.noise_lambda, "N"))
+        object.__setattr__(self, "noise_shear", check_nonnegative("noise_std (shear)", self.noise_shear, "N"))
         if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
             raise InputError(f"seed must be an integer >= 0, got {self.seed!r}")
 
