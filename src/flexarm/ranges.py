@@ -47,6 +47,7 @@ __all__ = [
     "MOMENT_RANGE",
     "PAIRS_RANGE",
     "POINTS_RANGE",
+    "PENALTY_RANGE",
     "RADIUS_RANGE",
     "RADII_RANGE",
     "RESIDUE_COUNT_RANGE",
@@ -153,6 +154,10 @@ FORCE_RANGE = Range(-1e9, 1e9, unit="N", why="the loop is linear in the force; b
 #: an input disturbance [N m]: every sample of d(t)
 MOMENT_RANGE = Range(-1e9, 1e9, unit="N m", why="the loop is linear in the disturbance; beyond 1e9 N m products "
                                                "of the computation could overflow")
+#: penalty stiffness of a rigid surface under a unilateral contact [N/m] (fem engine)
+PENALTY_RANGE = Range(1.0, 1e10, unit="N/m", why="a regularised rigid surface: softer than 1 N/m is no surface; "
+                                                 "stiffer than 1e10 N/m the contact mode's period falls below the "
+                                                 "rounding of the guard's time steps")
 #: the Fig. 6 joint-angle offset [rad]
 ANGLE_RANGE = Range(-math.pi / 2, math.pi / 2, unit="rad", why="an offset of the linear beam model (the paper's "
                                                                "is -0.2 rad)")

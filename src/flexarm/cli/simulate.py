@@ -11,6 +11,7 @@ from ..ranges import (
     ELEMENTS_RANGE,
     FORCE_RANGE,
     MODES_RANGE,
+    PENALTY_RANGE,
     SIM_KI_RANGE,
     T_END_RANGE,
 )
@@ -81,6 +82,11 @@ def _progress_runner(work: float, enabled: bool):
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False), default=None, help="Write the signals as CSV.")
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), default=None,
               help="Save the Fig. 5/6 three-panel figure (.png, .svg, .pdf).")
+@click.option("--contact", type=click.Choice(["bilateral", "unilateral"]), default="bilateral", show_default=True,
+              help="bilateral: the paper's model (the surface holds the tip); unilateral: the surface only pushes, "
+                   "the tip may lift off and hit it again (docs/unilateral.md; methods modal and fem).")
+@number_option("--penalty", rng=PENALTY_RANGE, default=None,
+               help="Penalty stiffness of a rigid surface under --contact unilateral, fem engine [N/m] (default 1e6).")
 @click.option("--compare", is_flag=True, help="Run all three engines on the case and print their largest differences.")
 @click.option("--no-error-estimate", "no_estimate", is_flag=True,
               help="Skip the runs at doubled/halved resolution (faster; no error estimate).")
@@ -88,7 +94,8 @@ def _progress_runner(work: float, enabled: bool):
 @controller_options
 @arm_options
 def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, perturbation, steady_lambda,
-                 disturbance, dt, csv_path, plot_path, compare, no_estimate, force, arm, as_json, sampled):
+                 disturbance, dt, csv_path, plot_path, contact, penalty, compare, no_estimate, force, arm, as_json,
+                 sampled):
     """Closed-loop time response: contact force, joint torque, root moment, joint angle.
 
     Defaults reproduce Fig. 5 (y_d = 1 - exp(-10 t), k = 0.4, k_I = 7.533, 0..2 s).
@@ -110,21 +117,33 @@ def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, 
     controller, damping = make_controller(sampled)
     if controller is not None and compare:
         raise InputError("--compare runs the continuous engines; drop it with --sample-rate")
+    unilateral = contact == "unilateral"
+    if unilateral:
+        if controller is not None:
+            raise InputError("--contact unilateral is simulated with the continuous controller; drop --sample-rate")
+        if method == "product":
+            raise InputError("--contact unilateral needs --method modal (mode switching) or fem, not product")
+        if delta_theta != 0.0:
+            raise InputError("--contact unilateral starts from rest or --steady-lambda; drop --disturbance-theta")
+    elif penalty is not None:
+        raise InputError("--penalty sets the regularised rigid surface of --contact unilateral")
     case = dict(k=k, ki=ki, arm=arm, reference=reference, modes=modes, elements=elements, t=times,
                 steady_lambda=steady_lambda, delta_theta=delta_theta, perturbation=perturbation,
                 disturbance=disturbance, estimate_error=not no_estimate)
     periods = controller.rate * float(times[-1]) if controller is not None else 0.0
     cost = simulation_cost(method, modes=modes, elements=elements, samples=times.size,
-                           estimate_error=not no_estimate, compare=compare, periods=periods)
+                           estimate_error=not no_estimate, compare=compare, periods=periods, contact=contact)
     within_budget(cost, force=force, hint="lower --modes/--elements, raise --dt, shorten --t-end, lower "
                                           "--sample-rate or pass --no-error-estimate")
     if controller is not None:
         case.update(controller=controller, damping=damping)
+    if unilateral:
+        case.update(contact=contact, penalty=penalty)
     runs = 3.5 if not no_estimate else 1.0
     work = (modes if method != "fem" else 4 * elements) * times.size * runs * (3 if compare else 1)
     with _progress_runner(work, not as_json) as prog:
         if compare:
-            cmp = compare_engines(**case)
+            cmp = compare_engines(methods=("modal", "fem") if unilateral else ("modal", "product", "fem"), **case)
             results = cmp["results"]
             res = results.get(method) or results["modal"]
         else:

@@ -42,6 +42,7 @@ from ..ranges import (
     MAX_SAMPLES,
     MODES_RANGE,
     MOMENT_RANGE,
+    PENALTY_RANGE,
     REAL_ARM_RANGES,
     SIM_KI_RANGE,
     T_END_RANGE,
@@ -70,8 +71,11 @@ from .reference import (
 )
 from .result import CSV_COLUMNS, SIGNALS, SimulationResult
 from .sampled import SampledController
+from .unilateral import CONTACT_LAWS
+from .unilateral import ENGINES as ENGINES_UNILATERAL
 
 __all__ = [
+    "CONTACT_LAWS",
     "CSV_COLUMNS",
     "InitialState",
     "METHODS",
@@ -262,7 +266,8 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
              steady_lambda: float | None = None, delta_theta: float = 0.0, perturbation: str = "input-step",
              initial: InitialState | None = None, disturbance=None, residual_inertia: float = 0.0, x=None,
              estimate_error: bool = True, tail_correction: bool = True, progress=None,
-             controller: SampledController | None = None, damping: float | None = None) -> SimulationResult:
+             controller: SampledController | None = None, damping: float | None = None,
+             contact: str = "bilateral", penalty: float | None = None) -> SimulationResult:
     r"""Simulate the closed loop of Eq. (28) on the arm.
 
     Parameters
@@ -317,6 +322,13 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
         Kelvin-Voigt damping of the sampled controller's plant, the damping ratio zeta_1 of the first
         pinned-pinned mode (0..0.05; with a ``controller`` only). Default: the arm's structural damping
         (``Arm.damping``, the arm file's ``[arm] damping``), which is also what the continuous engines use.
+    contact : {"bilateral", "unilateral"}
+        ``"bilateral"`` (the paper's model: the surface holds the tip, lambda may be negative) or
+        ``"unilateral"``: the surface pushes and never pulls, the tip may separate, fly and hit it again
+        (:mod:`~flexarm.simulate.unilateral`, ``docs/unilateral.md``; methods "modal" -- mode switching -- and
+        "fem" on ``elements`` cubic elements; ``modes`` caps the modes per phase of the modal engine).
+    penalty : float, optional
+        Penalty stiffness [N/m] of a rigid surface under a unilateral contact, fem engine (default 1e6).
 
     Returns
     -------
@@ -326,6 +338,18 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
         raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     if not isinstance(arm, Arm):
         raise InputError(f"arm must be a flexarm.Arm, got {type(arm).__name__}")
+    if contact not in CONTACT_LAWS:
+        raise InputError(f"contact must be one of {', '.join(CONTACT_LAWS)}, got {contact!r}", "contact")
+    if penalty is not None:
+        penalty = PENALTY_RANGE.check("penalty", penalty)
+        if contact != "unilateral":
+            raise InputError("penalty sets the regularised rigid surface of a unilateral contact", "penalty")
+    if contact == "unilateral":
+        return _simulate_unilateral(k, ki, t_end, arm=arm, reference=reference, method=method, modes=modes,
+                                    elements=elements, dt=dt, t=t, steady_lambda=steady_lambda,
+                                    delta_theta=delta_theta, initial=initial, disturbance=disturbance,
+                                    residual_inertia=residual_inertia, x=x, estimate_error=estimate_error,
+                                    controller=controller, penalty=penalty, progress=progress)
     k = check_k(k)
     ki = _check_ki(ki, method)
     times = _check_times(t) if t is not None else time_grid(t_end, dt)
@@ -444,6 +468,84 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
     if runs is not None:
         lost_all = [contact_check(r["t"], r["lambda"])["lost"] for r in runs if r is not None]
     res = _finish(method, arm, k, ki, ref, dist, main, resolution, est, cl_info, opts, xs, lost_all)
+    _check_output({key: res[key] for key in ("t", "lambda", "tau", "theta", "y", "u", "shear", "theta_dot",
+                                             "theta_ddot", "vxx0")} | {"info": res.info}, method, ki)
+    return res
+
+
+def _simulate_unilateral(k, ki, t_end, *, arm, reference, method, modes, elements, dt, t, steady_lambda,
+                         delta_theta, initial, disturbance, residual_inertia, x, estimate_error, controller, penalty,
+                         progress):
+    """:func:`simulate` with ``contact="unilateral"``: inputs checked first, then one or two switched runs."""
+    from .unilateral import simulate_unilateral
+
+    if method not in ENGINES_UNILATERAL:
+        raise InputError(f"a unilateral contact is simulated with method 'modal' (mode switching) or 'fem', not "
+                         f"{method!r}", "method")
+    if controller is not None:
+        raise InputError("a unilateral contact is simulated with the continuous controller only (no --sample-rate)",
+                         "contact")
+    for name, bad in (("delta_theta", ANGLE_RANGE.check("delta_theta", delta_theta) != 0.0),
+                      ("initial", initial is not None), ("x", x is not None),
+                      ("residual_inertia", check_finite("residual_inertia", residual_inertia) != 0.0)):
+        if bad:
+            raise InputError(f"{name} is not supported with a unilateral contact (it starts from rest or a steady "
+                             "state of contact)", name)
+    k = check_k(k)
+    ki = KI_RANGE.check("ki", ki)
+    times = _check_times(t) if t is not None else time_grid(t_end, dt)
+    N = MODES_RANGE.check("modes", modes)
+    E = ELEMENTS_RANGE.check("elements", elements)
+    if steady_lambda is not None:
+        steady_lambda = FORCE_RANGE.check("steady_lambda", steady_lambda)
+        if steady_lambda < 0:
+            raise InputError(f"steady_lambda must be >= 0 with a unilateral contact, got {steady_lambda!r}",
+                             "steady_lambda")
+    if reference is None:
+        ref = exponential(1.0, 10.0) if steady_lambda is None else constant(steady_lambda)
+    else:
+        ref = as_reference(reference, name="reference")
+    dist = None if disturbance is None else as_reference(disturbance, name="disturbance")
+    if isinstance(ref, FunctionReference):
+        ref = ref.sampled(times)
+    if isinstance(dist, FunctionReference):
+        dist = dist.sampled(times)
+    _check_input(ref, times, "reference", FORCE_RANGE)
+    if dist is not None:
+        _check_input(dist, times, "disturbance", MOMENT_RANGE)
+    yd = ref(times)
+    d = None if dist is None else dist(times)
+
+    def run(E_):
+        return simulate_unilateral(arm, k, ki, times, yd, engine=method, elements=E_, modes=N, penalty=penalty,
+                                   steady_lambda=steady_lambda, disturbance=d)
+
+    main = run(E)
+    est = None
+    if estimate_error and E >= 2:
+        half = run(E // 2)
+        est = _estimate([None, half, main], _ESTIMATED)
+        for e in est.values():
+            e["note"] = "change from E/2 to E elements"
+    if progress is not None:
+        progress(1.0)
+    main = dict(main)
+    events = main.pop("events")
+    uni = dict(main["info"])
+    uni["events"] = events
+    if est is not None:
+        uni["separations_at_half_elements"] = half["info"]["separations"]
+    main["extra"] = {"contact": main.pop("contact"), "gap": main.pop("gap")}
+    main.pop("tip_deflection", None)
+    cl_info = {"unilateral": uni, "energy": uni.get("energy")}
+    opts = {"steady_lambda": steady_lambda, "delta_theta": 0.0, "perturbation": "input-step", "initial": None,
+            "tail_correction": False, "residual_inertia": 0.0, "controller": None}
+    res = _finish(method, arm, k, ki, ref, dist, main, {"elements": E, **({"modes": N} if method == "modal" else {})},
+                  est, cl_info, opts, None)
+    res.info["engine"] = uni["engine"]
+    res.info["contact_law"] = "unilateral"
+    res.contact.update({key: uni[key] for key in ("separations", "time_separated", "largest_gap",
+                                                  "impact_velocities", "separation_times", "contact_times")})
     _check_output({key: res[key] for key in ("t", "lambda", "tau", "theta", "y", "u", "shear", "theta_dot",
                                              "theta_ddot", "vxx0")} | {"info": res.info}, method, ki)
     return res

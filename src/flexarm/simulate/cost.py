@@ -25,7 +25,21 @@ COST_CONSTANTS = {
     "per_sample_bytes": 8.0 * 40,  # bytes per output time: the signals and their error estimate
     "per_period": 1e-4,       # s per sample period of a sampled controller (measured 9e-5 at 1e5 periods)
     "per_mode_period": 2e-8,  # s per mode and sample period (measured ~1.5e-8 at 4096 modes)
+    "switched_per_state2_sample": 4e-9,  # s per state^2 and output time: a unilateral contact's propagation and guard
+    "switched_per_state3": 1e-6,  # s per state^3: the propagators of its two phases (measured ~5e-7)
+    "switched_per_event_state3": 4e-8,  # s per state^3 and contact event (root, projection, energy integrals)
+    "switched_events": 100,   # contact events allowed for in the estimate (the Fig. 5 case has 16-300)
 }
+
+
+def _switched(elements: int, nt: int) -> Cost:
+    """A unilateral-contact run (:mod:`~flexarm.simulate.unilateral`): two phases of 4E + 6 states at most."""
+    c = COST_CONSTANTS
+    n = 4 * elements + 6
+    sec = (c["start"] + c["switched_per_state2_sample"] * n * n * nt + c["switched_per_state3"] * n**3
+           + c["switched_events"] * c["switched_per_event_state3"] * n**3)
+    return Cost(sec, 8.0 * 40 * n * n + c["per_sample_bytes"] * nt,
+                f"a switched {n}-state model at {nt} output times, up to {c['switched_events']} contact events")
 
 
 def _run(method: str, modes: int, elements: int, nt: int, periods: float = 0.0) -> Cost:
@@ -45,9 +59,16 @@ def _run(method: str, modes: int, elements: int, nt: int, periods: float = 0.0) 
 
 
 def simulation_cost(method: str, *, modes: int = 128, elements: int = 32, samples: int = 2001,
-                    estimate_error: bool = True, compare: bool = False, periods: float = 0.0) -> Cost:
+                    estimate_error: bool = True, compare: bool = False, periods: float = 0.0,
+                    contact: str = "bilateral") -> Cost:
     """Estimated cost of :func:`flexarm.simulate.simulate` (``compare``: all three engines, as ``--compare``;
-    ``periods``: the sample periods of a sampled controller, ``rate * t_end``)."""
+    ``periods``: the sample periods of a sampled controller, ``rate * t_end``; ``contact="unilateral"``: the
+    switched model of both engines on ``elements``, with the E/2 run of the error estimate)."""
+    if contact == "unilateral":
+        one = _switched(elements, samples)
+        if estimate_error:
+            one = Cost(one.seconds + _switched(max(1, elements // 2), samples).seconds, one.bytes, one.what)
+        return one + one if compare else one
     methods = ("modal", "product", "fem") if compare else (method,)
     total = Cost()
     for m in methods:

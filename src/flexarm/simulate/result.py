@@ -236,6 +236,11 @@ class SimulationResult(TableDisplay):
             lines.append("  contact: " + (f"LOST (lambda < 0 first at t = {c['first_time']:.4g} s, min "
                                           f"{c['min_lambda']:.4g} N)" if c["lost"] else
                                           f"kept (min lambda {c['min_lambda']:.4g} N)"))
+        if c and "separations" in c:
+            v = c.get("impact_velocities") or []
+            lines.append(f"  unilateral contact: {c['separations']} separations, {c['time_separated']:.6g} s "
+                         f"separated, largest gap {c['largest_gap']:.4g} m, largest impact velocity "
+                         f"{(max(v) if v else 0.0):.4g} m/s")
         for w in self.warnings if warnings else []:
             lines.append(f"  warning: {w}")
         return "\n".join(lines)
