@@ -47,6 +47,8 @@ BASE_FOR = {
                                 "--no-progress"],
     (("sweep",), "--seed"): ["--dist", "k=uniform:0.3:0.4", "--samples", "3", "--ki", "5", "--serial",
                              "--no-progress"],
+    (("simulate",), "--penalty"): ["--t-end", "0.02", "--contact", "unilateral", "--method", "fem", "--elements",
+                                   "4", "--no-error-estimate"],
 }
 
 #: values every numeric option is tried with

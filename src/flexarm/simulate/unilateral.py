@@ -180,7 +180,9 @@ def _phase(name, model, S, N, k, ki, eps, K_hat, c_c) -> _Phase:
     strain = block(Kbeam_r, "a") / 2
     spring = Z.copy()
     if name == "contact" and not model.rigid:
-        spring = 0.5 * K_hat * np.outer(rows["tipdef"], rows["tipdef"])
+        w_tip = np.zeros(n + 4)  # the Galerkin tip deflection (without the quasi-static correction)
+        w_tip[:m] = tipdef @ Phi
+        spring = 0.5 * K_hat * np.outer(w_tip, w_tip)
     th_dot = rows["theta_dot"]
     hub = 0.5 * eps * np.outer(th_dot, th_dot)
     u_row = rows["u"]
