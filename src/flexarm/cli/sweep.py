@@ -15,7 +15,7 @@ _PARAM_OPTIONS = {
     "g_shear": "g_shear", "delay": "delay", "damping": "damping",
     "tip_mass": "tip_mass", "tip_inertia": "tip_inertia", "contact_stiffness": "contact_stiffness",
     "contact_damping": "contact_damping", "sample_rate": "sample_rate",
-    "torque_limit": "torque_limit",
+    "torque_limit": "torque_limit", "contact_law": "contact_law",
 }
 
 
@@ -36,6 +36,7 @@ def _param_options(func):
         "sample_rate": "Sample rate of a digital controller [Hz] (0 <= HZ <= 1e7; 0: continuous; --delay is then "
                        "its computation delay).",
         "torque_limit": "Limit |u| of the digital controller [N m] (>= 0; 0: none; response metric).",
+        "contact_law": "Contact law of the response and contact metrics: 0 bilateral, 1 unilateral (0,1 sweeps both).",
     }
     aliases = {"length": ["--l"], "hub_inertia": ["--I_h", "--I-h"], "ki": ["--k_I"]}
     for name in reversed(list(_PARAM_OPTIONS)):
@@ -58,7 +59,8 @@ def _param_options(func):
 @number_option("--chunk-size", rng=CHUNK_SIZE_RANGE, default=None, help="Points per chunk (default from the study "
                                                                        "size).")
 @click.option("--metric", "metrics", multiple=True, help="Extra metric (repeatable): response "
-              "(overshoot, settling time, peak torque from flexarm.simulate).")
+              "(overshoot, settling time, peak torque from flexarm.simulate), contact (separations, time separated, "
+              "largest gap, impact velocity, min lambda under the point's contact law).")
 @click.option("--out", "out", type=click.Path(file_okay=False), default=None,
               help="Output directory: chunks (Parquet), manifest, results.parquet, summary.json, figures.")
 @click.option("--resume", is_flag=True, help="Continue the study in --out (same spec), computing missing chunks.")

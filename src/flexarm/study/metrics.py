@@ -245,11 +245,63 @@ def _response_engines() -> dict:
     return out
 
 
+def _unilateral(point, opts):
+    """The point's loop with a unilateral contact (:func:`flexarm.simulate.unilateral.simulate_unilateral`; engine
+    ``fe`` -> the FE model with a switched contact element, ``modal`` -> mode switching; ``elements``, default 16)."""
+    from ..simulate.unilateral import simulate_unilateral
+
+    t, yd, step = _reference(opts)
+    engine = "fem" if opts.get("engine") == "fe" else "modal"
+    r = simulate_unilateral(_arm_of(point).replace(damping=float(point["damping"])), float(point["k"]),
+                            float(point["ki"]), t, yd, engine=engine, elements=int(opts.get("elements", 16)))
+    return r, step
+
+
 def _response_compute(point, opts):
+    if point.get("contact_law", 0.0) == 1.0:
+        r, step = _unilateral(point, opts)
+        return step_metrics(r["t"], r["lambda"], r["tau"], target=step)
     engines = _response_engines()
     name = opts.get("engine") or ("modal" if "modal" in engines else "fe")
     t, lam, tau, step = engines[name](point, opts)
     return step_metrics(t, lam, tau, target=step)
+
+
+def _contact_compute(point, opts):
+    """Separations (count), time separated [s], largest gap [m], largest impact velocity [m/s] and the smallest
+    contact force [N] under the point's contact law (bilateral: no separation; min lambda may be < 0)."""
+    if point.get("contact_law", 0.0) == 1.0:
+        r, _ = _unilateral(point, opts)
+        i = r["info"]
+        v = i["impact_velocities"]
+        return {"separations": float(i["separations"]), "time_separated": i["time_separated"],
+                "largest_gap": i["largest_gap"], "impact_velocity": max(v) if v else 0.0,
+                "min_lambda": float(np.min(r["lambda"]))}
+    engines = _response_engines()
+    name = opts.get("engine") or ("modal" if "modal" in engines else "fe")
+    _t, lam, _tau, _step = engines[name](point, opts)
+    return {"separations": 0.0, "time_separated": 0.0, "largest_gap": 0.0, "impact_velocity": 0.0,
+            "min_lambda": float(np.min(lam))}
+
+
+def _check_contact_law(spec):
+    """contact_law is 0 or 1; a unilateral point simulates the continuous loop of k, k_I and the arm (its damping)."""
+    cols = spec.points()
+    law = cols["contact_law"]
+    if np.any((law != 0) & (law != 1)):
+        bad = law[(law != 0) & (law != 1)][0]
+        raise InputError(f"contact_law must be 0 (bilateral) or 1 (unilateral), got {bad:g}")
+    uni = law == 1
+    for p, ok in (("sample_rate", 0.0), ("delay", 0.0), ("delta_inertia", 0.0), ("g_lambda", 1.0), ("g_shear", 1.0)):
+        if np.any(uni & (cols[p] != ok)):
+            raise InputError("a unilateral point (contact_law = 1) simulates the continuous loop of k, k_I and the "
+                             f"arm, not {p}")
+
+
+def _contact_metric_check(spec):
+    _check_contact_law(spec)
+    if np.any(spec.points()["contact_law"] == 0):
+        _response_check(spec)
 
 
 def _response_check(spec):
@@ -262,6 +314,7 @@ def _response_check(spec):
     if extra:
         raise InputError(f"[sweep.response]: unknown option(s) {', '.join(sorted(extra))} "
                          "(allowed: engine, t_end, samples, elements, modes, step, reference)")
+    _check_contact_law(spec)
     if opts.get("reference", "eq31") not in ("eq31", "step"):
         raise InputError(f"[sweep.response] reference must be 'eq31' or 'step', got {opts['reference']!r}")
     name = opts.get("engine") or ("modal" if "modal" in engines else "fe")
@@ -274,13 +327,13 @@ def _response_check(spec):
     check_count("modes", opts.get("modes", 128), maximum=10_000)
     if name == "modal":
         cols = spec.points()
-        cont = cols["sample_rate"] == 0
+        cont = (cols["sample_rate"] == 0) & (cols["contact_law"] == 0)
         for p in ("delta_inertia", "delay", "damping"):
             if np.any((cols[p] != 0) & (cont | (p == "delta_inertia"))):
                 raise InputError(f"the modal response engine simulates the loop without {p} (sensor gains are "
                                  "exact); use engine = 'fe' for delta_inertia")
     if name == "fe":
-        cols = spec.points()
+        cols = {key: v[spec.points()["contact_law"] == 0] for key, v in spec.points().items()}
         if np.any(cols["sample_rate"] != 0):
             raise InputError("the fe response engine simulates the continuous loop; use engine = 'modal' with "
                              "sample_rate")
@@ -295,6 +348,12 @@ def _response_check(spec):
 register_metric(Metric("response", ("overshoot", "settling_time", "peak_torque"), _response_compute, _response_check,
                        "response to y_d = 1 - exp(-10 t) N (Eq. 31) from rest: overshoot (fraction), 2% settling "
                        "time [s], peak |tau| [N m]"))
+
+
+register_metric(Metric("contact", ("separations", "time_separated", "largest_gap", "impact_velocity", "min_lambda"),
+                       _contact_compute, _contact_metric_check,
+                       "contact under the point's contact_law (Eq. 31 from rest): separations, time separated [s], "
+                       "largest gap [m], largest impact velocity [m/s], min lambda [N]"))
 
 
 def metric_columns(metrics) -> tuple:

@@ -4,7 +4,8 @@ r"""The parameters of a study, their grid axes and their Monte-Carlo distributio
 ``rho, length, EI, hub_inertia``, the implementation errors of :mod:`flexarm.control.robust`
 (``delta_inertia`` or ``inertia_error_ratio = dI/I_h``, ``g_lambda, g_shear, delay, damping``), the real arm's
 tip and contact (``tip_mass, tip_inertia, contact_stiffness, contact_damping``; ``docs/real-arms.md``) and a
-digital controller (``sample_rate``, ``torque_limit``; :mod:`flexarm.control.sampled`) -- each
+digital controller (``sample_rate``, ``torque_limit``; :mod:`flexarm.control.sampled`) and the contact law of
+the simulation metrics (``contact_law``: 0 bilateral, 1 unilateral; :mod:`flexarm.simulate.unilateral`) -- each
 with its unit, allowed interval and default; :func:`canonical_name` resolves the aliases
 (``l, I_h, k_I, dI, ...``). A grid axis is an :class:`Axis` (:func:`parse_range`:
 ``start:stop:count[:log]``, ``a,b,c`` or one number), a Monte-Carlo parameter a :class:`Distribution`
@@ -102,6 +103,8 @@ PARAMETERS: dict[str, Param] = {p.name: p for p in [
           "delay)", 0.0, SAMPLE_RATE_RANGE.hi, False, False, 0.0),
     Param("torque_limit", "N m", "limit |u| of a digital controller, with conditional integration (0: none)", 0.0,
           TORQUE_LIMIT_RANGE.hi, False, False, 0.0),
+    Param("contact_law", "", "contact law of the simulation metrics: 0 bilateral (the paper's), 1 unilateral (the "
+          "tip may lift off; docs/unilateral.md)", 0.0, 1.0, False, False, 0.0),
 ]}
 _ALIASES = {"l": "length", "I_h": "hub_inertia", "Ih": "hub_inertia", "i_h": "hub_inertia", "ei": "EI",
             "k_I": "ki", "k_i": "ki", "dI": "delta_inertia", "delta_I": "delta_inertia", "tau_d": "delay",
@@ -113,7 +116,7 @@ ARM_PARAMS = ("rho", "length", "EI", "hub_inertia")
 TIP_PARAMS = ("tip_mass", "tip_inertia", "contact_stiffness", "contact_damping")
 #: the parameter columns of every result table, in this order (inertia_error_ratio is derived)
 COLUMNS = ("k", "ki", "rho", "length", "EI", "hub_inertia", "delta_inertia", "inertia_error_ratio",
-           "g_lambda", "g_shear", "delay", "damping") + TIP_PARAMS + ("sample_rate", "torque_limit")
+           "g_lambda", "g_shear", "delay", "damping") + TIP_PARAMS + ("sample_rate", "torque_limit", "contact_law")
 
 
 def canonical_name(name: str) -> str:

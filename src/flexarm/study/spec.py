@@ -229,6 +229,9 @@ def make_spec(*, kind: str = "grid", ranges: dict | None = None, fixed: dict | N
     resp = dict(response or {})
     spec = StudySpec(kind, tuple(axes), tuple(dists), fx, samples_, seed_, arm, cs, mets, resp)
     _check_points(spec)
+    if np.any(spec.points()["contact_law"] != 0) and not {"response", "contact"} & set(mets):
+        raise InputError("contact_law sets the contact of the simulation metrics; add metrics response or contact "
+                         "(the exact metrics are those of the linear, bilateral loop)", "contact_law")
     for m in mets:
         METRICS[m].check(spec)
     return spec
@@ -402,14 +405,20 @@ def estimate_cost(spec: StudySpec, *, workers: int = 1):
         peak = max(peak, c.bytes)
         per.append(sec)
     seconds = (float(np.mean(per)) + STUDY_SECONDS_PER_POINT) * n if per else 0.0
-    if "response" in spec.metrics:
+    for metric in ("response", "contact"):
+        if metric not in spec.metrics:
+            continue
         opts = spec.response
         engine = opts.get("engine") or "modal"
-        sim = simulation_cost("fem" if engine == "fe" else "modal", modes=int(opts.get("modes", 128)),
-                              elements=int(opts.get("elements", 16)), samples=int(opts.get("samples", 2001)),
-                              estimate_error=False)
-        seconds += sim.seconds * n
-        peak = max(peak, sim.bytes)
+        uni = int(np.sum(cols["contact_law"][idx] == 1)) if len(idx) else 0
+        for law, count in (("bilateral", len(idx) - uni), ("unilateral", uni)):
+            if count == 0:
+                continue
+            sim = simulation_cost("fem" if engine == "fe" else "modal", modes=int(opts.get("modes", 128)),
+                                  elements=int(opts.get("elements", 16)), samples=int(opts.get("samples", 2001)),
+                                  estimate_error=False, contact=law)
+            seconds += sim.seconds * n * count / max(len(idx), 1)
+            peak = max(peak, sim.bytes)
     workers = max(int(workers), 1)
     what = f"{n} points on {workers} worker{'s' if workers > 1 else ''}"
     return Cost(seconds / workers, STUDY_BYTES_PER_POINT * n + peak * workers, what)
