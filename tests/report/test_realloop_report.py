@@ -24,3 +24,19 @@ def test_realloop_steps(quick_robustness_report):
     assert pre["error_bound"] < 1e-8
     fids = {f["id"] for f in res["findings"]}
     assert {"realloop.undamped_unstable", "realloop.lowest_rate", "realloop.preload"} <= fids
+
+
+def test_realloop_unilateral_step(quick_robustness_report):
+    code, out, res = quick_robustness_report
+    s = res["steps"]["realloop_unilateral"]
+    assert s["status"] == "ok", s.get("error")
+    eng = s["numbers"]["engines"]
+    assert s["numbers"]["bilateral_min_lambda"] < -0.05
+    for e in eng.values():
+        assert e["separations"] >= 1 and abs(e["final_lambda"] - 1.0) < 1e-4
+        assert abs(e["energy_relative_residual"]) < 1e-7
+        sep, land, v = e["long_flight"]
+        assert 0.011 < sep < 0.013 and 0.063 < land < 0.065 and 0.04 < v < 0.06
+    a, b = eng.values()
+    assert abs(a["long_flight"][1] - b["long_flight"][1]) < 2e-5
+    assert "realloop.unilateral" in {f["id"] for f in res["findings"]}

@@ -29,7 +29,8 @@ the real arms (:mod:`.realarms`: a tip body, a compliant contact, damping): ``re
 ``realarms_rigid``, ``realarms_compliant``, ``realarms_output``, ``realarms_arms``; then, only with ``--robustness``
 (``robustness=True``; :mod:`.robustness`), registered last: ``robustness``, ``robust_inertia``,
 ``robust_damping``, ``robust_sensor``, ``robust_montecarlo``, and the real loop (:mod:`.realloop`):
-``realloop_sampled``, ``realloop_rate``, ``realloop_saturation``, ``realloop_preload``.
+``realloop_sampled``, ``realloop_rate``, ``realloop_saturation``, ``realloop_preload``, and the unilateral contact
+(:mod:`.unilateral`): ``realloop_unilateral``.
 """
 
 from __future__ import annotations
@@ -48,6 +49,7 @@ from . import (
     robustness,
     simulation,
     table1,
+    unilateral,
 )
 
 __all__ = ["STEPS"]
@@ -95,3 +97,4 @@ realarms.register(STEPS)
 # Beyond the paper, only with --robustness: registered last (group "Beyond the paper: robustness")
 robustness.register(STEPS)
 realloop.register(STEPS)
+unilateral.register(STEPS)
