@@ -150,9 +150,36 @@ def test_cli(run_cli, tmp_path):
     assert d["contact"]["separations"] >= 1 and d["contact"]["impact_velocities"]
     header = csv.read_text().splitlines()[0].split(",")
     assert header[-2:] == ["contact", "gap"]
-    for args, word in ((["--contact", "unilateral", "--sample-rate", "1000"], "--sample-rate"),
-                       (["--contact", "sideways"], "--contact"), (["--penalty", "0.5"], "--penalty"),
+    for args, word in ((["--contact", "sideways"], "--contact"), (["--penalty", "0.5"], "--penalty"),
                        (["--contact", "unilateral", "--method", "product"], "product")):
         code, out, err = run_cli("simulate", "--t-end", "0.01", *args)
         lines = [ln for ln in err.splitlines() if ln.strip()]
         assert code == 2 and len(lines) == 1 and word in lines[0] and "Traceback" not in err, err
+
+
+def test_sampled_controller_on_the_unilateral_plant():
+    """The HoldPlant with contact switching: Fig. 5 at 1 kHz lifts off and lands; preloaded (no separation) it
+    converges with the mesh to the modal hold plant of docs/sampled.md."""
+    from flexarm.model.static import static_solution
+    from flexarm.simulate import SampledController
+    from flexarm.simulate.reference import as_reference
+    from flexarm.simulate.sampled import ModalHoldPlant, run_sampled
+    from flexarm.simulate.unilateral import UnilateralHoldPlant
+
+    r = simulate(0.4, 7.533, 0.3, contact="unilateral", elements=12, estimate_error=False,
+                 controller=SampledController(1000.0), damping=1e-3)
+    assert r.contact["separations"] >= 1 and np.all(r.lam >= 0) and "y_sample" in r.extra
+    sep, land = r.contact["separation_times"], r.contact["contact_times"]
+    assert any(0.011 < a < 0.014 for a in sep) and any(0.062 < b < 0.066 for b in land)
+    arm, ctrl = PAPER_ARM.replace(damping=1e-3), SampledController(1000.0)
+    t = np.linspace(0.0, 0.3, 301)
+    ref = as_reference("0.2 + 1 - exp(-10*t)")
+    s = static_solution(0.2, PAPER_ARM)
+    exact = run_sampled(ModalHoldPlant(PAPER_ARM, 0.4, 64, 1e-3), ctrl, 0.4, 7.533, t, ref, u0=s.u, y0=s.y(0.4))
+    errs = []
+    for E in (8, 16):
+        plant = UnilateralHoldPlant(arm, 0.4, elements=E)
+        out = run_sampled(plant, ctrl, 0.4, 7.533, t, ref, u0=s.u, y0=s.y(0.4))
+        assert not plant.sw.events
+        errs.append(np.max(np.abs(out["u"] - exact["u"])))
+    assert errs[1] < errs[0] / 8 and errs[1] < 5e-6

@@ -119,8 +119,6 @@ def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, 
         raise InputError("--compare runs the continuous engines; drop it with --sample-rate")
     unilateral = contact == "unilateral"
     if unilateral:
-        if controller is not None:
-            raise InputError("--contact unilateral is simulated with the continuous controller; drop --sample-rate")
         if method == "product":
             raise InputError("--contact unilateral needs --method modal (mode switching) or fem, not product")
         if delta_theta != 0.0:
@@ -131,7 +129,8 @@ def simulate_cmd(k, ki, t_end, method, modes, elements, reference, delta_theta, 
                 steady_lambda=steady_lambda, delta_theta=delta_theta, perturbation=perturbation,
                 disturbance=disturbance, estimate_error=not no_estimate)
     periods = controller.rate * float(times[-1]) if controller is not None else 0.0
-    cost = simulation_cost(method, modes=modes, elements=elements, samples=times.size,
+    cost = simulation_cost(method, modes=modes, elements=elements, samples=max(times.size, int(periods))
+                           if unilateral else times.size,
                            estimate_error=not no_estimate, compare=compare, periods=periods, contact=contact)
     within_budget(cost, force=force, hint="lower --modes/--elements, raise --dt, shorten --t-end, lower "
                                           "--sample-rate or pass --no-error-estimate")

@@ -349,7 +349,7 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
                                     elements=elements, dt=dt, t=t, steady_lambda=steady_lambda,
                                     delta_theta=delta_theta, initial=initial, disturbance=disturbance,
                                     residual_inertia=residual_inertia, x=x, estimate_error=estimate_error,
-                                    controller=controller, penalty=penalty, progress=progress)
+                                    controller=controller, damping=damping, penalty=penalty, progress=progress)
     k = check_k(k)
     ki = _check_ki(ki, method)
     times = _check_times(t) if t is not None else time_grid(t_end, dt)
@@ -474,17 +474,14 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
 
 
 def _simulate_unilateral(k, ki, t_end, *, arm, reference, method, modes, elements, dt, t, steady_lambda,
-                         delta_theta, initial, disturbance, residual_inertia, x, estimate_error, controller, penalty,
-                         progress):
+                         delta_theta, initial, disturbance, residual_inertia, x, estimate_error, controller, damping,
+                         penalty, progress):
     """:func:`simulate` with ``contact="unilateral"``: inputs checked first, then one or two switched runs."""
     from .unilateral import simulate_unilateral
 
     if method not in ENGINES_UNILATERAL:
         raise InputError(f"a unilateral contact is simulated with method 'modal' (mode switching) or 'fem', not "
                          f"{method!r}", "method")
-    if controller is not None:
-        raise InputError("a unilateral contact is simulated with the continuous controller only (no --sample-rate)",
-                         "contact")
     for name, bad in (("delta_theta", ANGLE_RANGE.check("delta_theta", delta_theta) != 0.0),
                       ("initial", initial is not None), ("x", x is not None),
                       ("residual_inertia", check_finite("residual_inertia", residual_inertia) != 0.0)):
@@ -515,10 +512,19 @@ def _simulate_unilateral(k, ki, t_end, *, arm, reference, method, modes, element
         _check_input(dist, times, "disturbance", MOMENT_RANGE)
     yd = ref(times)
     d = None if dist is None else dist(times)
+    z = None
+    if controller is not None:
+        z = _check_sampled(controller, damping, "modal", ki, disturbance, 0.0, None, None, 0.0, arm)
+        if controller.rate * float(times[-1]) > _sampled.MAX_PERIODS:
+            raise InputError(f"{controller.rate:g} Hz over {float(times[-1]):g} s is more than "
+                             f"{_sampled.MAX_PERIODS:.0e} periods; lower the rate or t_end")
 
     def run(E_):
-        return simulate_unilateral(arm, k, ki, times, yd, engine=method, elements=E_, modes=N, penalty=penalty,
-                                   steady_lambda=steady_lambda, disturbance=d)
+        if controller is None:
+            return simulate_unilateral(arm, k, ki, times, yd, engine=method, elements=E_, modes=N, penalty=penalty,
+                                       steady_lambda=steady_lambda, disturbance=d)
+        return _run_sampled_unilateral(arm.replace(damping=z), k, ki, times, ref, controller, method, E_, N, penalty,
+                                       steady_lambda)
 
     main = run(E)
     est = None
@@ -535,19 +541,48 @@ def _simulate_unilateral(k, ki, t_end, *, arm, reference, method, modes, element
     uni["events"] = events
     if est is not None:
         uni["separations_at_half_elements"] = half["info"]["separations"]
-    main["extra"] = {"contact": main.pop("contact"), "gap": main.pop("gap")}
+    main["extra"] = {"contact": main.pop("contact"), "gap": main.pop("gap"), **main.pop("extra_sampled", {})}
     main.pop("tip_deflection", None)
     cl_info = {"unilateral": uni, "energy": uni.get("energy")}
+    if controller is not None:
+        cl_info["sampled"] = dict(uni.pop("sampled"), controller=controller.to_dict(), damping=z)
     opts = {"steady_lambda": steady_lambda, "delta_theta": 0.0, "perturbation": "input-step", "initial": None,
-            "tail_correction": False, "residual_inertia": 0.0, "controller": None}
+            "tail_correction": False, "residual_inertia": 0.0, "controller": controller, "damping": z}
     res = _finish(method, arm, k, ki, ref, dist, main, {"elements": E, **({"modes": N} if method == "modal" else {})},
                   est, cl_info, opts, None)
     res.info["engine"] = uni["engine"]
     res.info["contact_law"] = "unilateral"
+    if uni["separations"]:
+        res.warnings.append(f"the tip separated {uni['separations']} times: at each landing lambda and tau are "
+                            "impact forces whose samples depend on the mesh and the impact law (see error_estimate); "
+                            "the flights, the gap, u and theta converge (docs/unilateral.md)")
     res.contact.update({key: uni[key] for key in ("separations", "time_separated", "largest_gap",
                                                   "impact_velocities", "separation_times", "contact_times")})
     _check_output({key: res[key] for key in ("t", "lambda", "tau", "theta", "y", "u", "shear", "theta_dot",
                                              "theta_ddot", "vxx0")} | {"info": res.info}, method, ki)
+    return res
+
+
+def _run_sampled_unilateral(arm, k, ki, times, ref, controller, method, E, N, penalty, steady_lambda):
+    """A sampled controller on the unilateral plant (:class:`~flexarm.simulate.unilateral.UnilateralHoldPlant`)."""
+    from .sampled import run_sampled
+    from .unilateral import UnilateralHoldPlant, summarise_events
+
+    plant = UnilateralHoldPlant(arm, k, engine=method, elements=E, modes=N, penalty=penalty)
+    u0 = y0 = 0.0
+    if steady_lambda is not None:
+        s = static_solution(steady_lambda, arm)
+        u0, y0 = s.u, s.y(k)
+    res = run_sampled(plant, controller, k, ki, times, ref, u0=u0, y0=y0)
+    events = plant.sw.events
+    info = {"engine": f"{method}, unilateral, sampled", "elements": E, "energy": None,
+            "sampled": dict(res.pop("info")),
+            **summarise_events(events, times, res["contact"], res["gap"])}
+    info["largest_gap"] = max(info["largest_gap"], plant.sw.gmax * arm.length)
+    res["vxx0"] = res["u"] / arm.EI
+    res["events"] = events
+    res["info"] = info
+    res["extra_sampled"] = {"y_sample": res.pop("y_sample"), "u_integrator": res.pop("u_integrator")}
     return res
 
 

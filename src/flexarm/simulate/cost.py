@@ -28,7 +28,7 @@ COST_CONSTANTS = {
     "switched_per_state2_sample": 4e-9,  # s per state^2 and output time: a unilateral contact's propagation and guard
     "switched_per_state3": 1e-6,  # s per state^3: the propagators of its two phases (measured ~5e-7)
     "switched_per_event_state3": 4e-8,  # s per state^3 and contact event (root, projection, energy integrals)
-    "switched_events": 100,   # contact events allowed for in the estimate (the Fig. 5 case has 16-300)
+    "switched_events": 300,   # contact events allowed for in the estimate (the Fig. 5 case has 16-290)
 }
 
 

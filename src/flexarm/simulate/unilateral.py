@@ -41,7 +41,7 @@ from ..ranges import PENALTY_RANGE
 from ..validation import InputError, check_finite, check_k, check_positive
 from .fem import TipTerms, _outputs, assemble, tip_terms
 
-__all__ = ["CONTACT_LAWS", "DEFAULT_PENALTY", "ENGINES", "MAX_EVENTS", "simulate_unilateral"]
+__all__ = ["CONTACT_LAWS", "DEFAULT_PENALTY", "ENGINES", "MAX_EVENTS", "UnilateralHoldPlant", "simulate_unilateral"]
 
 CONTACT_LAWS = ("bilateral", "unilateral")
 ENGINES = ("modal", "fem")
@@ -75,6 +75,8 @@ class _Phase:
     energy: dict         # quadratic forms on the augmented state: "kin", "strain", "spring"; "power", "d_struct", ...
     omega_max: float
     K_hat: float = math.inf
+    Kr: np.ndarray | None = None   # reduced stiffness and input vector (the static state under a held u)
+    er: np.ndarray | None = None
 
     @property
     def n(self) -> int:
@@ -99,7 +101,7 @@ def _embed(model_r, nf: int) -> np.ndarray:
     return S
 
 
-def _phase(name, model, S, N, k, ki, eps, K_hat, c_c) -> _Phase:
+def _phase(name, model, S, N, k, ki, eps, K_hat, c_c, hold=False) -> _Phase:
     """Closed loop of one phase on ``model`` (its dofs embedded in the flight dofs by S), N modes (None: all dofs)."""
     M, K, C, e = model.M, model.K, model.C, model.e
     nd = e.size
@@ -137,8 +139,11 @@ def _phase(name, model, S, N, k, ki, eps, K_hat, c_c) -> _Phase:
     A[m:2 * m, 2 * m] = Minv @ er
     B[m:2 * m, 1] = Minv @ er
     ya, yv, yu = row(forms["y"])
-    A[2 * m, :m], A[2 * m, m:2 * m], A[2 * m, 2 * m] = -ki * ya, -ki * yv, -ki * yu
-    B[2 * m] = [ki, -ki * yu]
+    if hold:   # a held input: xi = u is constant between the jumps of a sampled controller
+        B[:] = 0.0
+    else:
+        A[2 * m, :m], A[2 * m, m:2 * m], A[2 * m, 2 * m] = -ki * ya, -ki * yv, -ki * yu
+        B[2 * m] = [ki, -ki * yu]
 
     def aug_row(form):
         ra, rv, ru = row(form)
@@ -194,10 +199,10 @@ def _phase(name, model, S, N, k, ki, eps, K_hat, c_c) -> _Phase:
     energy = {"kin": kin, "hub": hub, "strain": strain, "spring": spring, "power": power, "d_struct": d_struct,
               "d_dash": d_dash}
     w = np.abs(np.linalg.eigvals(A))
-    return _Phase(name, A, B, rows, guards, S @ Phi, S @ res, Mr, energy, float(np.max(w)), K_hat)
+    return _Phase(name, A, B, rows, guards, S @ Phi, S @ res, Mr, energy, float(np.max(w)), K_hat, Kr, er)
 
 
-def _build(arm: Arm, engine: str, k: float, ki: float, E: int, N, penalty: float | None):
+def _build(arm: Arm, engine: str, k: float, ki: float, E: int, N, penalty: float | None, hold: bool = False):
     """The contact and flight phases of the engine, and the mass matrix of the flight dofs."""
     base = tip_terms(arm) or TipTerms()
     eps = arm.epsilon
@@ -215,17 +220,19 @@ def _build(arm: Arm, engine: str, k: float, ki: float, E: int, N, penalty: float
         contact_model = assemble(E, TipTerms(base.mu_M, base.mu_J, math.inf, 0.0, base.c_hat))
         S = _embed(contact_model, nf)
     Nm = None if engine == "fem" else N
-    contact = _phase("contact", contact_model, S, Nm, k, ki, eps, K_hat, c_c)
-    flight = _phase("flight", flight_model, np.eye(nf), Nm, k, ki, eps, K_hat, c_c)
+    contact = _phase("contact", contact_model, S, Nm, k, ki, eps, K_hat, c_c, hold)
+    flight = _phase("flight", flight_model, np.eye(nf), Nm, k, ki, eps, K_hat, c_c, hold)
     return contact, flight, flight_model.M, K_hat, c_c
 
 
 class _Propagator:
     """Exact propagation of one phase over a step h, its guard samples and energy integrals (cached per h)."""
 
-    def __init__(self, phase: _Phase):
+    def __init__(self, phase: _Phase, integrals: bool = False):
         self.phase = phase
         self.At = _aug(phase)
+        #: rows whose integrals over a step are wanted (the measured forces of a sampled controller)
+        self.lin = np.array([phase.rows["lambda"], phase.rows["shear"]]) if integrals else None
         self.G = np.array(phase.guard)
         self.cache = {}
         self.gap_scale = 1.0 if math.isinf(phase.K_hat) or phase.K_hat == 0 else phase.K_hat
@@ -265,11 +272,20 @@ class _Propagator:
                 Rs[j] = row
         else:
             Rs = None
+        Lr = None
+        if self.lin is not None:   # int_0^dt e^{A s} ds from the block matrix [[A, I], [0, 0]]
+            LB = np.zeros((2 * nn, 2 * nn))
+            LB[:nn, :nn] = self.At
+            LB[:nn, nn:] = np.eye(nn)
+            Lr = self.lin @ sla.expm(LB * dt)[:nn, nn:]
         F = sub
         for _ in range(p):
             for name in names:
                 ints[name] = ints[name] + F.T @ ints[name] @ F
+            if Lr is not None:
+                Lr = Lr + Lr @ F   # int_0^{2s} = int_0^s + e^{A s} int_0^s (they commute)
             F = F @ F
+        ints["lin"] = Lr
         got = (F, Rs, np.linspace(h / m, h, m), ints)
         if scan and keep:
             if len(self.cache) >= 64:
@@ -333,6 +349,77 @@ def _energy(phase: _Phase, Xa, hub: bool = True) -> float:
     return float(Xa @ Q @ Xa)
 
 
+class _Switched:
+    """The two phases and the event logic: :meth:`advance` propagates over [t0, t1] through every event."""
+
+    def __init__(self, props, contact, flight, Mf, gtol, T, l, uf):
+        self.props, self.contact, self.flight, self.Mf = props, contact, flight, Mf
+        self.gtol, self.T, self.l, self.uf = gtol, T, l, uf
+        self.ph = contact
+        self.events: list[dict] = []
+        self.en = {"work_u": 0.0, "d_struct": 0.0, "d_dash": 0.0, "d_separation": 0.0, "d_impact": 0.0,
+                   "int_lambda": 0.0, "int_shear": 0.0}
+        self.gmax = 0.0
+
+    def _accumulate(self, Xa, ints):
+        for name, key in (("power", "work_u"), ("d_struct", "d_struct"), ("d_dash", "d_dash")):
+            if ints[name] is not None:
+                self.en[key] += float(Xa @ ints[name] @ Xa)
+        if ints.get("lin") is not None:
+            il, ish = ints["lin"] @ Xa
+            self.en["int_lambda"] += float(il)
+            self.en["int_shear"] += float(ish)
+
+    def advance(self, Xa, t0: float, t1: float, keep: bool = True):
+        """The augmented state at t1 from Xa at t0 (dimensionless times), switching phases at every event."""
+        tc = t0
+        while True:
+            ph = self.ph
+            prop = self.props[ph.name]
+            F, Rs, taus, ints = prop.step(t1 - tc, keep=keep and tc == t0)
+            g = prop.reduce(Rs @ Xa)
+            # an event: the guard falls below -gtol (a hysteresis: grazing at the rounding level is no event)
+            neg = np.nonzero(g < -self.gtol)[0]
+            if ph.name == "flight":
+                self.gmax = max(self.gmax, float(np.max(Rs[:, 0] @ Xa)) / prop.gap_scale)
+            if neg.size == 0:
+                self._accumulate(Xa, ints)
+                return F @ Xa
+            j = int(neg[0])
+            nonneg = np.nonzero(g[:j] >= 0)[0]
+            jp = int(nonneg[-1]) if nonneg.size else -1
+            ta = taus[jp] if jp >= 0 else 0.0
+            ga = g[jp] if jp >= 0 else 0.0
+            te = _root(prop, Xa, ta, taus[j], max(ga, 0.0), g[j])
+            _F2, _Rs2, _t2, ints2 = prop.step(te, scan=False)
+            self._accumulate(Xa, ints2)
+            Xe = prop.state_at(Xa, te)
+            Ebefore = _energy(ph, Xe, hub=False)  # the hub's jump is the work of tau
+            new = self.flight if ph.name == "contact" else self.contact
+            u_e = float(ph.rows["u"] @ Xe)
+            v_tip = _tip_velocity(ph, Xe)
+            Xn = _project(ph, new, Xe[:ph.n], u_e, self.Mf)
+            Xna = np.concatenate([Xn, Xe[ph.n:]])
+            kind = "separation" if ph.name == "contact" else "contact"
+            if new.name == "contact" and float(new.rows["lambda"] @ Xna) < -1e-9 * max(1.0, abs(u_e)):
+                # a plastic impact after which the surface would have to pull: the tip leaves at once with the
+                # projected (tip-at-rest) state
+                Xn = _project(new, ph, Xn, u_e, self.Mf)
+                Xna = np.concatenate([Xn, Xe[ph.n:]])
+                new = ph
+            loss = Ebefore - _energy(new, Xna, hub=False)
+            self.en["d_separation" if kind == "separation" else "d_impact"] += loss
+            self.events.append({"time": float((tc + te) * self.T), "kind": kind,
+                                "tip_velocity": v_tip * self.l / self.T, "energy_loss": loss * self.uf})
+            if len(self.events) > MAX_EVENTS:
+                raise InputError(f"more than {MAX_EVENTS} contact events by t = {(tc + te) * self.T:.6g} s (the "
+                                 "tip chatters on the surface); shorten t_end or add contact damping")
+            self.ph, Xa = new, Xna
+            tc = tc + te
+            if t1 - tc <= 1e-14 * max(1.0, t1):
+                return Xa
+
+
 def simulate_unilateral(arm: Arm, k: float, ki: float, t, y_d, *, engine: str = "modal", elements: int = 32,
                         modes: int | None = None, penalty: float | None = None, steady_lambda: float | None = None,
                         disturbance=None) -> dict:
@@ -394,8 +481,6 @@ def simulate_unilateral(arm: Arm, k: float, ki: float, t, y_d, *, engine: str = 
     nt = t.size
     out = {key: np.empty(nt) for key in _OUT_KEYS}
     state = np.empty(nt)
-    events: list[dict] = []
-    en = {"work_u": 0.0, "d_struct": 0.0, "d_dash": 0.0, "d_separation": 0.0, "d_impact": 0.0}
 
     def record(i, phase, Xa):
         for key in _OUT_KEYS:
@@ -407,69 +492,14 @@ def simulate_unilateral(arm: Arm, k: float, ki: float, t, y_d, *, engine: str = 
     hub0 = float(Xa @ ph.energy["hub"] @ Xa)
     record(0, ph, Xa)
 
-    def accumulate(prop, Xa_, ints):
-        for name, key in (("power", "work_u"), ("d_struct", "d_struct"), ("d_dash", "d_dash")):
-            if ints[name] is not None:
-                en[key] += float(Xa_ @ ints[name] @ Xa_)
-
-    gmax = [0.0]
     gtol = GUARD_TOL * max(1.0, float(np.max(np.abs(R[:, 0]))))
+    sw = _Switched(props, contact, flight, Mf, gtol, T, l, uf)
+    sw.ph = ph
     for i in range(nt - 1):
-        t0, t1 = tb[i], tb[i + 1]
-        Xa = np.concatenate([Xa[:ph.n], R[i], slopes[i]])
-        tc = t0
-        while True:
-            prop = props[ph.name]
-            h = t1 - tc
-            F, Rs, taus, ints = prop.step(h, keep=tc == t0)
-            g = prop.reduce(Rs @ Xa)
-            # an event: the guard falls below -gtol (a hysteresis: grazing at the rounding level is no event)
-            neg = np.nonzero(g < -gtol)[0]
-            if ph.name == "flight":
-                gmax[0] = max(gmax[0], float(np.max(Rs[:, 0] @ Xa)) / prop.gap_scale)
-            if neg.size == 0:
-                accumulate(prop, Xa, ints)
-                Xa = F @ Xa
-                break
-            j = int(neg[0])
-            nonneg = np.nonzero(g[:j] >= 0)[0]
-            jp = int(nonneg[-1]) if nonneg.size else -1
-            ta = taus[jp] if jp >= 0 else 0.0
-            ga = g[jp] if jp >= 0 else 0.0
-            te = _root(prop, Xa, ta, taus[j], max(ga, 0.0), g[j])
-            _F2, _Rs2, _t2, ints2 = prop.step(te, scan=False)
-            accumulate(prop, Xa, ints2)
-            Xe = prop.state_at(Xa, te)
-            Ebefore = _energy(ph, Xe, hub=False)  # the hub's jump is the work of tau
-            new = flight if ph.name == "contact" else contact
-            u_e = float(ph.rows["u"] @ Xe)
-            v_tip = _tip_velocity(ph, Xe)
-            Xn = _project(ph, new, Xe[:ph.n], u_e, Mf)
-            Xna = np.concatenate([Xn, Xe[ph.n:]])
-            kind = "separation" if ph.name == "contact" else "contact"
-            if new.name == "contact" and float(new.rows["lambda"] @ Xna) < -1e-9 * max(1.0, abs(float(
-                    new.rows["u"] @ Xna))):
-                # a plastic impact after which the surface would have to pull: the tip leaves at once with the
-                # projected (tip-at-rest) state
-                Xn = _project(new, ph, Xn, u_e, Mf)
-                Xna = np.concatenate([Xn, Xe[ph.n:]])
-                new = ph
-            Eafter = _energy(new, Xna, hub=False)
-            loss = Ebefore - Eafter
-            if kind == "separation":
-                en["d_separation"] += loss
-            else:
-                en["d_impact"] += loss
-            events.append({"time": float((tc + te) * T), "kind": kind,
-                           "tip_velocity": v_tip * l / T, "energy_loss": loss * uf})
-            if len(events) > MAX_EVENTS:
-                raise InputError(f"more than {MAX_EVENTS} contact events by t = {(tc + te) * T:.6g} s (the tip "
-                                 "chatters on the surface); shorten t_end or add contact damping")
-            ph, Xa = new, Xna
-            tc = tc + te
-            if t1 - tc <= 1e-14 * max(1.0, t1):
-                break
-        record(i + 1, ph, Xa)
+        Xa = np.concatenate([Xa[:sw.ph.n], R[i], slopes[i]])
+        Xa = sw.advance(Xa, tb[i], tb[i + 1])
+        record(i + 1, sw.ph, Xa)
+    ph, events, en, gmax = sw.ph, sw.events, sw.en, [sw.gmax]
     E1 = _energy(ph, Xa)
     hub1 = float(Xa @ ph.energy["hub"] @ Xa)
     lam = out["lambda"] * ff
@@ -499,6 +529,83 @@ def simulate_unilateral(arm: Arm, k: float, ki: float, t, y_d, *, engine: str = 
                    "energy": balance, **summarise_events(events, t, state, gap)}
     res["info"]["largest_gap"] = max(res["info"]["largest_gap"], gmax[0] * l)
     return res
+
+
+class UnilateralHoldPlant:
+    """A :class:`~flexarm.simulate.sampled.HoldPlant` with a unilateral contact, for a sampled controller.
+
+    The switched model of :func:`simulate_unilateral` (``engine`` "modal" or "fem" on ``elements`` elements) with
+    the integrator frozen: ``u`` is a state, constant between the jumps of the zero-order hold. Events (separations,
+    landings) are found inside :meth:`segment` as in the continuous loop; the integrals of the measured forces
+    over a stretch are exact (``int_0^dt e^{A s} ds`` by the block-matrix exponential, doubled with the propagator).
+    Outputs: ``lambda, y, shear, theta, theta_dot, theta_ddot, tau`` and the extra columns ``contact``, ``gap``.
+    """
+
+    def __init__(self, arm: Arm, k: float, *, engine: str = "modal", elements: int = 16, modes: int | None = None,
+                 penalty: float | None = None):
+        if engine not in ENGINES:
+            raise InputError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+        self.arm, self.k = arm, check_k(k)
+        pen = DEFAULT_PENALTY if penalty is None else PENALTY_RANGE.check("penalty", penalty)
+        contact, flight, Mf, _K, _c = _build(arm, engine, self.k, 0.0, int(elements), modes, pen, hold=True)
+        self.phases = {"contact": contact, "flight": flight}
+        props = {name: _Propagator(ph, integrals=True) for name, ph in self.phases.items()}
+        l, EI, T = arm.length, arm.EI, arm.T
+        self.ff, self.uf, self.T, self.l = EI / l**2, EI / l, T, l
+        self.sw = _Switched(props, contact, flight, Mf, GUARD_TOL, T, l, self.uf)
+
+    def start(self, u0: float) -> dict:
+        ph = self.phases["contact"]
+        m = ph.Phi.shape[1]
+        xi = float(u0) / self.uf
+        X = np.zeros(ph.n)
+        if xi:
+            X[:m] = np.linalg.solve(ph.Kr, ph.er) * xi
+        X[2 * m] = xi
+        return {"ph": "contact", "X": X, "t": 0.0, "u": float(u0)}
+
+    def jump(self, state: dict, u_new: float) -> dict:
+        X = state["X"].copy()
+        X[-1] = float(u_new) / self.uf
+        return {"ph": state["ph"], "X": X, "t": state["t"], "u": float(u_new)}
+
+    def _outs(self, name: str, Xas) -> dict:
+        ph = self.phases[name]
+        Xas = np.atleast_2d(Xas)
+        v = {key: Xas @ ph.rows[key] for key in ("lambda", "y", "shear", "theta", "theta_dot", "theta_ddot", "tau",
+                                                  "tipdef")}
+        on = name == "contact"
+        return {"lambda": np.maximum(v["lambda"], 0.0) * self.ff if on else 0.0 * v["lambda"],
+                "y": v["y"] * self.ff, "shear": v["shear"] * self.ff, "theta": v["theta"],
+                "theta_dot": v["theta_dot"] / self.T, "theta_ddot": v["theta_ddot"] / self.T**2,
+                "tau": v["tau"] * self.uf, "contact": np.full(Xas.shape[0], 1.0 if on else 0.0),
+                "gap": np.zeros(Xas.shape[0]) if on else np.maximum(0.0, -v["tipdef"] * self.l)}
+
+    def outputs(self, state: dict) -> dict:
+        return self._outs(state["ph"], np.concatenate([state["X"], np.zeros(4)]))
+
+    def segment(self, state: dict, dt: float, offsets=None):
+        sw = self.sw
+        sw.ph = self.phases[state["ph"]]
+        sw.en["int_lambda"] = sw.en["int_shear"] = 0.0
+        Xa = np.concatenate([state["X"], np.zeros(4)])
+        t0 = state["t"]
+        rows, names, prev = [], [], 0.0
+        for o in ([] if offsets is None else np.asarray(offsets, dtype=float)):
+            o = min(max(float(o), 0.0), dt)
+            if o > prev:
+                Xa = sw.advance(Xa, t0 + prev, t0 + o)
+                prev = o
+            rows.append(Xa.copy())
+            names.append(sw.ph.name)
+        if dt > prev:
+            Xa = sw.advance(Xa, t0 + prev, t0 + dt)
+        outs = None
+        if rows:
+            parts = [self._outs(nm, r) for nm, r in zip(names, rows, strict=True)]
+            outs = {key: np.concatenate([np.ravel(p[key]) for p in parts]) for key in parts[0]}
+        ints = {"lambda": sw.en["int_lambda"] * self.ff, "shear": sw.en["int_shear"] * self.ff}
+        return {"ph": sw.ph.name, "X": Xa[:sw.ph.n], "t": t0 + dt, "u": state["u"]}, outs, ints
 
 
 def _tip_velocity(phase: _Phase, Xa) -> float:
