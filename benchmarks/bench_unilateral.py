@@ -21,22 +21,13 @@ sys.path.insert(0, str(Path(__file__).parent))
 from _common import best_of, report  # noqa: E402
 
 from flexarm import PAPER_ARM  # noqa: E402
-from flexarm.simulate.unilateral import GUARD_TOL, _build, _project, simulate_unilateral  # noqa: E402
+from flexarm.simulate.unilateral import GUARD_TOL, _build, _project, flights, simulate_unilateral  # noqa: E402
 
 K, KI, E = 0.4, 7.533, 8
 
 
 def _long_flight(events):
-    best, start = None, None
-    for e in events:
-        if e["kind"] == "separation":
-            start = e["time"]
-        elif start is not None:
-            f = (start, e["time"], abs(e["tip_velocity"]))
-            if best is None or f[1] - f[0] > best[1] - best[0]:
-                best = f
-            start = None
-    return best
+    return max(flights(events), key=lambda f: f[1] - f[0])
 
 
 def peer(t, yd):

@@ -157,9 +157,9 @@ def test_robustness_report_in_chromium(browser, quick_robustness_report):
     code, out, res = quick_robustness_report
     assert code == 0
     m = _check_page(browser, out, res, MAX_HEIGHT_ROBUSTNESS)
-    assert len(m["findings"]) == 14   # the paper's study with robustness (8), the real loop (6)
+    assert len(m["findings"]) == 15   # the paper's study with robustness (8), the real loop (7)
     beyond = browser.execute_script(
         "return Array.from(document.querySelectorAll('#beyond img')).map(i => i.naturalWidth)")
     n_beyond = sum(len(s.get("figures", {})) for s in res["steps"].values() if s["section"] == "beyond the paper")
     assert len(beyond) == n_beyond >= 5 and all(w > 0 for w in beyond)
-    assert json.loads((out / "results.json").read_text())["summary"]["findings"] == 14
+    assert json.loads((out / "results.json").read_text())["summary"]["findings"] == 15

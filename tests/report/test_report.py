@@ -400,12 +400,13 @@ def test_html_figures_claims_errata(quick_report):
 # ---------------------------------------------------------------------------
 
 ROBUSTNESS_STEPS = ["robustness", "robust_inertia", "robust_damping", "robust_sensor", "robust_montecarlo",
-                    "realloop_sampled", "realloop_rate", "realloop_saturation", "realloop_preload"]
+                    "realloop_sampled", "realloop_rate", "realloop_saturation", "realloop_preload",
+                    "realloop_unilateral"]
 ROBUSTNESS_FIGURES = {"robustness": ["nominal_heatmap"], "robust_inertia": ["growth"],
                       "robust_damping": ["stable_region", "thresholds"], "robust_sensor": ["stability_degree"],
                       "robust_montecarlo": ["samples"], "realloop_sampled": ["poles", "fig5"],
                       "realloop_rate": ["map"], "realloop_saturation": ["saturation"],
-                      "realloop_preload": ["preload"]}
+                      "realloop_preload": ["preload"], "realloop_unilateral": ["unilateral"]}
 
 
 def test_robustness_steps_skipped_without_the_flag(quick_report):
@@ -452,7 +453,7 @@ def test_robustness_section(quick_robustness_report):
                          "robust_damping.underestimate", "robust_damping.overestimate", "robust_damping.delay",
                          "robust_sensor.design_shift", "robust_montecarlo.failure_probability",
                          "realloop.undamped_unstable", "realloop.point_sampler", "realloop.damped_stable",
-                         "realloop.lowest_rate", "realloop.saturation", "realloop.preload"}
+                         "realloop.lowest_rate", "realloop.saturation", "realloop.preload", "realloop.unilateral"}
     for f in res["findings"]:
         assert CLAIM_KEYS <= set(f) and f["verdict"] == FINDING and f["paper_value"] is None
         assert f["equation_or_figure"] == "beyond the paper" and f["evidence"]["summary"] and f["computed_value"]

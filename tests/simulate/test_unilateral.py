@@ -11,7 +11,7 @@ import scipy.linalg as sla
 from flexarm import PAPER_ARM
 from flexarm.simulate import simulate
 from flexarm.simulate.fem import TipTerms, assemble, simulate_fem
-from flexarm.simulate.unilateral import simulate_unilateral
+from flexarm.simulate.unilateral import flights, simulate_unilateral
 
 T02 = np.linspace(0.0, 0.2, 201)
 YD = 1.0 - np.exp(-10.0 * T02)
@@ -19,16 +19,7 @@ YD = 1.0 - np.exp(-10.0 * T02)
 
 def _main_flight(res):
     """(separation, re-contact, impact speed) of the longest flight."""
-    best, start = None, None
-    for e in res["events"]:
-        if e["kind"] == "separation":
-            start = e["time"]
-        elif start is not None:
-            f = (start, e["time"], abs(e["tip_velocity"]))
-            if best is None or f[1] - f[0] > best[1] - best[0]:
-                best = f
-            start = None
-    return best
+    return max(flights(res["events"]), key=lambda f: f[1] - f[0])
 
 
 @pytest.fixture(scope="module")

@@ -41,7 +41,8 @@ from ..ranges import PENALTY_RANGE
 from ..validation import InputError, check_finite, check_k, check_positive
 from .fem import TipTerms, _outputs, assemble, tip_terms
 
-__all__ = ["CONTACT_LAWS", "DEFAULT_PENALTY", "ENGINES", "MAX_EVENTS", "UnilateralHoldPlant", "simulate_unilateral"]
+__all__ = ["CONTACT_LAWS", "DEFAULT_PENALTY", "ENGINES", "MAX_EVENTS", "UnilateralHoldPlant", "flights",
+           "simulate_unilateral", "summarise_events"]
 
 CONTACT_LAWS = ("bilateral", "unilateral")
 ENGINES = ("modal", "fem")
@@ -612,6 +613,18 @@ def _tip_velocity(phase: _Phase, Xa) -> float:
     m = phase.Phi.shape[1]
     tip = phase.Phi.shape[0] - 2
     return float(phase.Phi[tip] @ Xa[m:2 * m])
+
+
+def flights(events) -> list[tuple]:
+    """``(separation time, landing time, impact speed)`` of every completed flight of a run's ``events``."""
+    out, start = [], None
+    for e in events:
+        if e["kind"] == "separation":
+            start = e["time"]
+        elif start is not None:
+            out.append((start, e["time"], abs(e["tip_velocity"])))
+            start = None
+    return out
 
 
 def summarise_events(events, t, state, gap) -> dict:

@@ -18,20 +18,10 @@ from ..step import GROUP_BEYOND, Plot, StepResult, Table
 __all__ = ["register"]
 
 
-def _flights(events):
-    """(separation, landing, impact speed) of every flight, in time order."""
-    out, start = [], None
-    for e in events:
-        if e["kind"] == "separation":
-            start = e["time"]
-        elif start is not None:
-            out.append((start, e["time"], abs(e["tip_velocity"])))
-            start = None
-    return out
-
-
 def unilateral_figure(ctx, bil, runs, window):
     """lambda(t) and the gap of Fig. 5, bilateral beside unilateral, contact intervals shaded."""
+    from ...simulate.unilateral import flights
+
     fig, (a, b) = ctx.figure(1, 2, figsize=(10.5, 4.2))
     sel = bil.t <= window
     a.plot(1e3 * bil.t[sel], bil.lam[sel], "k-", lw=1.0, label="bilateral (the paper's model)")
@@ -40,7 +30,7 @@ def unilateral_figure(ctx, bil, runs, window):
         a.plot(1e3 * r["t"][s], r["lambda"][s], color=f"C{i}", lw=0.9, label=f"unilateral, {name}")
         b.plot(1e3 * r["t"][s], 1e3 * r["gap"][s], color=f"C{i}", lw=0.9, label=f"gap, {name}")
     first = next(iter(runs.values()))
-    for s, e, _v in _flights(first["events"]):
+    for s, e, _v in flights(first["events"]):
         if s < window and e - s > 1e-3:
             for ax in (a, b):
                 ax.axvspan(1e3 * s, 1e3 * min(e, window), color="0.85", lw=0)
@@ -58,7 +48,7 @@ def unilateral_figure(ctx, bil, runs, window):
 def unilateral_step(ctx):
     """Fig. 5 with a surface that cannot pull, both engines, against the bilateral loop."""
     from ...simulate import simulate
-    from ...simulate.unilateral import DEFAULT_PENALTY, simulate_unilateral
+    from ...simulate.unilateral import DEFAULT_PENALTY, flights, simulate_unilateral
 
     k, ki, arm = paper.K_SIM, paper.K_I, ctx.arm
     E = 8 if ctx.quick else 16
@@ -71,7 +61,7 @@ def unilateral_step(ctx):
     rows, long = [], {}
     for name, r in runs.items():
         info, en = r["info"], r["info"]["energy"]
-        fl = max(_flights(r["events"]), key=lambda f: f[1] - f[0])
+        fl = max(flights(r["events"]), key=lambda f: f[1] - f[0])
         long[name] = fl
         rows.append([name, info["separations"], info["time_separated"], 1e3 * fl[0], 1e3 * fl[1], fl[2],
                      info["largest_gap"], float(np.min(r["lambda"])), float(r["lambda"][-1]),
