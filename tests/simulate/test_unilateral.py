@@ -174,3 +174,8 @@ def test_sampled_controller_on_the_unilateral_plant():
         assert not plant.sw.events
         errs.append(np.max(np.abs(out["u"] - exact["u"])))
     assert errs[1] < errs[0] / 8 and errs[1] < 5e-6
+
+
+def test_free_tip_is_refused():
+    with pytest.raises(Exception, match="contact_stiffness must be > 0"):
+        simulate_unilateral(PAPER_ARM.replace(contact_stiffness=0.0), 0.4, 7.533, T02, YD, elements=4)

@@ -206,6 +206,8 @@ def _phase(name, model, S, N, k, ki, eps, K_hat, c_c, hold=False) -> _Phase:
 def _build(arm: Arm, engine: str, k: float, ki: float, E: int, N, penalty: float | None, hold: bool = False):
     """The contact and flight phases of the engine, and the mass matrix of the flight dofs."""
     base = tip_terms(arm) or TipTerms()
+    if base.K_hat == 0:
+        raise InputError("contact_stiffness must be > 0 for the force loop (the tip is free without a contact spring)")
     eps = arm.epsilon
     K_hat, c_c = base.K_hat, base.c_c
     flight_model = assemble(E, TipTerms(base.mu_M, base.mu_J, 0.0, 0.0, base.c_hat))
