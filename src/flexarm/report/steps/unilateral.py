@@ -67,15 +67,20 @@ def unilateral_step(ctx):
                      info["largest_gap"], float(np.min(r["lambda"])), float(r["lambda"][-1]),
                      en["relative_residual"]])
     m, f = long["mode switching"], long["FE, penalty"]
+    rattle = {name: [abs(e["tip_velocity"]) for e in r["events"]
+                     if e["kind"] == "contact" and e["time"] > long[name][1]] for name, r in runs.items()}
     mi, fi = runs["mode switching"]["info"], runs["FE, penalty"]["info"]
     pen = (f"penalty {DEFAULT_PENALTY:g} N/m" if arm.rigid_contact else
            f"the arm's contact {arm.contact_stiffness:g} N/m, {arm.contact_damping:g} N s/m")
     comp = (f"{E} elements; bilateral min lambda {float(np.min(bil.lam)):.6f} N. Unilateral: lambda >= 0 throughout; "
             f"the long flight from {1e3 * m[0]:.3f} ms to {1e3 * m[1]:.3f} ms (mode switching; FE with the {pen}: "
             f"{1e3 * f[0]:.3f} to {1e3 * f[1]:.3f} ms), largest gap {1e3 * mi['largest_gap']:.4f} mm "
-            f"({1e3 * fi['largest_gap']:.4f}), impact velocity {m[2]:.5f} m/s ({f[2]:.5f}); {mi['separations']} and "
-            f"{fi['separations']} separations in all (the early hops of the non-minimum-phase start, set by the "
-            f"mesh), {mi['time_separated'] * 1e3:.2f} and {fi['time_separated'] * 1e3:.2f} ms separated; lambda at "
+            f"({1e3 * fi['largest_gap']:.4f}), impact velocity {m[2]:.5f} m/s ({f[2]:.5f}); then the tip rattles: "
+            f"{len(rattle['mode switching'])} ({len(rattle['FE, penalty'])}) further landings, up to "
+            f"{max(rattle['mode switching'], default=0.0):.4f} m/s; {mi['separations']} and "
+            f"{fi['separations']} separations in all (hops before the long flight and the rattle after it; their "
+            f"number is sensitive to the mesh, the impact law and rounding), {mi['time_separated'] * 1e3:.2f} and "
+            f"{fi['time_separated'] * 1e3:.2f} ms separated; lambda at "
             f"2 s {runs['mode switching']['lambda'][-1]:.6f} and {runs['FE, penalty']['lambda'][-1]:.6f} N; energy "
             f"balance residual {mi['energy']['relative_residual']:.1e}, {fi['energy']['relative_residual']:.1e} "
             "(relative)")
@@ -96,6 +101,7 @@ def unilateral_step(ctx):
                                     "time_separated": r["info"]["time_separated"],
                                     "largest_gap": r["info"]["largest_gap"], "long_flight": list(long[name]),
                                     "final_lambda": float(r["lambda"][-1]),
+                                    "landings_after_the_long_flight": len(rattle[name]),
                                     "energy_relative_residual": r["info"]["energy"]["relative_residual"]}
                              for name, r in runs.items()}},
         tables={"unilateral": Table(["engine", "separations", "time separated [s]", "long flight from [ms]",
