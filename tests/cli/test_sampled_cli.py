@@ -69,6 +69,8 @@ def test_preload_command(run_cli):
     (("simulate", "--sample-rate", "1000", "--seed", "-3"), "--seed must be an integer >= 0"),
     (("simulate", "--sample-rate", "1000", "--sampler", "point"), "point sampling of the undamped arm is not defined"),
     (("simulate", "--delay", "1e-3"), "--delay need(s) --sample-rate"),
+    (("preload", "--sample-rate", "0.03125"), "--sample-rate 0.03125 Hz (--delay 0 s, --damping 0): the sampled loop "
+                                              "grows beyond floating point"),
     (("simulate", "--torque-limit", "1"), "--torque-limit need(s) --sample-rate"),
     (("simulate", "--noise-std", "0.1"), "--noise-std need(s) --sample-rate"),
     (("simulate", "--sample-rate", "1000", "--compare"), "--compare runs the continuous engines"),

@@ -25,7 +25,7 @@ def client():
     """One in-process local cluster (threads, no network) for the module."""
     from distributed import Client
 
-    c = Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None, set_as_default=False)
+    c = Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=":0", set_as_default=False)
     yield c
     c.close()
 

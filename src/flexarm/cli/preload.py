@@ -5,7 +5,7 @@ from __future__ import annotations
 import click
 
 from ..ranges import K_RANGE, KI_RANGE, T_END_RANGE, Range
-from ..validation import InputError
+from ..validation import InputError, NotFiniteError
 from ._common import KType, arm_options, emit, number_option
 from ._sampled import controller_options, make_controller
 
@@ -42,8 +42,16 @@ def preload_cmd(k, ki, t_end, reference, modes, arm, as_json, sampled):
     if controller is not None and not controller.linear:
         raise InputError("--torque-limit and --noise-std make the loop nonlinear: the preload follows from "
                          "superposition, give neither")
-    p = contact_preload(k, ki, t_end, arm=arm, reference=reference, modes=modes, controller=controller,
-                        damping=damping)
+    try:
+        p = contact_preload(k, ki, t_end, arm=arm, reference=reference, modes=modes, controller=controller,
+                            damping=damping)
+    except NotFiniteError as e:
+        if controller is None:
+            raise
+        zeta = arm.damping if damping is None else damping
+        raise InputError(f"--sample-rate {controller.rate:g} Hz (--delay {controller.delay:g} s, --damping "
+                         f"{zeta:g}): the sampled loop grows beyond floating point within --t-end {t_end:g} s "
+                         f"({e}); raise --sample-rate or --damping, or shorten --t-end", "--sample-rate") from None
     if as_json:
         emit(p.to_dict())
     else:
