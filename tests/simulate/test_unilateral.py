@@ -179,3 +179,22 @@ def test_sampled_controller_on_the_unilateral_plant():
 def test_free_tip_is_refused():
     with pytest.raises(Exception, match="contact_stiffness must be > 0"):
         simulate_unilateral(PAPER_ARM.replace(contact_stiffness=0.0), 0.4, 7.533, T02, YD, elements=4)
+
+
+@pytest.mark.parametrize("engine", ["modal", "fem"])
+def test_flights_and_counts_agree_with_the_contact_state(fig5, engine):
+    """Every separation starts a flight that ends at a landing ("contact"); a touch (an impact after which the
+    tip leaves at once) does not end it. The time separated is the time the contact column is 0."""
+    r = fig5[engine]
+    info, kinds = r["info"], [e["kind"] for e in r["events"]]
+    lands = [e["time"] for e in r["events"] if e["kind"] == "contact"]
+    open_end = 0 if info["in_contact_at_end"] else 1
+    assert info["separations"] == kinds.count("separation") == len(lands) + open_end
+    assert len(info["impact_velocities"]) == len(lands) + len(info["touch_times"])
+    seq = [k for k in kinds if k != "touch"]
+    assert all(a != b for a, b in zip(seq, seq[1:], strict=False))   # separation, landing, separation, ...
+    fl = flights(r["events"])
+    assert len(fl) == len(lands) and sum(b - a for a, b, _ in fl) <= info["time_separated"] + 1e-15
+    dt = float(T02[1] - T02[0])
+    off = float(np.sum(r["contact"][:-1] == 0) * dt)   # the output grid's view of the same time
+    assert info["time_separated"] == pytest.approx(off, abs=2 * dt * (info["separations"] + 1))

@@ -557,7 +557,8 @@ def _simulate_unilateral(k, ki, t_end, *, arm, reference, method, modes, element
                             "impact forces whose samples depend on the mesh and the impact law (see error_estimate); "
                             "the flights, the gap, u and theta converge (docs/unilateral.md)")
     res.contact.update({key: uni[key] for key in ("separations", "time_separated", "largest_gap",
-                                                  "impact_velocities", "separation_times", "contact_times")})
+                                                  "impact_velocities", "separation_times", "contact_times",
+                                                  "touch_times")})
     _check_output({key: res[key] for key in ("t", "lambda", "tau", "theta", "y", "u", "shear", "theta_dot",
                                              "theta_ddot", "vxx0")} | {"info": res.info}, method, ki)
     return res

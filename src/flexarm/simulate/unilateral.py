@@ -410,6 +410,7 @@ class _Switched:
                 Xn = _project(new, ph, Xn, u_e, self.Mf)
                 Xna = np.concatenate([Xn, Xe[ph.n:]])
                 new = ph
+                kind = "touch"   # an impact that does not end the flight
             loss = Ebefore - _energy(new, Xna, hub=False)
             self.en["d_separation" if kind == "separation" else "d_impact"] += loss
             self.events.append({"time": float((tc + te) * self.T), "kind": kind,
@@ -618,12 +619,14 @@ def _tip_velocity(phase: _Phase, Xa) -> float:
 
 
 def flights(events) -> list[tuple]:
-    """``(separation time, landing time, impact speed)`` of every completed flight of a run's ``events``."""
+    """``(separation time, landing time, impact speed)`` of every completed flight of a run's ``events``
+    (a flight ends at a landing, ``"contact"``; a ``"touch"`` -- an impact after which the tip leaves at once
+    -- does not end it)."""
     out, start = [], None
     for e in events:
         if e["kind"] == "separation":
             start = e["time"]
-        elif start is not None:
+        elif e["kind"] == "contact" and start is not None:
             out.append((start, e["time"], abs(e["tip_velocity"])))
             start = None
     return out
@@ -632,17 +635,18 @@ def flights(events) -> list[tuple]:
 def summarise_events(events, t, state, gap) -> dict:
     """Counts and times of the contact events (JSON-ready)."""
     seps = [e["time"] for e in events if e["kind"] == "separation"]
-    hits = [e for e in events if e["kind"] == "contact"]
-    total = 0.0
+    lands = [e["time"] for e in events if e["kind"] == "contact"]
+    hits = [e for e in events if e["kind"] in ("contact", "touch")]
+    total = sum(b - a for a, b, _v in flights(events))
     start = None
-    for e in events:
+    for e in events:   # a flight still on at the end
         if e["kind"] == "separation":
             start = e["time"]
-        elif start is not None:
-            total += e["time"] - start
+        elif e["kind"] == "contact":
             start = None
     if start is not None:
         total += float(t[-1]) - start
-    return {"separations": len(seps), "separation_times": seps, "contact_times": [e["time"] for e in hits],
+    return {"separations": len(seps), "separation_times": seps, "contact_times": lands,
+            "touch_times": [e["time"] for e in hits if e["kind"] == "touch"],
             "impact_velocities": [abs(e["tip_velocity"]) for e in hits], "time_separated": total,
             "largest_gap": float(np.max(gap)) if gap.size else 0.0, "in_contact_at_end": bool(state[-1] > 0)}
