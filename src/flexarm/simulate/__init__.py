@@ -149,6 +149,19 @@ def _check_input(ref, times, name: str, rng) -> None:
                          f"{rng.unit} ({rng.why})", name)
 
 
+def _on_grid(ref, dist, times):
+    """Reference and disturbance sampled once on the output grid (every resolution sees the same signal), checked
+    in their ranges before any work."""
+    if isinstance(ref, FunctionReference):
+        ref = ref.sampled(times)
+    if isinstance(dist, FunctionReference):
+        dist = dist.sampled(times)
+    _check_input(ref, times, "reference", FORCE_RANGE)
+    if dist is not None:
+        _check_input(dist, times, "disturbance", MOMENT_RANGE)
+    return ref, dist
+
+
 def _check_output(res, method: str, ki: float) -> None:
     """A result that is not finite is an error naming the signal, when and why -- never data."""
     for key in ("lambda", "tau", "theta", "y", "u", "shear", "theta_dot", "theta_ddot", "vxx0"):
@@ -393,14 +406,7 @@ def simulate(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, arm: Arm 
                              f"{controller.rate * float(times[-1]):.3g} periods, {work:.3g} mode-periods: more than "
                              f"{_sampled.MAX_PERIODS:.0e} periods or {_sampled.MAX_WORK:.0e} mode-periods; lower the "
                              "rate, t_end or modes")
-    # sampled references: sample once on the output grid so that all resolutions see the same signal
-    if isinstance(ref, FunctionReference):
-        ref = ref.sampled(times)
-    if isinstance(dist, FunctionReference):
-        dist = dist.sampled(times)
-    _check_input(ref, times, "reference", FORCE_RANGE)
-    if dist is not None:
-        _check_input(dist, times, "disturbance", MOMENT_RANGE)
+    ref, dist = _on_grid(ref, dist, times)
 
     weights = [1.0, 2.0, 0.5] if estimate_error else [1.0]
     total = sum(weights)
@@ -503,13 +509,7 @@ def _simulate_unilateral(k, ki, t_end, *, arm, reference, method, modes, element
     else:
         ref = as_reference(reference, name="reference")
     dist = None if disturbance is None else as_reference(disturbance, name="disturbance")
-    if isinstance(ref, FunctionReference):
-        ref = ref.sampled(times)
-    if isinstance(dist, FunctionReference):
-        dist = dist.sampled(times)
-    _check_input(ref, times, "reference", FORCE_RANGE)
-    if dist is not None:
-        _check_input(dist, times, "disturbance", MOMENT_RANGE)
+    ref, dist = _on_grid(ref, dist, times)
     yd = ref(times)
     d = None if dist is None else dist(times)
     z = None
