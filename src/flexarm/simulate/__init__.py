@@ -13,6 +13,10 @@ One entry point, :func:`simulate`, behind which three engines compute the same c
     Cubic Hermite finite elements of Eqs. (1)-(5) (:mod:`flexarm.simulate.fem`), an
     independent check that does not use the transfer functions.
 
+Beyond the paper's loop: a digital controller (``controller=SampledController(...)``: sample and hold,
+delay, torque limit, noise; :mod:`~flexarm.simulate.sampled`) and a surface that only pushes
+(``contact="unilateral"``: the tip lifts off and lands; :mod:`~flexarm.simulate.unilateral`).
+
 >>> from flexarm.simulate import simulate
 >>> r = simulate(0.4, 7.533, 2.0, modes=32, estimate_error=False)
 >>> round(float(r.lam[-1]), 4), round(float(r.theta[-1]), 5)
