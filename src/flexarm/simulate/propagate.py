@@ -25,7 +25,6 @@ from dataclasses import dataclass
 from math import factorial
 
 import numpy as np
-from scipy.signal import lfilter
 
 from .reference import ExpPolyReference, FunctionReference, SampledReference
 
@@ -147,16 +146,16 @@ def _foh_at_knots(p, tk, yk):
     out = np.zeros((M, K), dtype=complex)
     if K < 2:
         return out
-    uniform = np.allclose(h, h[0], rtol=1e-10, atol=0.0)
-    if uniform:
+    if np.allclose(h, h[0], rtol=1e-10, atol=0.0):   # uniform knots: one step map for all of them
         ph = p * h[0]
         a = np.exp(ph)
         f1 = h[0] * phi(1, ph)
         f2 = h[0] * phi(2, ph)
-        b1, b0 = f2, f1 - f2  # coefficient of y_{k+1}, y_k
-        for j in range(M):
-            # out[n] = a out[n-1] + b0 y_{n-1} + b1 y_n, out[0] = 0
-            out[j] = lfilter([b1[j], b0[j]], [1.0, -a[j]], yk, zi=np.array([-b1[j] * yk[0]]))[0]
+        c = (f1 - f2)[:, None] * yk[None, :-1] + f2[:, None] * yk[None, 1:]   # b0 y_k + b1 y_{k+1}
+        acc = np.zeros(M, dtype=complex)
+        for k in range(K - 1):   # out[n] = a out[n-1] + b0 y_{n-1} + b1 y_n, out[0] = 0; vectorised over modes
+            acc = a * acc + c[:, k]
+            out[:, k + 1] = acc
         return out
     ph = p[:, None] * h[None, :]
     a = np.exp(ph)
