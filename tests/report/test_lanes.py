@@ -57,3 +57,18 @@ def test_units_keep_a_module_and_what_it_needs_together():
     steps = list(_steps())
     names = [[steps[i].name for i in u] for u in _units(steps)]
     assert names == [["a"], ["b", "b2"], ["d"], ["e"], ["f"], ["g"]]
+
+
+def test_the_lanes_take_the_longest_units_first():
+    from flexarm.report.runner import _longest_first
+
+    s = StepList()
+    for name, mod, sec, extra in (("p", "m1", 1.0, {}), ("q", "m2", 3.0, {}), ("r", "m2", 0.5, {}),
+                                  ("s", "m3", 2.0, {}), ("t", "m4", 9.0, {"robustness": True})):
+        s.add(name, name, **extra)(_in(mod, lambda ctx: StepResult()))
+        s[-1].seconds = sec
+    steps = list(s)
+    order = [[steps[i].name for i in u] for u in _longest_first(Context(), steps, _units(steps))]
+    assert order == [["q", "r"], ["s"], ["p"], ["t"]]   # a step that does not run counts nothing
+    order = [[steps[i].name for i in u] for u in _longest_first(Context(robustness=True), steps, _units(steps))]
+    assert order[0] == ["t"]

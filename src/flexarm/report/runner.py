@@ -349,8 +349,16 @@ def _take(counter, n):
     return u if u < n else None
 
 
+def _longest_first(ctx: Context, steps, units) -> list:
+    """The units in the order the lanes take them: the longest first (the expected seconds of the steps that
+    will run, :attr:`Step.seconds`), so that the two lanes end together; ties in report order."""
+    cost = [sum(steps[i].seconds for i in u if steps[i].runs(ctx)) for u in units]
+    return [units[j] for j in sorted(range(len(units)), key=lambda j: (-cost[j], j))]
+
+
 def _run_lanes(ctx: Context, steps, units, show) -> list:
-    """Two lanes (this process and a forked worker) take the units from a shared counter."""
+    """Two lanes (this process and a forked worker) take the units, longest first, from a shared counter."""
+    units = _longest_first(ctx, steps, units)
     mp = multiprocessing.get_context("fork")
     counter = mp.Value("i", 0)
     results = mp.Queue()

@@ -222,6 +222,9 @@ class Step:
     real_arms : bool
         Runs only with ``--real-arms`` (or for a real arm in ``--params``): a step beyond the paper
         (tip body, compliant contact, damping), in the part "Beyond the paper".
+    seconds : float
+        How long the step is expected to take (with its figures): the two lanes of the runner take the
+        longest units first. The report does not depend on it, only how soon it is done.
     """
 
     name: str
@@ -233,6 +236,12 @@ class Step:
     robustness: bool = False
     group: str = ""
     real_arms: bool = False
+    seconds: float = 0.5
+
+    def runs(self, ctx) -> bool:
+        """Whether the options of ``ctx`` run this step (else it is listed as skipped)."""
+        return not ((self.certified and not ctx.certified) or (self.robustness and not ctx.robustness)
+                    or (self.real_arms and not ctx.real_arms) or (self.skip_quick and ctx.quick))
 
     def __post_init__(self):
         if not self.group:

@@ -98,3 +98,14 @@ realarms.register(STEPS)
 robustness.register(STEPS)
 realloop.register(STEPS)
 unilateral.register(STEPS)
+
+#: seconds of the longer steps with their figures (a full report, the 2-core development machine, one lane
+#: each): the runner's two lanes take the longest units first; the others count 0.5 s
+EXPECTED_SECONDS = {"table1": 1.4, "fig2": 2.0, "minphase": 1.5, "certified": 0.5, "passivity": 1.0,
+                    "frequency": 2.9, "closedloop": 0.7, "fig4": 2.5, "design": 1.4, "baseline": 0.7,
+                    "fig5": 1.5, "fig6": 0.7, "realarms_compliant": 4.0, "realarms_output": 2.0,
+                    "robustness": 6.0, "robust_sensor": 2.0, "realloop_sampled": 1.5, "realloop_rate": 5.0,
+                    "realloop_saturation": 1.0, "realloop_preload": 2.0, "realloop_unilateral": 2.0}
+for _st in STEPS:
+    _st.seconds = EXPECTED_SECONDS.get(_st.name, _st.seconds)
+del _st
