@@ -52,7 +52,7 @@ from . import (
     unilateral,
 )
 
-__all__ = ["STEPS"]
+__all__ = ["EXPECTED_SECONDS", "STEPS"]
 
 #: the ordered study; ``flexarm reproduce`` runs these
 STEPS = StepList()
