@@ -265,8 +265,8 @@ def sampled_poles_cost(k: float, hold, *, damping: float | None = None, arm: Arm
 
 
 def sampled_design_cost(k: float, hold, *, damping: float | None = None, arm: Arm = PAPER_ARM) -> Cost:
-    """Estimated cost of :func:`flexarm.control.sampled.design_ki_sampled`: ~75 uncertified evaluations
-    (the 41-point scan and Brent), the certified optimum and the paper's k_I."""
+    """Estimated cost of :func:`flexarm.control.sampled.design_ki_sampled`: 76 uncertified evaluations
+    (the 41-point scan, ~34 Brent steps, the paper's k_I) and the certified optimum."""
     one = sampled_poles_cost(k, hold, damping=damping, arm=arm, certify=False)
     best = sampled_poles_cost(k, hold, damping=damping, arm=arm, certify=True)
     return one.times(76, f"76 evaluations of the sampled loop ({one.what})") + best
