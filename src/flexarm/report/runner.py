@@ -442,17 +442,9 @@ def _check_across_lanes(ctx: Context, steps, got) -> list:
 
 
 def _run_one(st: Step, rec: StepRecord, ctx: Context, seen_claims: dict, renderer, deferred=None) -> None:
-    if st.certified and not ctx.certified:
-        rec.status, rec.note = "skipped", "runs only with --certified"
-        return
-    if st.robustness and not ctx.robustness:
-        rec.status, rec.note = "skipped", "runs only with --robustness"
-        return
-    if st.real_arms and not ctx.real_arms:
-        rec.status, rec.note = "skipped", "runs only with --real-arms (or for a real arm in --params)"
-        return
-    if st.skip_quick and ctx.quick:
-        rec.status, rec.note = "skipped", "not run with --quick"
+    reason = st.skip_reason(ctx)
+    if reason:
+        rec.status, rec.note = "skipped", reason
         return
     for n in st.needs:
         dep = ctx.records.get(n)

@@ -238,10 +238,21 @@ class Step:
     real_arms: bool = False
     seconds: float = 0.5
 
+    def skip_reason(self, ctx) -> str:
+        """Why the options of ``ctx`` do not run this step (its note in the report), or ``""`` if they do."""
+        if self.certified and not ctx.certified:
+            return "runs only with --certified"
+        if self.robustness and not ctx.robustness:
+            return "runs only with --robustness"
+        if self.real_arms and not ctx.real_arms:
+            return "runs only with --real-arms (or for a real arm in --params)"
+        if self.skip_quick and ctx.quick:
+            return "not run with --quick"
+        return ""
+
     def runs(self, ctx) -> bool:
         """Whether the options of ``ctx`` run this step (else it is listed as skipped)."""
-        return not ((self.certified and not ctx.certified) or (self.robustness and not ctx.robustness)
-                    or (self.real_arms and not ctx.real_arms) or (self.skip_quick and ctx.quick))
+        return not self.skip_reason(ctx)
 
     def __post_init__(self):
         if not self.group:

@@ -169,7 +169,8 @@ def evaluate_points(columns: dict, metrics=(), options: dict | None = None, *, g
     # a digital controller or a real arm: point by point (their engines are not batched)
     alone = [i for i, p in enumerate(points) if p.get("sample_rate", 0.0) > 0 or not arms[i].rigid_contact
              or arms[i].tip_inertia > 0]
-    batched = [i for i in range(n) if i not in set(alone)]
+    single = set(alone)
+    batched = [i for i in range(n) if i not in single]
     nominal = [i for i in batched if _is_nominal(points[i])]
     other = [i for i in batched if not _is_nominal(points[i])]
     for i in alone:

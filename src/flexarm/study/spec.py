@@ -387,8 +387,9 @@ STUDY_SECONDS_PER_ALONE_POINT = 0.1
 BATCH_FREE_GAIN = 20.0
 
 
-def _point_seconds(cols, i, nominal) -> float:
-    """Estimated seconds of point ``i`` of a study (how :func:`flexarm.study.metrics.evaluate_points` solves it)."""
+def _point_cost(cols, i, nominal) -> tuple:
+    """Estimated ``(seconds, bytes)`` of point ``i`` of a study (as :func:`flexarm.study.metrics.evaluate_points`
+    solves it; the bytes those of its stability degree)."""
     from ..control.cost import sampled_poles_cost, stability_degree_cost
     from ..model.sampling import SampleHold
     from .metrics import _arm_of
@@ -398,17 +399,18 @@ def _point_seconds(cols, i, nominal) -> float:
     ki = float(min(max(cols["ki"][i] * g, 1e-6), 1e6))
     point = {name: float(cols[name][i]) for name in cols}
     arm = _arm_of(point)
+    sd = stability_degree_cost(k, ki)
     if point.get("sample_rate", 0.0) > 0:  # a digital controller: the sampled loop, point by point
         hold = SampleHold(point["sample_rate"], "average", point["delay"])
-        return sampled_poles_cost(k, hold, damping=point["damping"], arm=arm, certify=False).seconds \
-            + STUDY_SECONDS_PER_ALONE_POINT
+        c = sampled_poles_cost(k, hold, damping=point["damping"], arm=arm, certify=False)
+        return c.seconds + STUDY_SECONDS_PER_ALONE_POINT, max(c.bytes, sd.bytes)
     if not arm.rigid_contact or arm.tip_inertia > 0:  # a real arm: its general engine, point by point
-        return stability_degree_cost(k, ki, arm=arm).seconds + STUDY_SECONDS_PER_ALONE_POINT
+        return stability_degree_cost(k, ki, arm=arm).seconds + STUDY_SECONDS_PER_ALONE_POINT, sd.bytes
     if point["delay"] > 0:  # a loop delay: solved alone, without the high-mode asymptotics of G_yu
-        return 3.0 * stability_degree_cost(k, ki).seconds + STUDY_SECONDS_PER_ALONE_POINT
+        return 3.0 * sd.seconds + STUDY_SECONDS_PER_ALONE_POINT, sd.bytes
     # batched: the continuation in k_I beyond what the batch absorbs (three times for a perturbed plant)
-    extra = stability_degree_cost(k, ki).seconds - stability_degree_cost(k, min(ki, BATCH_FREE_GAIN)).seconds
-    return max(extra, 0.0) * (1.0 if nominal else 3.0) + STUDY_SECONDS_PER_POINT
+    extra = sd.seconds - stability_degree_cost(k, min(ki, BATCH_FREE_GAIN)).seconds
+    return max(extra, 0.0) * (1.0 if nominal else 3.0) + STUDY_SECONDS_PER_POINT, sd.bytes
 
 
 def estimate_cost(spec: StudySpec, *, workers: int = 1):
@@ -424,7 +426,6 @@ def estimate_cost(spec: StudySpec, *, workers: int = 1):
     over the study and scaled to all of them.
     """
     from ..budget import Cost
-    from ..control.cost import stability_degree_cost
     from ..simulate.cost import simulation_cost
 
     cols = spec.points()
@@ -434,10 +435,9 @@ def estimate_cost(spec: StudySpec, *, workers: int = 1):
                & (cols["delay"] == 0) & (cols["damping"] == 0))
     per, peak = [], 0.0
     for i in idx:
-        g = (1.0 - cols["k"][i]) * cols["g_shear"][i] + cols["k"][i] * cols["g_lambda"][i]
-        peak = max(peak, stability_degree_cost(float(cols["k"][i]),
-                                               float(min(max(cols["ki"][i] * g, 1e-6), 1e6))).bytes)
-        per.append(_point_seconds(cols, i, bool(nominal[i])))
+        sec, size = _point_cost(cols, i, bool(nominal[i]))
+        per.append(sec)
+        peak = max(peak, size)
     seconds = float(np.mean(per)) * n if per else 0.0
     for metric in ("response", "contact"):
         if metric not in spec.metrics:
