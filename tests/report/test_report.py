@@ -868,6 +868,39 @@ def test_context_figure_needs_no_pyplot():
     assert type(fig).__name__ == "Figure" and fig.canvas is not None
 
 
+def test_render_draws_each_format_once_with_savefigs_bytes():
+    """The direct canvas draws give the bytes of ``savefig`` (layout by the PNG's draw, reused by the SVG)."""
+    import io
+
+    import matplotlib
+    from matplotlib.figure import Figure
+
+    from flexarm.report.runner import DPI, _render
+
+    def make():
+        fig = Figure(figsize=(4, 3), layout="constrained")
+        ax = fig.subplots(1, 2)
+        ax[0].semilogy([1, 2, 3], [1e-3, 1, 1e3], label="$k_{I}$")
+        ax[0].set_title("Re $\\hat{s}$")
+        ax[0].legend()
+        ax[1].imshow([[0, 1], [1, 0]])
+        return fig
+
+    fig = make()
+    draws = []
+    fig.draw = lambda r, _d=fig.draw: (draws.append(type(r).__name__), _d(r))[1]
+    got = _render(fig)
+    assert len(draws) == 2  # one per format
+    ref, fig = {}, make()
+    with matplotlib.rc_context({"svg.hashsalt": "flexarm"}):
+        for fmt, meta in (("png", {"Software": None}), ("svg", {"Date": None})):
+            buf = io.BytesIO()
+            fig.savefig(buf, format=fmt, dpi=DPI, metadata=meta)
+            ref[fmt] = buf.getvalue()
+            fig.set_layout_engine("none")
+    assert got["png"] == ref["png"] and got["svg"] == ref["svg"]
+
+
 def test_renderer_parallel_matches_serial_and_failures_fail_the_step():
     from matplotlib.figure import Figure
 

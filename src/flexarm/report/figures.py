@@ -121,16 +121,20 @@ def table1_figure(table=None, *, beta_max: float = 20.0, points: int = 20_000):
     fig = Figure(figsize=(11.0, 5.0), layout="constrained")
     axd = fig.subplot_mosaic([["a", "b"], ["a", "c"]], width_ratios=[1.6, 1.0])
     ax, zb, zc = axd["a"], axd["b"], axd["c"]
+    printed = {True: ([], []), False: ([], [])}  # the printed entries, by verdict "agrees"
+    for key, betas in paper.TABLE1.items():
+        kk = _K_MINUS_INF_AT if key == -math.inf else key
+        label_key = "-inf" if key == -math.inf else key
+        for n, b in enumerate(betas, start=1):
+            xy = printed[verdict.get((label_key, n)) == "agrees"]
+            xy[0].append(kk)
+            xy[1].append(b)
     for a in (ax, zb, zc):
         a.plot(k, beta, color="0.15", lw=1.2, label="exact roots of Eq. (22)")
         a.plot(kj[odd], c[odd], "D", color="tab:purple", ms=5, label="double roots (k_j*, c_j)")
-        for key, betas in paper.TABLE1.items():
-            kk = _K_MINUS_INF_AT if key == -math.inf else key
-            label_key = "-inf" if key == -math.inf else key
-            for n, b in enumerate(betas, start=1):
-                ok = verdict.get((label_key, n)) == "agrees"
-                a.plot(kk, b, "o" if ok else "x", mfc="none", color="tab:green" if ok else "tab:red",
-                       ms=6 if ok else 8, mew=1.5)
+        for ok, (xs, ys) in printed.items():  # one marker line per verdict
+            a.plot(xs, ys, "o" if ok else "x", ls="none", mfc="none", color="tab:green" if ok else "tab:red",
+                   ms=6 if ok else 8, mew=1.5)
     ax.set_xscale("symlog", linthresh=1.0, linscale=2.0)
     ax.set_xlim(1.6 * _K_MINUS_INF_AT, 1.0)
     ax.set_ylim(0.0, beta_max)
