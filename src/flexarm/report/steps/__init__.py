@@ -99,13 +99,15 @@ robustness.register(STEPS)
 realloop.register(STEPS)
 unilateral.register(STEPS)
 
-#: seconds of the longer steps with their figures (a full report, the 2-core development machine, one lane
-#: each): the runner's two lanes take the longest units first; the others count 0.5 s
-EXPECTED_SECONDS = {"table1": 1.4, "fig2": 2.0, "minphase": 1.5, "certified": 0.5, "passivity": 1.0,
-                    "frequency": 2.9, "closedloop": 0.7, "fig4": 2.5, "design": 1.4, "baseline": 0.7,
-                    "fig5": 1.5, "fig6": 0.7, "realarms_compliant": 4.0, "realarms_output": 2.0,
-                    "robustness": 6.0, "robust_sensor": 2.0, "realloop_sampled": 1.5, "realloop_rate": 5.0,
-                    "realloop_saturation": 1.0, "realloop_preload": 2.0, "realloop_unilateral": 2.0}
+#: seconds of the steps with their figures (a full report, the 2-core development machine, one lane and one BLAS
+#: thread each): the runner's two lanes take the longest units first; the others count 0.5 s
+EXPECTED_SECONDS = {"table1": 0.7, "fig2": 1.3, "breakaway": 0.6, "minphase": 1.6, "certified": 0.1,
+                    "passivity": 0.7, "frequency": 1.9, "closedloop": 1.0, "fig4": 1.9, "design": 0.9,
+                    "baseline": 0.8, "fig5": 1.0, "fig6": 1.0, "final_values": 0.2, "realarms_modes": 0.8,
+                    "realarms_rigid": 1.7, "realarms_compliant": 4.9, "realarms_output": 4.0, "realarms_arms": 1.0,
+                    "robustness": 2.8, "robust_inertia": 0.8, "robust_damping": 2.0, "robust_sensor": 1.8,
+                    "robust_montecarlo": 1.2, "realloop_sampled": 1.9, "realloop_rate": 4.3,
+                    "realloop_saturation": 1.4, "realloop_preload": 1.9, "realloop_unilateral": 2.0}
 for _st in STEPS:
     _st.seconds = EXPECTED_SECONDS.get(_st.name, _st.seconds)
 del _st
