@@ -56,6 +56,7 @@ class _Family:
         self.cut = f([p.omega_cut for p in plants], dtype=float)
         self.damped = np.isfinite(self.cut)
         self._w = np.zeros((self.P, 0))
+        self._have = np.zeros(self.P, np.int64)  # per plant: the frequencies 1..have are in _w
         self.max_modes = np.where(self.damped, 0, TAIL_NMAX + 10).astype(np.int64)
         d = np.flatnonzero(self.damped)
         if d.size:
@@ -64,13 +65,39 @@ class _Family:
 
     # -- open-loop frequencies -------------------------------------------------------
     def omega(self, idx, m):
-        """``w_m`` of the oscillatory modes m (1-based) of plants idx (all plants' frequencies at once)."""
-        need = int(np.max(m)) if np.size(m) else 0
-        if need > self._w.shape[1]:  # each mode's value does not depend on how many are computed
-            self._w = _frequencies(max(need, 2 * self._w.shape[1]), self.deps)
-            for i, p in enumerate(self.plants):  # the plants' own caches agree (fallbacks use them)
-                p._cache["omega"] = self._w[i]
-        return self._w[idx, np.asarray(m) - 1]
+        """``w_m`` of the oscillatory modes m (1-based) of plants idx; each plant's frequencies are computed as far
+        as it needs them (at least doubling), all plants' new ones together (a mode's value does not depend on
+        which others are computed with it)."""
+        m = np.asarray(m, dtype=np.int64)
+        if m.size:
+            need = np.zeros(self.P, np.int64)
+            np.maximum.at(need, np.broadcast_to(idx, m.shape), m)
+            short = np.flatnonzero(need > self._have)
+            if short.size:
+                self._extend(short, np.maximum(need[short], 2 * self._have[short]))
+        return self._w[idx, m - 1]
+
+    def _extend(self, rows, upto):
+        have = self._have[rows]
+        width = int(upto.max())
+        if width > self._w.shape[1]:
+            w = np.full((self.P, max(width, 2 * self._w.shape[1])), np.nan)
+            w[:, :self._w.shape[1]] = self._w
+            self._w = w
+        cnt = upto - have
+        owner = np.repeat(rows, cnt)
+        mode = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + np.repeat(have, cnt) + 1
+        self._w[owner, mode - 1] = _frequencies(mode, self.deps[owner])
+        self._have[rows] = upto
+
+    def share_frequencies(self):
+        """Give each plant's own cache the frequencies computed here (the fallbacks and later calls use them)."""
+        for i, p in enumerate(self.plants):
+            have = p._cache.get("omega")
+            if self._have[i] and (have is None or have.size < self._have[i]):
+                w = self._w[i, :self._have[i]].copy()
+                w.flags.writeable = False
+                p._cache["omega"] = w
 
     def count_omega(self, idx, radius):
         """``RobustPlant._count_omega`` per plant."""
@@ -83,7 +110,7 @@ class _Family:
         with np.errstate(invalid="ignore"):
             guess[pos] = (np.sqrt(radius[pos]) / math.pi).astype(np.int64) + 3
         top = int(guess.max())
-        self.omega(idx[:1], np.array([top]))
+        self.omega(idx[pos], guess[pos])  # each plant's frequencies 1..guess
         w = self._w[idx, :top]
         cols = np.arange(top)[None, :]
         out[pos] = np.sum((w[pos] <= radius[pos, None]) & (cols < guess[pos, None]), axis=1)
@@ -197,7 +224,8 @@ class _Family:
     def _scan(self, idx, K, beta_from, best=None):
         """The minimum of the profile on each plant's grid from ``beta_from`` (and, with ``best``, the last grid point
         below it and the first point of the minimum), evaluated in blocks of 128 points until :meth:`_rest_bound`
-        shows that the rest of the grid can change neither. Returns ``(L, beta_last_bad, beta_argmin)``."""
+        shows that the rest of the grid can change neither (the last point below ``best`` is known at once when it
+        is the grid's last point). Returns ``(L, beta_last_bad, beta_argmin)``."""
         n = idx.size
         L = np.full(n, np.inf)
         at_min = np.full(n, np.nan)
@@ -207,6 +235,13 @@ class _Family:
         with np.errstate(invalid="ignore", divide="ignore"):  # past the last point <= sqrt(omega_cut): no more
             stop = np.where(np.isfinite(cut), np.searchsorted(_GRID, np.sqrt(cut) / beta_from, side="right") + 1,
                             _GRID.size)
+        known = np.zeros(n, bool)  # the last bad point is the grid's last point: only L and its place remain
+        if best is not None:
+            u = np.flatnonzero(~np.isfinite(cut))
+            if u.size:
+                end = beta_from[u] * _GRID[-1]
+                known[u] = self._profile(idx[u], K[u], end) < best[u]
+                last_bad[u[known[u]]] = end[known[u]]
         for lo in range(0, _GRID.size, 128):
             alive = alive[stop[alive] > lo]
             if alive.size == 0:
@@ -228,14 +263,14 @@ class _Family:
                 bad = v < best[alive, None]
                 has = bad.any(axis=1)
                 lastc = bad.shape[1] - 1 - np.argmax(bad[:, ::-1], axis=1)
-                rows = np.flatnonzero(has)
+                rows = np.flatnonzero(has & ~known[alive])
                 last_bad[alive[rows]] = g[rows, lastc[rows]]
             if hi >= _GRID.size:
                 break
             rest = self._rest_bound(ii, K[alive], beta_from[alive] * _GRID[hi])
             done = rest > L[alive]
             if best is not None:
-                done &= rest >= best[alive]
+                done &= (rest >= best[alive]) | known[alive]
             alive = alive[~done]
         return L, last_bad, at_min
 
@@ -332,19 +367,19 @@ def _reduced(s, derivative):
     return t, d
 
 
-def _frequencies(count, deps):
-    """``robust._perturbed_frequencies(count, d_eps)`` for every d_eps at once: shape (plants, count)."""
-    P = deps.size
-    m = np.arange(1, count + 1, dtype=float)
-    out = np.tile((m * np.pi) ** 2, (P, 1))
+def _frequencies(m, deps):
+    """``w_m`` of ``robust._perturbed_frequencies(count, d_eps)`` for the pairs ``(m, d_eps)`` (1-based mode m)."""
+    m = np.asarray(m, dtype=np.int64)
+    out = (m * np.pi) ** 2
     nz = np.flatnonzero(deps != 0)
     if nz.size == 0:
         return out
-    c = clamped_pinned_values(count)
-    de = np.repeat(deps[nz], count)
-    mm = np.tile(m, nz.size)
-    cc = np.tile(c, nz.size)
-    cprev = np.tile(np.concatenate([[0.0], c[:-1]]), nz.size)
+    mi = m[nz]
+    c = clamped_pinned_values(int(mi.max()))
+    de = deps[nz]
+    mm = mi.astype(float)
+    cc = c[mi - 1]
+    cprev = np.where(mi > 1, c[np.maximum(mi - 2, 0)], 0.0)
     pos = de > 0
     lo = np.where(pos, cprev, mm * np.pi)
     hi = np.where(pos, mm * np.pi, cc)
@@ -364,7 +399,7 @@ def _frequencies(count, deps):
         return D, D / dD
 
     beta = newton_bracketed(fun, lo, hi, b, sign_lo, with_index=True)
-    out[nz] = (beta * beta).reshape(nz.size, count)
+    out[nz] = beta * beta
     return out
 
 
@@ -557,6 +592,7 @@ def robust_stability_degrees(plants, ki, *, group=None) -> list:
         f = np.array(family)
         fam = _Family([plants[i] for i in f])
         best, label, nmax, tinf, tatt, tcut, failed = _family_stability_degrees(fam, K[f])
+        fam.share_frequencies()
         for j, i in enumerate(f):
             if failed[j]:
                 alone.append(int(i))
