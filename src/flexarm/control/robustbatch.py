@@ -65,17 +65,22 @@ class _Family:
 
     # -- open-loop frequencies -------------------------------------------------------
     def omega(self, idx, m):
-        """``w_m`` of the oscillatory modes m (1-based) of plants idx; each plant's frequencies are computed as far
-        as it needs them (at least doubling), all plants' new ones together (a mode's value does not depend on
-        which others are computed with it)."""
+        """``w_m`` of the oscillatory modes m (1-based) of plants idx (broadcast): ``(m pi)^2`` without an inertia
+        error; else each plant's frequencies computed as far as it needs them (at least doubling), all plants' new
+        ones together (a mode's value does not depend on which others are computed with it)."""
         m = np.asarray(m, dtype=np.int64)
-        if m.size:
+        idx = np.broadcast_to(idx, m.shape)
+        out = (m * np.pi) ** 2
+        pert = self.deps[idx] != 0
+        if np.any(pert):
+            ip, mp = idx[pert], m[pert]
             need = np.zeros(self.P, np.int64)
-            np.maximum.at(need, np.broadcast_to(idx, m.shape), m)
+            np.maximum.at(need, ip, mp)
             short = np.flatnonzero(need > self._have)
             if short.size:
                 self._extend(short, np.maximum(need[short], 2 * self._have[short]))
-        return self._w[idx, m - 1]
+            out[pert] = self._w[ip, mp - 1]
+        return out
 
     def _extend(self, rows, upto):
         have = self._have[rows]
@@ -110,10 +115,10 @@ class _Family:
         with np.errstate(invalid="ignore"):
             guess[pos] = (np.sqrt(radius[pos]) / math.pi).astype(np.int64) + 3
         top = int(guess.max())
-        self.omega(idx[pos], guess[pos])  # each plant's frequencies 1..guess
-        w = self._w[idx, :top]
-        cols = np.arange(top)[None, :]
-        out[pos] = np.sum((w[pos] <= radius[pos, None]) & (cols < guess[pos, None]), axis=1)
+        cols = np.arange(1, top + 1)[None, :]
+        g = guess[pos, None]
+        w = self.omega(idx[pos, None], np.where(cols <= g, cols, 1))  # each plant's frequencies 1..guess
+        out[pos] = np.sum((w <= radius[pos, None]) & (cols <= g), axis=1)
         return out
 
     def mode_count(self, idx, radius):
