@@ -25,23 +25,25 @@ import math
 
 import numpy as np
 
+from ..analysis.contour import rectangle_windings
 from ..model.roots import clamped_pinned_values, newton_bracketed
 from ..model.special import SERIES_RADIUS, beta_from_shat, terms, terms_real
 from ..model.transfer import reduced_derivatives
 from .batch import _conjugate_closed, _first_minimum, _pairs, continuation_batch, newton_batch, yu_stability_degrees
 from .highmodes import TAIL_NMAX
-from .robust import RobustPlant, robust_stability_degree
+from .robust import MAX_KI_DELAY, RobustPlant, _lambertw_real, robust_stability_degree
 from .stability import StabilityDegree
 
 __all__ = ["robust_stability_degrees"]
 
 _SQRT2 = math.sqrt(2.0)
 _GRID = np.geomspace(1.0, 1e7, 3000)  # the grid of RobustPlant._grid, relative to its first beta
+_CHUNK = 1 << 17  # modes solved together in the tail loop
 _CUT_NOTE = "estimate above omega_cut (a lower bound; the modes computed exactly are all above it)"
 
 
 class _Family:
-    """The formulas of :class:`RobustPlant` (no delay) for many plants: arrays indexed by plant."""
+    """The formulas of :class:`RobustPlant` for many plants: arrays indexed by plant."""
 
     def __init__(self, plants):
         self.plants = plants
@@ -54,6 +56,7 @@ class _Family:
         self.l = f([p.length for p in plants], dtype=float)
         self.n_real = f([p.n_real for p in plants], dtype=np.int64)
         self.cut = f([p.omega_cut for p in plants], dtype=float)
+        self.tau = f([p.tau_hat for p in plants], dtype=float)
         self.damped = np.isfinite(self.cut)
         self._w = np.zeros((self.P, 0))
         self._have = np.zeros(self.P, np.int64)  # per plant: the frequencies 1..have are in _w
@@ -148,7 +151,7 @@ class _Family:
 
     # -- the transfer function ---------------------------------------------------------
     def _num_den(self, idx, s, derivative):
-        """``RobustPlant.num_den`` (no delay) with per-element parameters (:func:`_reduced`: the same functions)."""
+        """``RobustPlant.num_den`` with per-element parameters (:func:`_reduced`: the same functions)."""
         s = np.asarray(s, dtype=complex)
         c = self.c[idx]
         damped = c > 0
@@ -160,10 +163,20 @@ class _Family:
         z2 = se * se
         num = g * (2.0 * t["scale"] + (1.0 - ke) * t["Pr2"] + ke * t["Qr2"])
         den = 2.0 * l * (t["Sr"] + 0.5 * de * z2 * t["Rr"])
+        tau = self.tau[idx]
+        delayed = bool(np.any(tau > 0))
+        if delayed:  # num e^{-s tau}; both times exp(min(0, Re s) tau) (|E| <= 1); no delay: factors 1
+            extra = np.exp(np.minimum(0.0, s.real) * tau)
+            E = np.exp(-s * tau + np.minimum(0.0, s.real) * tau)
         if not derivative:
-            return num, den
+            return (num * E, den * extra) if delayed else (num, den)
         dnum = g * ((1.0 - ke) * d["Pr"] + ke * d["Qr"]) * dse
         dden = 2.0 * l * (d["Sr"] + 0.5 * de * (2.0 * se * t["Rr"] + z2 * d["Rr"])) * dse
+        if delayed:
+            dnum = (dnum - tau * num) * E
+            dden = dden * extra
+            num = num * E
+            den = den * extra
         return num, den, dnum, dden
 
     def chi(self, idx, s, K):
@@ -194,17 +207,31 @@ class _Family:
         return a - b, a + b
 
     def _profile(self, idx, K, beta):
-        """``RobustPlant._profile`` (no delay); ``idx``, ``K`` broadcast against ``beta``."""
+        """``RobustPlant._profile``; ``idx``, ``K`` broadcast against ``beta``. With a delay the worst phase of
+        ``w e^{w tau} = -d e^{zeta w tau} e^{-j phi}`` (principal Lambert W), evaluated only where there is one."""
         Kg = K * self.g[idx]
         with np.errstate(divide="ignore"):
             marg = np.where(beta >= 3.0 * Kg, (6.0 + 4.0 * Kg) / beta, np.inf)
         w = beta * beta
-        zw = 0.5 * self.c[idx] * w * w
+        c = self.c[idx]
+        zw = 0.5 * c * w * w
+        tau = np.broadcast_to(self.tau[idx], np.shape(beta))
+        dl = np.flatnonzero(tau > 0) if np.any(tau > 0) else None
+        if dl is not None:
+            zeta = np.broadcast_to(0.5 * c * w, np.shape(beta)).ravel()[dl]
+            td = tau.ravel()[dl]
+            md = np.broadcast_to(marg, np.shape(beta)).ravel()[dl]
+            wd = np.broadcast_to(w, np.shape(beta)).ravel()[dl]
         out = None
         for parts in self._asym_both(idx, beta):
             d = K * parts
             with np.errstate(invalid="ignore", over="ignore"):
                 v = d - marg * np.abs(d)
+                if dl is not None:
+                    v = np.array(np.broadcast_to(v, np.shape(beta)), copy=True)
+                    amp = np.abs(np.broadcast_to(d, np.shape(beta)).ravel()[dl]) * (1.0 + md) * \
+                        np.exp(zeta * wd * td) / np.sqrt(1.0 - zeta**2)
+                    v.ravel()[dl] = -_lambertw_real(amp * td) / td
             v = np.where(np.isfinite(marg), v, -np.inf) + zw
             out = v if out is None else np.minimum(out, v)
         return out
@@ -223,6 +250,14 @@ class _Family:
             d0 = np.where(self.deps[idx] == 0, np.minimum(K * self.g[idx] * (1.0 - 2.0 * ke), K * self.g[idx]), -np.inf)
             zw = 0.5 * self.c[idx] * beta**4
             bound = np.where(self.deps[idx] == 0, d0 - marg * np.abs(dmax) * 0.5, -(1.0 + marg) * dmax) + zw
+        tau = self.tau[idx]
+        dl = np.flatnonzero(tau > 0)
+        if dl.size:  # the worst-phase decay -W0(|d| (1 + margin) tau)/tau grows as |d| and the margin shrink
+            dz = np.maximum(np.abs(1.0 - 2.0 * ke[dl]), 1.0) * np.abs(Kg[dl])
+            amp = np.where(self.deps[idx][dl] == 0, dz, np.abs(dmax[dl])) * (1.0 + marg[dl])
+            with np.errstate(invalid="ignore"):
+                bd = -_lambertw_real(amp * tau[dl]) / tau[dl]
+            bound[dl] = np.where(self.c[idx][dl] == 0, bd, -np.inf)  # damped: e^{zeta w tau} grows (no bound)
         ok = (beta >= 3.0 * Kg) & ((self.deps[idx] == 0) | (x >= 1.0)) & np.isfinite(bound)
         return np.where(ok, bound - 1e-6 * np.abs(bound), -np.inf)
 
@@ -279,12 +314,48 @@ class _Family:
             alive = alive[~done]
         return L, last_bad, at_min
 
+    def search_box(self, idx, ki):
+        """``robust._search_box`` per plant: ``(X, X_r, Y, N)``, the box ``[-X, X_r] x [-Y, Y]`` whose count checks
+        the roots found and the last mode label N inside it (doubled until the retarded chain has left the box)."""
+        K = ki * self.g[idx]
+        X = 3.0 * K * (1.0 + np.abs(self.keff[idx])) + 10.0
+        c = self.c[idx]
+        with np.errstate(divide="ignore"):
+            X = np.where(c > 0, np.minimum(X, 0.5 / c), X)
+        Xr = np.maximum(60.0, 3.0 * K + 10.0)
+        neg = np.flatnonzero(self.deps[idx] < 0)
+        if neg.size:
+            Xr[neg] = np.maximum(Xr[neg], 4.0 * self.poles(idx[neg], np.ones(neg.size, np.int64)).real)
+        nr, mx = self.n_real[idx], self.max_modes[idx]
+        N = np.minimum(np.maximum(self.mode_count(idx, np.maximum(200.0, 4.0 * ki * ki)), nr + 2), mx)
+        Y = np.zeros(idx.size)
+        a = np.arange(idx.size)
+        for _ in range(12):
+            ia = idx[a]
+            m = N[a] - nr[a]
+            Y[a] = 0.5 * (self.omega(ia, m) + self.omega(ia, m + 1))
+            s = -X[a] + 1j * Y[a]
+            num, den = self._num_den(ia, s, False)
+            tau = self.tau[ia]
+            # where the retarded chain is at height Y: |exp(-s tau)| = |s den| / (k_I l |num|) at s = -X + jY
+            with np.errstate(divide="ignore", invalid="ignore"):
+                num0 = np.abs(num) * np.exp(-X[a] * tau)
+                re_chain = -np.log(np.abs(s * den) / (ki[a] * self.l[ia] * num0)) / tau
+            stop = (tau == 0) | (re_chain < -X[a]) | ~np.isfinite(re_chain) | (N[a] >= mx[a])
+            a = a[~stop]
+            if a.size == 0:
+                break
+            N[a] = np.minimum(2 * N[a], mx[a])
+        return X, Xr, Y, N
+
     def _beyond_cut(self, idx, K):
         with np.errstate(divide="ignore"):
-            return 0.98 / self.c[idx] - 3.0 * K * self.g[idx]
+            tau = self.tau[idx]
+            return np.minimum(0.98 / self.c[idx], np.where(tau > 0, 1.0 / np.where(tau > 0, tau, 1.0), np.inf)) \
+                - 3.0 * K * self.g[idx]
 
     def tail(self, idx, K, n_from):
-        """``RobustPlant.tail`` (no delay, not sensor-only): ``(infimum, attained, above_cut)`` per plant."""
+        """``RobustPlant.tail`` (not sensor-only): ``(infimum, attained, above_cut)`` per plant."""
         inf = np.zeros(idx.size)
         att = np.zeros(idx.size, bool)
         cutk = np.zeros(idx.size, bool)
@@ -298,22 +369,40 @@ class _Family:
         if rest.size:
             ii = idx[rest]
             b0 = np.maximum(np.sqrt(first[rest]), (m_from[rest] - 0.75) * math.pi)
-            L = self._scan(ii, K[rest], b0)[0]
             dm = damped[rest]
+            # dI = 0 with a delay (undamped): the decay rates come arbitrarily close to the Lambert limit, which
+            # is the bound once the relative margin beyond the first mode is below 1e-3
+            dz = (self.deps[ii] == 0) & (self.tau[ii] > 0) & ~dm
+            Kg = K[rest] * self.g[ii]
+            with np.errstate(divide="ignore"):
+                mrel = np.where(b0 >= 3.0 * Kg, (6.0 + 4.0 * Kg) / b0, np.inf)
+            at_limit = dz & (mrel <= 1e-3)
+            L = np.full(rest.size, np.inf)
+            sc = np.flatnonzero(~at_limit)
+            if sc.size:
+                L[sc] = self._scan(ii[sc], K[rest][sc], b0[sc])[0]
+            lim = np.zeros(rest.size)
+            if np.any(dz):
+                t = self.tau[ii[dz]]
+                ke = self.keff[ii[dz]]
+                lim[dz] = -np.maximum(_lambertw_real(np.abs(Kg[dz] * (1.0 - 2.0 * ke)) * t),
+                                      _lambertw_real(np.abs(Kg[dz]) * t)) / t
             bb = b[rest]
             use_cut = dm & (bb < L)
-            lim_ok = ~dm & (L >= 0.0)  # dI != 0 undamped: the decay rates tend to 0
-            inf[rest] = np.where(use_cut, bb, np.where(lim_ok, 0.0, L))
-            att[rest] = ~use_cut & ~lim_ok
+            lim_ok = ~dm & ~dz & (L >= 0.0)  # dI != 0 undamped: the decay rates tend to 0
+            inf[rest] = np.where(use_cut, bb, np.where(lim_ok, 0.0, np.where(dz, np.minimum(L, lim), L)))
+            att[rest] = ~use_cut & ~lim_ok & ~at_limit
             cutk[rest] = use_cut
         return inf, att, cutk
 
     def tail_modes_needed(self, idx, K, best):
-        """``RobustPlant.tail_modes_needed`` (no delay, not sensor-only) per plant."""
+        """``RobustPlant.tail_modes_needed`` (not sensor-only) per plant."""
         _, last, at_min = self._scan(idx, K, np.full(idx.size, math.pi), best)
         anyb = np.isfinite(last)
         with np.errstate(invalid="ignore"):
             b = np.minimum(last * 1.01, 2.0 * at_min)
+            dz = (self.deps[idx] == 0) & (self.tau[idx] > 0) & (self.c[idx] == 0)  # up to the margin 1e-3
+            b = np.where(dz, np.minimum(last * 1.01, 1.01e3 * (6.0 + 4.0 * K * self.g[idx])), b)
             m = np.where(anyb, np.ceil(b / math.pi), 0).astype(np.int64) + 2
         n = np.minimum(np.minimum(self.n_real[idx] + m, TAIL_NMAX), self.max_modes[idx])
         return np.where(anyb, n, self.n_real[idx] + 2)
@@ -518,18 +607,37 @@ def _solve_modes(fam, K, own, n, integrator, failed):
     return o_all[srt], l_all[srt], v_all[srt]
 
 
-def _family_stability_degrees(fam, K):
-    """:func:`flexarm.control.stability.stability_degree` for every plant of ``fam`` at its gain ``K``."""
+def _box_check(fam, K, o, val, box):
+    """Per plant: the argument-principle count of chi in ``box = (X, X_r, Y)``, ``[-X, X_r] x [-Y, Y]``, equals
+    the roots found there (``val`` of owners ``o``, Im >= 0, the others their conjugates); the count of
+    ``robust._box_count`` (``n0 = 1024``, the distance-to-zero refinement) on every plant's contour at once."""
+    X, Xr, Y = box
+    inside = (val.real > -X[o]) & (val.real < Xr[o]) & (np.abs(val.imag) < Y[o])
+    found = np.bincount(o, weights=inside * np.where(val.imag > 0, 2.0, 1.0), minlength=fam.P)
+    count, bad = rectangle_windings(lambda r, z: fam.chi(r, z, K[r])[:2], np.stack([-X, Xr, -Y, Y], axis=1), n0=1024)
+    return ~bad & (count == np.rint(found))
+
+
+def _family_stability_degrees(fam, K, boxed=False):
+    """:func:`flexarm.control.stability.stability_degree` for every plant of ``fam`` at its gain ``K``; with
+    ``boxed`` (a delay) the path of ``robust._boxed_stability_degree``: the integrator and the modes of the
+    search box, their count checked in the box (a plant whose count differs is marked failed), then the tail."""
     P = fam.P
     idx = np.arange(P)
     failed = np.zeros(P, bool)
-    n_base = np.maximum(fam.mode_count(idx, np.maximum(200.0, 4.0 * K * K)), 2)
+    if boxed:
+        X, Xr, Y, n_base = fam.search_box(idx, K)
+    else:
+        n_base = np.maximum(fam.mode_count(idx, np.maximum(200.0, 4.0 * K * K)), 2)
     own, n = _pairs(n_base)
     o, lab, val = _solve_modes(fam, K, own, n, True, failed)
     who, best = _first_minimum(o, -val.real, P)
     label = np.where(who >= 0, lab[np.maximum(who, 0)], 0)
     nmax = np.zeros(P, np.int64)
     np.maximum.at(nmax, o, lab)
+    if boxed:
+        failed |= ~_box_check(fam, K, o, val, (X, Xr, Y))
+        nmax = n_base.copy()
     tinf, tatt, tcut = fam.tail(idx, K, nmax + 1)
     loop = ~failed & ~((tinf >= best) | ~tatt | (nmax >= TAIL_NMAX))
     while np.any(loop):
@@ -537,9 +645,9 @@ def _family_stability_degrees(fam, K):
         need = fam.tail_modes_needed(i, K[i], best[i])
         top = np.minimum(np.minimum(np.maximum(need, 2 * nmax[i]), TAIL_NMAX), fam.max_modes[i])
         cnt = np.maximum(top - nmax[i], 0)
-        if np.any(cnt):
-            oo, nn = _pairs(cnt, nmax[i])
-            o2, l2, v2 = _solve_modes(fam, K, i[oo], nn, False, failed)
+        oo, nn = _pairs(cnt, nmax[i])
+        for lo in range(0, oo.size, _CHUNK):  # in increasing labels per plant; chunks keep the memory small
+            o2, l2, v2 = _solve_modes(fam, K, i[oo[lo:lo + _CHUNK]], nn[lo:lo + _CHUNK], False, failed)
             w2, d2 = _first_minimum(o2, -v2.real, P)
             better = (w2 >= 0) & (d2 < best)
             best[better] = d2[better]
@@ -576,10 +684,12 @@ def robust_stability_degrees(plants, ki, *, group=None) -> list:
         if not isinstance(p, RobustPlant):
             raise TypeError(f"robust_stability_degrees needs RobustPlant objects, got {type(p).__name__}")
     out: list = [None] * P
-    # a delay (box count, region search) and gains the exact solver refuses go one by one
-    alone = [i for i, p in enumerate(plants) if p.tau_hat != 0 or not (math.isfinite(K[i]) and K[i] > 0)]
+    # gains the exact solver refuses, a delay beyond MAX_KI_DELAY and a delay with damping go one by one
+    alone = [i for i, p in enumerate(plants) if not (math.isfinite(K[i]) and K[i] > 0) or
+             (p.tau_hat != 0 and (p.damping != 0 or K[i] * p.gain * p.tau_hat > MAX_KI_DELAY))]
     sensor = [i for i, p in enumerate(plants) if p._sensor_only and i not in alone]
-    family = [i for i, p in enumerate(plants) if not p._sensor_only and i not in alone]
+    family = [i for i, p in enumerate(plants) if not p._sensor_only and i not in alone and p.tau_hat == 0]
+    delayed = [i for i, p in enumerate(plants) if i not in alone and p.tau_hat != 0]
     if sensor:
         s = np.array(sensor)
         ke = np.array([plants[i].k_eff for i in s])
@@ -593,10 +703,12 @@ def robust_stability_degrees(plants, ki, *, group=None) -> list:
             T = plants[i].arm.T
             out[i] = StabilityDegree(float(b.value[j]), float(b.value[j]) / T, bool(b.attained[j]), b.limited_by(j),
                                      int(b.modes_computed[j]), None)
-    if family:
-        f = np.array(family)
+    for members, boxed in ((family, False), (delayed, True)):
+        if not members:
+            continue
+        f = np.array(members)
         fam = _Family([plants[i] for i in f])
-        best, label, nmax, tinf, tatt, tcut, failed = _family_stability_degrees(fam, K[f])
+        best, label, nmax, tinf, tatt, tcut, failed = _family_stability_degrees(fam, K[f], boxed)
         fam.share_frequencies()
         for j, i in enumerate(f):
             if failed[j]:
