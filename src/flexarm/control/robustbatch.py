@@ -39,6 +39,7 @@ __all__ = ["robust_stability_degrees"]
 _SQRT2 = math.sqrt(2.0)
 _GRID = np.geomspace(1.0, 1e7, 3000)  # the grid of RobustPlant._grid, relative to its first beta
 _CHUNK = 1 << 17  # modes solved together in the tail loop
+_BLOCK = 4096  # elements of chi evaluated together (the temporaries stay in cache)
 _CUT_NOTE = "estimate above omega_cut (a lower bound; the modes computed exactly are all above it)"
 
 
@@ -181,6 +182,9 @@ class _Family:
 
     def chi(self, idx, s, K):
         """``(chi, dchi/ds, dchi/dK)`` of :func:`flexarm.control.continuation.characteristic`."""
+        return _blocked(self._chi, 3, idx, s, K)
+
+    def _chi(self, idx, s, K):
         num, den, dnum, dden = self._num_den(idx, s, True)
         l = self.l[idx]
         return s * den + K * l * num, den + s * dden + K * l * dnum, l * num
@@ -190,9 +194,12 @@ class _Family:
         out = np.full(p.shape, np.nan + 0j)
         ok = np.isfinite(p)
         if np.any(ok):
-            num, _, _, dden = self._num_den(idx[ok], p[ok], True)
-            out[ok] = num / dden
+            out[ok] = _blocked(self._residue, 1, idx[ok], p[ok])[0]
         return out
+
+    def _residue(self, idx, p):
+        num, _, _, dden = self._num_den(idx, p, True)
+        return (num / dden,)
 
     # -- high modes ----------------------------------------------------------------------
     def _asym_both(self, idx, beta):
@@ -408,6 +415,22 @@ class _Family:
         return np.where(anyb, n, self.n_real[idx] + 2)
 
 
+def _blocked(fun, n_out, idx, s, *more):
+    """``fun(idx, s, *more)`` (elementwise, ``n_out`` complex arrays) on a long 1-d ``s`` in blocks of ``_BLOCK``
+    elements: the same values, with the temporaries in cache."""
+    s = np.asarray(s, dtype=complex)
+    if s.ndim != 1 or s.size <= 2 * _BLOCK:
+        return fun(idx, s, *more)
+    idx = np.broadcast_to(idx, s.shape)
+    more = [np.broadcast_to(m, s.shape) for m in more]
+    out = [np.empty(s.shape, complex) for _ in range(n_out)]
+    for lo in range(0, s.size, _BLOCK):
+        sl = slice(lo, lo + _BLOCK)
+        for o, v in zip(out, fun(idx[sl], s[sl], *(m[sl] for m in more)), strict=True):
+            o[sl] = v
+    return tuple(out)
+
+
 def _cplx(re, im):
     z = np.empty(np.shape(re), complex)
     z.real, z.imag = re, im
@@ -544,15 +567,16 @@ def _solve_modes(fam, K, own, n, integrator, failed):
     p_open = fam.poles(own, n)
     below = np.where(n == 1, 0.0, fam.poles(own, np.maximum(n - 1, 1)))
     above = fam.poles(own, n + 1)
+    res = fam.residues(own, n)
     with np.errstate(invalid="ignore"):
         gap = np.minimum(np.abs(p_open - below), np.abs(above - p_open))
-        shift = np.abs(Ko * fam.l[own] * fam.residues(own, n) / p_open)
+        shift = np.abs(Ko * fam.l[own] * res / p_open)
         easy = shift < 0.08 * gap
     out = np.zeros(n.size, complex)
     e = np.flatnonzero(easy)
     if e.size:
         pe_ = p_open[e]
-        g = pe_ - Ko[e] * fam.l[own[e]] * fam.residues(own[e], n[e]) / pe_
+        g = pe_ - Ko[e] * fam.l[own[e]] * res[e] / pe_
         on_axis = pe_.imag == 0
         g = np.where(on_axis, g.real + 0j, g)
         oe = own[e]
