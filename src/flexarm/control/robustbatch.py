@@ -7,7 +7,8 @@ the low modes continued in k_I from 0 with one adaptive step per plant, the othe
 the first-order guess, modes added until the plant's tail bound clears the minimum) with every
 array operation over all plants (:mod:`flexarm.control.batch` for Newton and the continuation).
 Each plant's open-loop data are the plant's own formulas evaluated for all plants at once (the
-perturbed frequencies by one bracketed Newton, the tail profile on each plant's grid).
+perturbed frequencies by one bracketed Newton, each plant's as far as it needs them; the tail
+profile on each plant's grid, as far as a bound shows the rest of the grid cannot change it).
 
 Which path a plant takes:
 
@@ -15,8 +16,15 @@ Which path a plant takes:
   ``(k', k_I g)``, with its certificate;
 * a hub-inertia error and/or damping, no delay: the batch of this module (the certificate of the
   plant's asymptotic tail, as :meth:`RobustPlant.tail` states it);
-* a delay, or a plant the batch cannot finish (a stalled continuation, lost symmetry): one by one
-  with :func:`~flexarm.control.robust.robust_stability_degree` (its box count and region search).
+* a delay, undamped, ``k_I g tau_d/T <= MAX_KI_DELAY``: the path of ``robust._boxed_stability_degree`` in
+  the batch -- each plant's search box, the integrator and the modes in it continued, their number
+  checked against the argument-principle count of chi in the box (every plant's contour at once,
+  :func:`flexarm.analysis.contour.rectangle_windings`, with the refinement of the one-by-one count), then
+  the modes and the Lambert tail of the delay;
+* a plant the batch cannot finish (a stalled continuation, lost symmetry, a box count that exceeds the
+  roots continued: a retarded root in the box, which the one-by-one region search finds), a delay with
+  damping, or a gain the exact solver refuses: one by one with
+  :func:`~flexarm.control.robust.robust_stability_degree`.
 """
 
 from __future__ import annotations
@@ -156,9 +164,12 @@ class _Family:
         s = np.asarray(s, dtype=complex)
         c = self.c[idx]
         damped = c > 0
-        wsq = np.sqrt(1.0 + c * s)
-        se = np.where(damped, s / wsq, s)
-        dse = np.where(damped, (1.0 + 0.5 * c * s) / wsq**3, 1.0)
+        if np.any(damped):
+            wsq = np.sqrt(1.0 + c * s)
+            se = np.where(damped, s / wsq, s)
+            dse = np.where(damped, (1.0 + 0.5 * c * s) / wsq**3, 1.0)
+        else:
+            se, dse = s, 1.0
         t, d = _reduced(se, derivative)
         ke, g, de, l = self.keff[idx], self.g[idx], self.deps[idx], self.l[idx]
         z2 = se * se
