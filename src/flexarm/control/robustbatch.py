@@ -147,12 +147,15 @@ class _Family:
             cut = self.cut[idx[osc]]
             w = np.where(np.isfinite(cut) & ~(w <= cut * 1.0000001), np.inf, w)
             c = self.c[idx[osc]]
-            zeta = 0.5 * c * w
-            with np.errstate(invalid="ignore"):
-                dam = w * (-zeta + 1j * np.sqrt(1.0 - zeta * zeta))
-            dam = np.where(np.isfinite(w), dam, 1j * np.inf)
-            with np.errstate(invalid="ignore"):
-                out[osc] = np.where(c == 0, 1j * w, dam)
+            if np.any(c != 0):
+                zeta = 0.5 * c * w
+                with np.errstate(invalid="ignore"):
+                    dam = w * (-zeta + 1j * np.sqrt(1.0 - zeta * zeta))
+                dam = np.where(np.isfinite(w), dam, 1j * np.inf)
+                with np.errstate(invalid="ignore"):
+                    out[osc] = np.where(c == 0, 1j * w, dam)
+            else:
+                out[osc] = 1j * w
         r = self.n_real[idx] > 0
         out[r & (n == 1)] = self.p1[idx[r & (n == 1)]]
         out[r & (n == 2)] = self.p2[idx[r & (n == 2)]]
@@ -479,8 +482,9 @@ def _reduced(s, derivative):
             Qp = css * ex + chs * ey
             b4 = b2 * b2
             f = -0.5j
-            d = {"Sr": f * (P / b3 - 2.0 * S / b4), "Pr": f * (2.0 * C / b2 - P / b3),
-                 "Qr": f * (Qp / b2 - Q / b3), "Rr": f * (2.0 * S / b4 - 3.0 * R / (b4 * beta))}
+            Pb3, S2b4 = P / b3, 2.0 * S / b4
+            d = {"Sr": f * (Pb3 - S2b4), "Pr": f * (2.0 * C / b2 - Pb3),
+                 "Qr": f * (Qp / b2 - Q / b3), "Rr": f * (S2b4 - 3.0 * R / (b4 * beta))}
     small = np.abs(beta) <= SERIES_RADIUS
     if np.any(small):
         ts = terms(beta[small])
