@@ -406,7 +406,7 @@ def _point_cost(cols, i, nominal) -> tuple:
         return c.seconds + STUDY_SECONDS_PER_ALONE_POINT, max(c.bytes, sd.bytes)
     if not arm.rigid_contact or arm.tip_inertia > 0:  # a real arm: its general engine, point by point
         return stability_degree_cost(k, ki, arm=arm).seconds + STUDY_SECONDS_PER_ALONE_POINT, sd.bytes
-    if point["delay"] > 0:  # a loop delay: solved alone, without the high-mode asymptotics of G_yu
+    if point["delay"] > 0:  # a loop delay: thousands of modes to its Lambert limit (as if alone: an upper bound)
         return 3.0 * sd.seconds + STUDY_SECONDS_PER_ALONE_POINT, sd.bytes
     # batched: the continuation in k_I beyond what the batch absorbs (three times for a perturbed plant)
     extra = sd.seconds - stability_degree_cost(k, min(ki, BATCH_FREE_GAIN)).seconds
@@ -417,11 +417,13 @@ def estimate_cost(spec: StudySpec, *, workers: int = 1):
     """Estimated cost of running ``spec`` on ``workers`` cores: a :class:`flexarm.budget.Cost` (wall seconds).
 
     As :func:`flexarm.study.metrics.evaluate_points` solves them: the points of the paper's boundary without
-    a digital controller or a delay are solved in batches, each at :data:`STUDY_SECONDS_PER_POINT` plus its
+    a digital controller are solved in batches, each at :data:`STUDY_SECONDS_PER_POINT` plus its
     continuation in k_I beyond :data:`BATCH_FREE_GAIN` (:func:`flexarm.control.cost.stability_degree_cost`;
     three times that under implementation errors); a point with a digital controller
-    (:func:`flexarm.control.cost.sampled_poles_cost`), on a real arm or with a delay is solved alone, at its
-    own estimate plus :data:`STUDY_SECONDS_PER_ALONE_POINT`. The response metric adds one simulation per
+    (:func:`flexarm.control.cost.sampled_poles_cost`) or on a real arm is solved alone, at its own estimate plus
+    :data:`STUDY_SECONDS_PER_ALONE_POINT`; a point with a delay is estimated as one solved alone (an upper
+    bound in a batch: its thousands of modes to the Lambert limit, measured 16 ms a point against 41 ms
+    alone). The response metric adds one simulation per
     point (:func:`flexarm.simulate.cost.simulation_cost`). The cost is estimated on up to 64 points spread
     over the study and scaled to all of them.
     """
