@@ -7,7 +7,8 @@ the low modes continued in k_I from 0 with one adaptive step per plant, the othe
 the first-order guess, modes added until the plant's tail bound clears the minimum) with every
 array operation over all plants (:mod:`flexarm.control.batch` for Newton and the continuation).
 Each plant's open-loop data are the plant's own formulas evaluated for all plants at once (the
-perturbed frequencies by one bracketed Newton, the tail profile on each plant's grid).
+perturbed frequencies by one bracketed Newton, each plant's as far as it needs them; the tail
+profile on each plant's grid, as far as a bound shows the rest of the grid cannot change it).
 
 Which path a plant takes:
 
@@ -15,8 +16,15 @@ Which path a plant takes:
   ``(k', k_I g)``, with its certificate;
 * a hub-inertia error and/or damping, no delay: the batch of this module (the certificate of the
   plant's asymptotic tail, as :meth:`RobustPlant.tail` states it);
-* a delay, or a plant the batch cannot finish (a stalled continuation, lost symmetry): one by one
-  with :func:`~flexarm.control.robust.robust_stability_degree` (its box count and region search).
+* a delay, undamped, ``k_I g tau_d/T <= MAX_KI_DELAY``: the path of ``robust._boxed_stability_degree`` in
+  the batch -- each plant's search box, the integrator and the modes in it continued, their number
+  checked against the argument-principle count of chi in the box (every plant's contour at once,
+  :func:`flexarm.analysis.contour.rectangle_windings`, with the refinement of the one-by-one count), then
+  the modes and the Lambert tail of the delay;
+* a plant the batch cannot finish (a stalled continuation, lost symmetry, a box count that exceeds the
+  roots continued: a retarded root in the box, which the one-by-one region search finds), a delay with
+  damping, or a gain the exact solver refuses: one by one with
+  :func:`~flexarm.control.robust.robust_stability_degree`.
 """
 
 from __future__ import annotations
@@ -25,23 +33,26 @@ import math
 
 import numpy as np
 
+from ..analysis.contour import rectangle_windings
 from ..model.roots import clamped_pinned_values, newton_bracketed
 from ..model.special import SERIES_RADIUS, beta_from_shat, terms, terms_real
 from ..model.transfer import reduced_derivatives
 from .batch import _conjugate_closed, _first_minimum, _pairs, continuation_batch, newton_batch, yu_stability_degrees
 from .highmodes import TAIL_NMAX
-from .robust import RobustPlant, robust_stability_degree
+from .robust import MAX_KI_DELAY, RobustPlant, _lambertw_real, robust_stability_degree
 from .stability import StabilityDegree
 
 __all__ = ["robust_stability_degrees"]
 
 _SQRT2 = math.sqrt(2.0)
 _GRID = np.geomspace(1.0, 1e7, 3000)  # the grid of RobustPlant._grid, relative to its first beta
+_CHUNK = 1 << 17  # modes solved together in the tail loop
+_BLOCK = 4096  # elements of chi evaluated together (the temporaries stay in cache)
 _CUT_NOTE = "estimate above omega_cut (a lower bound; the modes computed exactly are all above it)"
 
 
 class _Family:
-    """The formulas of :class:`RobustPlant` (no delay) for many plants: arrays indexed by plant."""
+    """The formulas of :class:`RobustPlant` for many plants: arrays indexed by plant."""
 
     def __init__(self, plants):
         self.plants = plants
@@ -54,8 +65,10 @@ class _Family:
         self.l = f([p.length for p in plants], dtype=float)
         self.n_real = f([p.n_real for p in plants], dtype=np.int64)
         self.cut = f([p.omega_cut for p in plants], dtype=float)
+        self.tau = f([p.tau_hat for p in plants], dtype=float)
         self.damped = np.isfinite(self.cut)
         self._w = np.zeros((self.P, 0))
+        self._have = np.zeros(self.P, np.int64)  # per plant: the frequencies 1..have are in _w
         self.max_modes = np.where(self.damped, 0, TAIL_NMAX + 10).astype(np.int64)
         d = np.flatnonzero(self.damped)
         if d.size:
@@ -64,13 +77,44 @@ class _Family:
 
     # -- open-loop frequencies -------------------------------------------------------
     def omega(self, idx, m):
-        """``w_m`` of the oscillatory modes m (1-based) of plants idx (all plants' frequencies at once)."""
-        need = int(np.max(m)) if np.size(m) else 0
-        if need > self._w.shape[1]:  # each mode's value does not depend on how many are computed
-            self._w = _frequencies(max(need, 2 * self._w.shape[1]), self.deps)
-            for i, p in enumerate(self.plants):  # the plants' own caches agree (fallbacks use them)
-                p._cache["omega"] = self._w[i]
-        return self._w[idx, np.asarray(m) - 1]
+        """``w_m`` of the oscillatory modes m (1-based) of plants idx (broadcast): ``(m pi)^2`` without an inertia
+        error; else each plant's frequencies computed as far as it needs them (at least doubling), all plants' new
+        ones together (a mode's value does not depend on which others are computed with it)."""
+        m = np.asarray(m, dtype=np.int64)
+        idx = np.broadcast_to(idx, m.shape)
+        out = (m * np.pi) ** 2
+        pert = self.deps[idx] != 0
+        if np.any(pert):
+            ip, mp = idx[pert], m[pert]
+            need = np.zeros(self.P, np.int64)
+            np.maximum.at(need, ip, mp)
+            short = np.flatnonzero(need > self._have)
+            if short.size:
+                self._extend(short, np.maximum(need[short], 2 * self._have[short]))
+            out[pert] = self._w[ip, mp - 1]
+        return out
+
+    def _extend(self, rows, upto):
+        have = self._have[rows]
+        width = int(upto.max())
+        if width > self._w.shape[1]:
+            w = np.full((self.P, max(width, 2 * self._w.shape[1])), np.nan)
+            w[:, :self._w.shape[1]] = self._w
+            self._w = w
+        cnt = upto - have
+        owner = np.repeat(rows, cnt)
+        mode = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + np.repeat(have, cnt) + 1
+        self._w[owner, mode - 1] = _frequencies(mode, self.deps[owner])
+        self._have[rows] = upto
+
+    def share_frequencies(self):
+        """Give each plant's own cache the frequencies computed here (the fallbacks and later calls use them)."""
+        for i, p in enumerate(self.plants):
+            have = p._cache.get("omega")
+            if self._have[i] and (have is None or have.size < self._have[i]):
+                w = self._w[i, :self._have[i]].copy()
+                w.flags.writeable = False
+                p._cache["omega"] = w
 
     def count_omega(self, idx, radius):
         """``RobustPlant._count_omega`` per plant."""
@@ -83,10 +127,10 @@ class _Family:
         with np.errstate(invalid="ignore"):
             guess[pos] = (np.sqrt(radius[pos]) / math.pi).astype(np.int64) + 3
         top = int(guess.max())
-        self.omega(idx[:1], np.array([top]))
-        w = self._w[idx, :top]
-        cols = np.arange(top)[None, :]
-        out[pos] = np.sum((w[pos] <= radius[pos, None]) & (cols < guess[pos, None]), axis=1)
+        cols = np.arange(1, top + 1)[None, :]
+        g = guess[pos, None]
+        w = self.omega(idx[pos, None], np.where(cols <= g, cols, 1))  # each plant's frequencies 1..guess
+        out[pos] = np.sum((w <= radius[pos, None]) & (cols <= g), axis=1)
         return out
 
     def mode_count(self, idx, radius):
@@ -103,12 +147,15 @@ class _Family:
             cut = self.cut[idx[osc]]
             w = np.where(np.isfinite(cut) & ~(w <= cut * 1.0000001), np.inf, w)
             c = self.c[idx[osc]]
-            zeta = 0.5 * c * w
-            with np.errstate(invalid="ignore"):
-                dam = w * (-zeta + 1j * np.sqrt(1.0 - zeta * zeta))
-            dam = np.where(np.isfinite(w), dam, 1j * np.inf)
-            with np.errstate(invalid="ignore"):
-                out[osc] = np.where(c == 0, 1j * w, dam)
+            if np.any(c != 0):
+                zeta = 0.5 * c * w
+                with np.errstate(invalid="ignore"):
+                    dam = w * (-zeta + 1j * np.sqrt(1.0 - zeta * zeta))
+                dam = np.where(np.isfinite(w), dam, 1j * np.inf)
+                with np.errstate(invalid="ignore"):
+                    out[osc] = np.where(c == 0, 1j * w, dam)
+            else:
+                out[osc] = 1j * w
         r = self.n_real[idx] > 0
         out[r & (n == 1)] = self.p1[idx[r & (n == 1)]]
         out[r & (n == 2)] = self.p2[idx[r & (n == 2)]]
@@ -116,26 +163,42 @@ class _Family:
 
     # -- the transfer function ---------------------------------------------------------
     def _num_den(self, idx, s, derivative):
-        """``RobustPlant.num_den`` (no delay) with per-element parameters (:func:`_reduced`: the same functions)."""
+        """``RobustPlant.num_den`` with per-element parameters (:func:`_reduced`: the same functions)."""
         s = np.asarray(s, dtype=complex)
         c = self.c[idx]
         damped = c > 0
-        wsq = np.sqrt(1.0 + c * s)
-        se = np.where(damped, s / wsq, s)
-        dse = np.where(damped, (1.0 + 0.5 * c * s) / wsq**3, 1.0)
+        if np.any(damped):
+            wsq = np.sqrt(1.0 + c * s)
+            se = np.where(damped, s / wsq, s)
+            dse = np.where(damped, (1.0 + 0.5 * c * s) / wsq**3, 1.0)
+        else:
+            se, dse = s, 1.0
         t, d = _reduced(se, derivative)
         ke, g, de, l = self.keff[idx], self.g[idx], self.deps[idx], self.l[idx]
         z2 = se * se
         num = g * (2.0 * t["scale"] + (1.0 - ke) * t["Pr2"] + ke * t["Qr2"])
         den = 2.0 * l * (t["Sr"] + 0.5 * de * z2 * t["Rr"])
+        tau = self.tau[idx]
+        delayed = bool(np.any(tau > 0))
+        if delayed:  # num e^{-s tau}; both times exp(min(0, Re s) tau) (|E| <= 1); no delay: factors 1
+            extra = np.exp(np.minimum(0.0, s.real) * tau)
+            E = np.exp(-s * tau + np.minimum(0.0, s.real) * tau)
         if not derivative:
-            return num, den
+            return (num * E, den * extra) if delayed else (num, den)
         dnum = g * ((1.0 - ke) * d["Pr"] + ke * d["Qr"]) * dse
         dden = 2.0 * l * (d["Sr"] + 0.5 * de * (2.0 * se * t["Rr"] + z2 * d["Rr"])) * dse
+        if delayed:
+            dnum = (dnum - tau * num) * E
+            dden = dden * extra
+            num = num * E
+            den = den * extra
         return num, den, dnum, dden
 
     def chi(self, idx, s, K):
         """``(chi, dchi/ds, dchi/dK)`` of :func:`flexarm.control.continuation.characteristic`."""
+        return _blocked(self._chi, 3, idx, s, K)
+
+    def _chi(self, idx, s, K):
         num, den, dnum, dden = self._num_den(idx, s, True)
         l = self.l[idx]
         return s * den + K * l * num, den + s * dden + K * l * dnum, l * num
@@ -145,9 +208,12 @@ class _Family:
         out = np.full(p.shape, np.nan + 0j)
         ok = np.isfinite(p)
         if np.any(ok):
-            num, _, _, dden = self._num_den(idx[ok], p[ok], True)
-            out[ok] = num / dden
+            out[ok] = _blocked(self._residue, 1, idx[ok], p[ok])[0]
         return out
+
+    def _residue(self, idx, p):
+        num, _, _, dden = self._num_den(idx, p, True)
+        return (num / dden,)
 
     # -- high modes ----------------------------------------------------------------------
     def _asym_both(self, idx, beta):
@@ -162,17 +228,31 @@ class _Family:
         return a - b, a + b
 
     def _profile(self, idx, K, beta):
-        """``RobustPlant._profile`` (no delay); ``idx``, ``K`` broadcast against ``beta``."""
+        """``RobustPlant._profile``; ``idx``, ``K`` broadcast against ``beta``. With a delay the worst phase of
+        ``w e^{w tau} = -d e^{zeta w tau} e^{-j phi}`` (principal Lambert W), evaluated only where there is one."""
         Kg = K * self.g[idx]
         with np.errstate(divide="ignore"):
             marg = np.where(beta >= 3.0 * Kg, (6.0 + 4.0 * Kg) / beta, np.inf)
         w = beta * beta
-        zw = 0.5 * self.c[idx] * w * w
+        c = self.c[idx]
+        zw = 0.5 * c * w * w
+        tau = np.broadcast_to(self.tau[idx], np.shape(beta))
+        dl = np.flatnonzero(tau > 0) if np.any(tau > 0) else None
+        if dl is not None:
+            zeta = np.broadcast_to(0.5 * c * w, np.shape(beta)).ravel()[dl]
+            td = tau.ravel()[dl]
+            md = np.broadcast_to(marg, np.shape(beta)).ravel()[dl]
+            wd = np.broadcast_to(w, np.shape(beta)).ravel()[dl]
         out = None
         for parts in self._asym_both(idx, beta):
             d = K * parts
             with np.errstate(invalid="ignore", over="ignore"):
                 v = d - marg * np.abs(d)
+                if dl is not None:
+                    v = np.array(np.broadcast_to(v, np.shape(beta)), copy=True)
+                    amp = np.abs(np.broadcast_to(d, np.shape(beta)).ravel()[dl]) * (1.0 + md) * \
+                        np.exp(zeta * wd * td) / np.sqrt(1.0 - zeta**2)
+                    v.ravel()[dl] = -_lambertw_real(amp * td) / td
             v = np.where(np.isfinite(marg), v, -np.inf) + zw
             out = v if out is None else np.minimum(out, v)
         return out
@@ -191,13 +271,22 @@ class _Family:
             d0 = np.where(self.deps[idx] == 0, np.minimum(K * self.g[idx] * (1.0 - 2.0 * ke), K * self.g[idx]), -np.inf)
             zw = 0.5 * self.c[idx] * beta**4
             bound = np.where(self.deps[idx] == 0, d0 - marg * np.abs(dmax) * 0.5, -(1.0 + marg) * dmax) + zw
+        tau = self.tau[idx]
+        dl = np.flatnonzero(tau > 0)
+        if dl.size:  # the worst-phase decay -W0(|d| (1 + margin) tau)/tau grows as |d| and the margin shrink
+            dz = np.maximum(np.abs(1.0 - 2.0 * ke[dl]), 1.0) * np.abs(Kg[dl])
+            amp = np.where(self.deps[idx][dl] == 0, dz, np.abs(dmax[dl])) * (1.0 + marg[dl])
+            with np.errstate(invalid="ignore"):
+                bd = -_lambertw_real(amp * tau[dl]) / tau[dl]
+            bound[dl] = np.where(self.c[idx][dl] == 0, bd, -np.inf)  # damped: e^{zeta w tau} grows (no bound)
         ok = (beta >= 3.0 * Kg) & ((self.deps[idx] == 0) | (x >= 1.0)) & np.isfinite(bound)
         return np.where(ok, bound - 1e-6 * np.abs(bound), -np.inf)
 
     def _scan(self, idx, K, beta_from, best=None):
         """The minimum of the profile on each plant's grid from ``beta_from`` (and, with ``best``, the last grid point
         below it and the first point of the minimum), evaluated in blocks of 128 points until :meth:`_rest_bound`
-        shows that the rest of the grid can change neither. Returns ``(L, beta_last_bad, beta_argmin)``."""
+        shows that the rest of the grid can change neither (the last point below ``best`` is known at once when it
+        is the grid's last point). Returns ``(L, beta_last_bad, beta_argmin)``."""
         n = idx.size
         L = np.full(n, np.inf)
         at_min = np.full(n, np.nan)
@@ -207,6 +296,13 @@ class _Family:
         with np.errstate(invalid="ignore", divide="ignore"):  # past the last point <= sqrt(omega_cut): no more
             stop = np.where(np.isfinite(cut), np.searchsorted(_GRID, np.sqrt(cut) / beta_from, side="right") + 1,
                             _GRID.size)
+        known = np.zeros(n, bool)  # the last bad point is the grid's last point: only L and its place remain
+        if best is not None:
+            u = np.flatnonzero(~np.isfinite(cut))
+            if u.size:
+                end = beta_from[u] * _GRID[-1]
+                known[u] = self._profile(idx[u], K[u], end) < best[u]
+                last_bad[u[known[u]]] = end[known[u]]
         for lo in range(0, _GRID.size, 128):
             alive = alive[stop[alive] > lo]
             if alive.size == 0:
@@ -228,23 +324,59 @@ class _Family:
                 bad = v < best[alive, None]
                 has = bad.any(axis=1)
                 lastc = bad.shape[1] - 1 - np.argmax(bad[:, ::-1], axis=1)
-                rows = np.flatnonzero(has)
+                rows = np.flatnonzero(has & ~known[alive])
                 last_bad[alive[rows]] = g[rows, lastc[rows]]
             if hi >= _GRID.size:
                 break
             rest = self._rest_bound(ii, K[alive], beta_from[alive] * _GRID[hi])
             done = rest > L[alive]
             if best is not None:
-                done &= rest >= best[alive]
+                done &= (rest >= best[alive]) | known[alive]
             alive = alive[~done]
         return L, last_bad, at_min
 
+    def search_box(self, idx, ki):
+        """``robust._search_box`` per plant: ``(X, X_r, Y, N)``, the box ``[-X, X_r] x [-Y, Y]`` whose count checks
+        the roots found and the last mode label N inside it (doubled until the retarded chain has left the box)."""
+        K = ki * self.g[idx]
+        X = 3.0 * K * (1.0 + np.abs(self.keff[idx])) + 10.0
+        c = self.c[idx]
+        with np.errstate(divide="ignore"):
+            X = np.where(c > 0, np.minimum(X, 0.5 / c), X)
+        Xr = np.maximum(60.0, 3.0 * K + 10.0)
+        neg = np.flatnonzero(self.deps[idx] < 0)
+        if neg.size:
+            Xr[neg] = np.maximum(Xr[neg], 4.0 * self.poles(idx[neg], np.ones(neg.size, np.int64)).real)
+        nr, mx = self.n_real[idx], self.max_modes[idx]
+        N = np.minimum(np.maximum(self.mode_count(idx, np.maximum(200.0, 4.0 * ki * ki)), nr + 2), mx)
+        Y = np.zeros(idx.size)
+        a = np.arange(idx.size)
+        for _ in range(12):
+            ia = idx[a]
+            m = N[a] - nr[a]
+            Y[a] = 0.5 * (self.omega(ia, m) + self.omega(ia, m + 1))
+            s = -X[a] + 1j * Y[a]
+            num, den = self._num_den(ia, s, False)
+            tau = self.tau[ia]
+            # where the retarded chain is at height Y: |exp(-s tau)| = |s den| / (k_I l |num|) at s = -X + jY
+            with np.errstate(divide="ignore", invalid="ignore"):
+                num0 = np.abs(num) * np.exp(-X[a] * tau)
+                re_chain = -np.log(np.abs(s * den) / (ki[a] * self.l[ia] * num0)) / tau
+            stop = (tau == 0) | (re_chain < -X[a]) | ~np.isfinite(re_chain) | (N[a] >= mx[a])
+            a = a[~stop]
+            if a.size == 0:
+                break
+            N[a] = np.minimum(2 * N[a], mx[a])
+        return X, Xr, Y, N
+
     def _beyond_cut(self, idx, K):
         with np.errstate(divide="ignore"):
-            return 0.98 / self.c[idx] - 3.0 * K * self.g[idx]
+            tau = self.tau[idx]
+            return np.minimum(0.98 / self.c[idx], np.where(tau > 0, 1.0 / np.where(tau > 0, tau, 1.0), np.inf)) \
+                - 3.0 * K * self.g[idx]
 
     def tail(self, idx, K, n_from):
-        """``RobustPlant.tail`` (no delay, not sensor-only): ``(infimum, attained, above_cut)`` per plant."""
+        """``RobustPlant.tail`` (not sensor-only): ``(infimum, attained, above_cut)`` per plant."""
         inf = np.zeros(idx.size)
         att = np.zeros(idx.size, bool)
         cutk = np.zeros(idx.size, bool)
@@ -258,25 +390,59 @@ class _Family:
         if rest.size:
             ii = idx[rest]
             b0 = np.maximum(np.sqrt(first[rest]), (m_from[rest] - 0.75) * math.pi)
-            L = self._scan(ii, K[rest], b0)[0]
             dm = damped[rest]
+            # dI = 0 with a delay (undamped): the decay rates come arbitrarily close to the Lambert limit, which
+            # is the bound once the relative margin beyond the first mode is below 1e-3
+            dz = (self.deps[ii] == 0) & (self.tau[ii] > 0) & ~dm
+            Kg = K[rest] * self.g[ii]
+            with np.errstate(divide="ignore"):
+                mrel = np.where(b0 >= 3.0 * Kg, (6.0 + 4.0 * Kg) / b0, np.inf)
+            at_limit = dz & (mrel <= 1e-3)
+            L = np.full(rest.size, np.inf)
+            sc = np.flatnonzero(~at_limit)
+            if sc.size:
+                L[sc] = self._scan(ii[sc], K[rest][sc], b0[sc])[0]
+            lim = np.zeros(rest.size)
+            if np.any(dz):
+                t = self.tau[ii[dz]]
+                ke = self.keff[ii[dz]]
+                lim[dz] = -np.maximum(_lambertw_real(np.abs(Kg[dz] * (1.0 - 2.0 * ke)) * t),
+                                      _lambertw_real(np.abs(Kg[dz]) * t)) / t
             bb = b[rest]
             use_cut = dm & (bb < L)
-            lim_ok = ~dm & (L >= 0.0)  # dI != 0 undamped: the decay rates tend to 0
-            inf[rest] = np.where(use_cut, bb, np.where(lim_ok, 0.0, L))
-            att[rest] = ~use_cut & ~lim_ok
+            lim_ok = ~dm & ~dz & (L >= 0.0)  # dI != 0 undamped: the decay rates tend to 0
+            inf[rest] = np.where(use_cut, bb, np.where(lim_ok, 0.0, np.where(dz, np.minimum(L, lim), L)))
+            att[rest] = ~use_cut & ~lim_ok & ~at_limit
             cutk[rest] = use_cut
         return inf, att, cutk
 
     def tail_modes_needed(self, idx, K, best):
-        """``RobustPlant.tail_modes_needed`` (no delay, not sensor-only) per plant."""
+        """``RobustPlant.tail_modes_needed`` (not sensor-only) per plant."""
         _, last, at_min = self._scan(idx, K, np.full(idx.size, math.pi), best)
         anyb = np.isfinite(last)
         with np.errstate(invalid="ignore"):
             b = np.minimum(last * 1.01, 2.0 * at_min)
+            dz = (self.deps[idx] == 0) & (self.tau[idx] > 0) & (self.c[idx] == 0)  # up to the margin 1e-3
+            b = np.where(dz, np.minimum(last * 1.01, 1.01e3 * (6.0 + 4.0 * K * self.g[idx])), b)
             m = np.where(anyb, np.ceil(b / math.pi), 0).astype(np.int64) + 2
         n = np.minimum(np.minimum(self.n_real[idx] + m, TAIL_NMAX), self.max_modes[idx])
         return np.where(anyb, n, self.n_real[idx] + 2)
+
+
+def _blocked(fun, n_out, idx, s, *more):
+    """``fun(idx, s, *more)`` (elementwise, ``n_out`` complex arrays) on a long 1-d ``s`` in blocks of ``_BLOCK``
+    elements: the same values, with the temporaries in cache."""
+    s = np.asarray(s, dtype=complex)
+    if s.ndim != 1 or s.size <= 2 * _BLOCK:
+        return fun(idx, s, *more)
+    idx = np.broadcast_to(idx, s.shape)
+    more = [np.broadcast_to(m, s.shape) for m in more]
+    out = [np.empty(s.shape, complex) for _ in range(n_out)]
+    for lo in range(0, s.size, _BLOCK):
+        sl = slice(lo, lo + _BLOCK)
+        for o, v in zip(out, fun(idx[sl], s[sl], *(m[sl] for m in more)), strict=True):
+            o[sl] = v
+    return tuple(out)
 
 
 def _cplx(re, im):
@@ -316,8 +482,9 @@ def _reduced(s, derivative):
             Qp = css * ex + chs * ey
             b4 = b2 * b2
             f = -0.5j
-            d = {"Sr": f * (P / b3 - 2.0 * S / b4), "Pr": f * (2.0 * C / b2 - P / b3),
-                 "Qr": f * (Qp / b2 - Q / b3), "Rr": f * (2.0 * S / b4 - 3.0 * R / (b4 * beta))}
+            Pb3, S2b4 = P / b3, 2.0 * S / b4
+            d = {"Sr": f * (Pb3 - S2b4), "Pr": f * (2.0 * C / b2 - Pb3),
+                 "Qr": f * (Qp / b2 - Q / b3), "Rr": f * (S2b4 - 3.0 * R / (b4 * beta))}
     small = np.abs(beta) <= SERIES_RADIUS
     if np.any(small):
         ts = terms(beta[small])
@@ -332,19 +499,19 @@ def _reduced(s, derivative):
     return t, d
 
 
-def _frequencies(count, deps):
-    """``robust._perturbed_frequencies(count, d_eps)`` for every d_eps at once: shape (plants, count)."""
-    P = deps.size
-    m = np.arange(1, count + 1, dtype=float)
-    out = np.tile((m * np.pi) ** 2, (P, 1))
+def _frequencies(m, deps):
+    """``w_m`` of ``robust._perturbed_frequencies(count, d_eps)`` for the pairs ``(m, d_eps)`` (1-based mode m)."""
+    m = np.asarray(m, dtype=np.int64)
+    out = (m * np.pi) ** 2
     nz = np.flatnonzero(deps != 0)
     if nz.size == 0:
         return out
-    c = clamped_pinned_values(count)
-    de = np.repeat(deps[nz], count)
-    mm = np.tile(m, nz.size)
-    cc = np.tile(c, nz.size)
-    cprev = np.tile(np.concatenate([[0.0], c[:-1]]), nz.size)
+    mi = m[nz]
+    c = clamped_pinned_values(int(mi.max()))
+    de = deps[nz]
+    mm = mi.astype(float)
+    cc = c[mi - 1]
+    cprev = np.where(mi > 1, c[np.maximum(mi - 2, 0)], 0.0)
     pos = de > 0
     lo = np.where(pos, cprev, mm * np.pi)
     hi = np.where(pos, mm * np.pi, cc)
@@ -364,7 +531,7 @@ def _frequencies(count, deps):
         return D, D / dD
 
     beta = newton_bracketed(fun, lo, hi, b, sign_lo, with_index=True)
-    out[nz] = (beta * beta).reshape(nz.size, count)
+    out[nz] = beta * beta
     return out
 
 
@@ -415,15 +582,16 @@ def _solve_modes(fam, K, own, n, integrator, failed):
     p_open = fam.poles(own, n)
     below = np.where(n == 1, 0.0, fam.poles(own, np.maximum(n - 1, 1)))
     above = fam.poles(own, n + 1)
+    res = fam.residues(own, n)
     with np.errstate(invalid="ignore"):
         gap = np.minimum(np.abs(p_open - below), np.abs(above - p_open))
-        shift = np.abs(Ko * fam.l[own] * fam.residues(own, n) / p_open)
+        shift = np.abs(Ko * fam.l[own] * res / p_open)
         easy = shift < 0.08 * gap
     out = np.zeros(n.size, complex)
     e = np.flatnonzero(easy)
     if e.size:
         pe_ = p_open[e]
-        g = pe_ - Ko[e] * fam.l[own[e]] * fam.residues(own[e], n[e]) / pe_
+        g = pe_ - Ko[e] * fam.l[own[e]] * res[e] / pe_
         on_axis = pe_.imag == 0
         g = np.where(on_axis, g.real + 0j, g)
         oe = own[e]
@@ -478,18 +646,37 @@ def _solve_modes(fam, K, own, n, integrator, failed):
     return o_all[srt], l_all[srt], v_all[srt]
 
 
-def _family_stability_degrees(fam, K):
-    """:func:`flexarm.control.stability.stability_degree` for every plant of ``fam`` at its gain ``K``."""
+def _box_check(fam, K, o, val, box):
+    """Per plant: the argument-principle count of chi in ``box = (X, X_r, Y)``, ``[-X, X_r] x [-Y, Y]``, equals
+    the roots found there (``val`` of owners ``o``, Im >= 0, the others their conjugates); the count of
+    ``robust._box_count`` (``n0 = 1024``, the distance-to-zero refinement) on every plant's contour at once."""
+    X, Xr, Y = box
+    inside = (val.real > -X[o]) & (val.real < Xr[o]) & (np.abs(val.imag) < Y[o])
+    found = np.bincount(o, weights=inside * np.where(val.imag > 0, 2.0, 1.0), minlength=fam.P)
+    count, bad = rectangle_windings(lambda r, z: fam.chi(r, z, K[r])[:2], np.stack([-X, Xr, -Y, Y], axis=1), n0=1024)
+    return ~bad & (count == np.rint(found))
+
+
+def _family_stability_degrees(fam, K, boxed=False):
+    """:func:`flexarm.control.stability.stability_degree` for every plant of ``fam`` at its gain ``K``; with
+    ``boxed`` (a delay) the path of ``robust._boxed_stability_degree``: the integrator and the modes of the
+    search box, their count checked in the box (a plant whose count differs is marked failed), then the tail."""
     P = fam.P
     idx = np.arange(P)
     failed = np.zeros(P, bool)
-    n_base = np.maximum(fam.mode_count(idx, np.maximum(200.0, 4.0 * K * K)), 2)
+    if boxed:
+        X, Xr, Y, n_base = fam.search_box(idx, K)
+    else:
+        n_base = np.maximum(fam.mode_count(idx, np.maximum(200.0, 4.0 * K * K)), 2)
     own, n = _pairs(n_base)
     o, lab, val = _solve_modes(fam, K, own, n, True, failed)
     who, best = _first_minimum(o, -val.real, P)
     label = np.where(who >= 0, lab[np.maximum(who, 0)], 0)
     nmax = np.zeros(P, np.int64)
     np.maximum.at(nmax, o, lab)
+    if boxed:
+        failed |= ~_box_check(fam, K, o, val, (X, Xr, Y))
+        nmax = n_base.copy()
     tinf, tatt, tcut = fam.tail(idx, K, nmax + 1)
     loop = ~failed & ~((tinf >= best) | ~tatt | (nmax >= TAIL_NMAX))
     while np.any(loop):
@@ -497,9 +684,9 @@ def _family_stability_degrees(fam, K):
         need = fam.tail_modes_needed(i, K[i], best[i])
         top = np.minimum(np.minimum(np.maximum(need, 2 * nmax[i]), TAIL_NMAX), fam.max_modes[i])
         cnt = np.maximum(top - nmax[i], 0)
-        if np.any(cnt):
-            oo, nn = _pairs(cnt, nmax[i])
-            o2, l2, v2 = _solve_modes(fam, K, i[oo], nn, False, failed)
+        oo, nn = _pairs(cnt, nmax[i])
+        for lo in range(0, oo.size, _CHUNK):  # in increasing labels per plant; chunks keep the memory small
+            o2, l2, v2 = _solve_modes(fam, K, i[oo[lo:lo + _CHUNK]], nn[lo:lo + _CHUNK], False, failed)
             w2, d2 = _first_minimum(o2, -v2.real, P)
             better = (w2 >= 0) & (d2 < best)
             best[better] = d2[better]
@@ -536,10 +723,12 @@ def robust_stability_degrees(plants, ki, *, group=None) -> list:
         if not isinstance(p, RobustPlant):
             raise TypeError(f"robust_stability_degrees needs RobustPlant objects, got {type(p).__name__}")
     out: list = [None] * P
-    # a delay (box count, region search) and gains the exact solver refuses go one by one
-    alone = [i for i, p in enumerate(plants) if p.tau_hat != 0 or not (math.isfinite(K[i]) and K[i] > 0)]
+    # gains the exact solver refuses, a delay beyond MAX_KI_DELAY and a delay with damping go one by one
+    alone = [i for i, p in enumerate(plants) if not (math.isfinite(K[i]) and K[i] > 0) or
+             (p.tau_hat != 0 and (p.damping != 0 or K[i] * p.gain * p.tau_hat > MAX_KI_DELAY))]
     sensor = [i for i, p in enumerate(plants) if p._sensor_only and i not in alone]
-    family = [i for i, p in enumerate(plants) if not p._sensor_only and i not in alone]
+    family = [i for i, p in enumerate(plants) if not p._sensor_only and i not in alone and p.tau_hat == 0]
+    delayed = [i for i, p in enumerate(plants) if i not in alone and p.tau_hat != 0]
     if sensor:
         s = np.array(sensor)
         ke = np.array([plants[i].k_eff for i in s])
@@ -553,10 +742,13 @@ def robust_stability_degrees(plants, ki, *, group=None) -> list:
             T = plants[i].arm.T
             out[i] = StabilityDegree(float(b.value[j]), float(b.value[j]) / T, bool(b.attained[j]), b.limited_by(j),
                                      int(b.modes_computed[j]), None)
-    if family:
-        f = np.array(family)
+    for members, boxed in ((family, False), (delayed, True)):
+        if not members:
+            continue
+        f = np.array(members)
         fam = _Family([plants[i] for i in f])
-        best, label, nmax, tinf, tatt, tcut, failed = _family_stability_degrees(fam, K[f])
+        best, label, nmax, tinf, tatt, tcut, failed = _family_stability_degrees(fam, K[f], boxed)
+        fam.share_frequencies()
         for j, i in enumerate(f):
             if failed[j]:
                 alone.append(int(i))
