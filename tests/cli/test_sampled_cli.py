@@ -55,6 +55,22 @@ def test_preload_command(run_cli):
     assert d["preload"]["reference_offset"] == pytest.approx(0.0582769, abs=1e-6)
 
 
+def test_preload_bounds_its_time_from_its_inputs(run_cli, monkeypatch):
+    """A long manoeuvre is refused with the estimate before any work (it ran for minutes unbounded)."""
+    from flexarm.simulate import preload_cost
+
+    code, _, err = run_cli("preload", "--t-end", "100")
+    assert code == 2 and "estimated cost" in err and "--t-end" in err and "Traceback" not in err
+    # the estimate grows with what the preload does: output times x modes, and the sample periods
+    base = preload_cost().seconds
+    assert preload_cost(t_end=10.0).seconds > 3 * base
+    assert preload_cost(modes=512).seconds > 1.8 * base
+    assert preload_cost(rate=1000.0).seconds > 3 * base
+    monkeypatch.setenv("FLEXARM_TIME_LIMIT", "1e6")
+    code, _, err = run_cli("preload", "--t-end", "300", "--force")
+    assert code == 2 and err.strip().splitlines()[-1].startswith("Error: --t-end = 300 s gives 6e+06 samples"), err
+
+
 @pytest.mark.parametrize("args, fragment", [
     (("simulate", "--sample-rate", "0"), "--sample-rate must be > 0 (valid range"),
     (("simulate", "--sample-rate", "-10"), "--sample-rate must be > 0 (valid range"),

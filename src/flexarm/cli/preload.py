@@ -6,7 +6,7 @@ import click
 
 from ..ranges import K_RANGE, KI_RANGE, T_END_RANGE, Range
 from ..validation import InputError, NotFiniteError
-from ._common import KType, arm_options, emit, number_option
+from ._common import KType, arm_options, emit, force_option, number_option, within_budget
 from ._sampled import controller_options, make_controller
 
 #: N of the preload: the minimum of lambda(t) with N, 2N and 4N modes
@@ -28,20 +28,24 @@ def register(group: click.Group) -> None:
 @number_option("--modes", rng=PRELOAD_MODES_RANGE, default=256,
                help="N: the minimum is computed with N, 2N and 4N modes.")
 @controller_options
+@force_option
 @arm_options
-def preload_cmd(k, ki, t_end, reference, modes, arm, as_json, sampled):
+def preload_cmd(k, ki, t_end, reference, modes, arm, as_json, sampled, force):
     """Exact minimum of lambda(t) and the smallest reference offset, same-final preload and contact pre-stress.
 
     While lambda >= 0 the loop is linear: a manoeuvre from the steady state of force p has lambda(t) = p +
     lambda_r(t), so p >= -min lambda_r keeps the tip on the surface (docs/sampled.md Sec. 9). With
     --sample-rate the sampled (linear) loop is used.
     """
+    from ..simulate import preload_cost
     from ..simulate.preload import contact_preload
 
     controller, damping = make_controller(sampled)
     if controller is not None and not controller.linear:
         raise InputError("--torque-limit and --noise-std make the loop nonlinear: the preload follows from "
                          "superposition, give neither")
+    within_budget(preload_cost(modes=modes, t_end=t_end, rate=controller.rate if controller is not None else 0.0),
+                  force=force, hint="shorten --t-end, lower --modes or --sample-rate")
     try:
         p = contact_preload(k, ki, t_end, arm=arm, reference=reference, modes=modes, controller=controller,
                             damping=damping)

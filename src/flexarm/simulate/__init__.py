@@ -53,7 +53,7 @@ from ..ranges import (
 )
 from ..validation import KI_RANGE, InputError, NotFiniteError, check_finite, check_k
 from . import sampled as _sampled
-from .cost import simulation_cost
+from .cost import preload_cost, simulation_cost
 from .engine import closed_loop_response
 from .initial import READINGS, InitialState, modal_initial
 from .metrics import contact_check, peak, step_metrics
@@ -96,6 +96,7 @@ __all__ = [
     "ramp",
     "samples",
     "simulate",
+    "preload_cost",
     "simulation_cost",
     "sinusoid",
     "step",

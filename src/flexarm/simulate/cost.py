@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from ..budget import Cost
 
-__all__ = ["COST_CONSTANTS", "simulation_cost"]
+__all__ = ["COST_CONSTANTS", "preload_cost", "simulation_cost"]
 
 #: measured cost constants (one core of the development machine; upper side of repeated runs)
 COST_CONSTANTS = {
@@ -29,6 +29,11 @@ COST_CONSTANTS = {
     "switched_per_state3": 1e-6,  # s per state^3: the propagators of its two phases (measured ~5e-7)
     "switched_per_event_state3": 4e-8,  # s per state^3 and contact event (root, projection, energy integrals)
     "switched_events": 300,   # contact events allowed for in the estimate (the Fig. 5 case has 16-290)
+    # the preload's runs (lambda only, no error estimate; measured 256..1024 modes, 4e4..2e5 output times)
+    "preload_run": 0.05,           # s: one run's fixed cost
+    "preload_per_mode": 2e-4,      # s per mode of a run (its closed-loop modes; measured 0.5-1.7e-4)
+    "preload_per_mode_sample": 1e-7,  # s per mode and output time (measured 4-6.5e-8 idle, ~1e-7 at load 3)
+    "preload_per_mode_sample_sampled": 5e-7,  # the same under a sampled controller (measured 3.4-4.6e-7)
 }
 
 
@@ -83,3 +88,23 @@ def simulation_cost(method: str, *, modes: int = 128, elements: int = 32, sample
                         f"{main.what}, and the error estimate's runs")
         total = total + main
     return total
+
+
+
+def preload_cost(*, modes: int = 256, t_end: float = 2.0, dt: float = 5e-5, rate: float = 0.0) -> Cost:
+    """Estimated cost of :func:`flexarm.simulate.preload.contact_preload`: lambda on its ``t_end/dt`` grid
+    with N, 2N and 4N modes, each minimum refined by 5 short runs (and the sign changes by 5 more at N); a
+    sampled controller at ``rate`` Hz steps through the sample periods of each run."""
+    c = COST_CONSTANTS
+    nt = int(t_end / dt) + 1
+    periods = rate * t_end
+    per_sample = c["preload_per_mode_sample_sampled"] if rate else c["preload_per_mode_sample"]
+    sec = 0.0
+    for n, short in ((modes, 10), (2 * modes, 5), (4 * modes, 5)):
+        step = periods * (c["per_period"] + c["per_mode_period"] * n)
+        sec += c["preload_run"] + c["preload_per_mode"] * n + per_sample * n * nt + step  # the grid
+        sec += short * (c["preload_run"] + c["preload_per_mode"] * n + step)  # the refinement
+    what = f"lambda(t) at {nt} times with {modes}, {2 * modes} and {4 * modes} modes, and its refinement"
+    if periods:
+        what += f" ({periods:.3g} sample periods a run)"
+    return Cost(sec, 16.0 * 1_500_000 * 4 + c["per_sample_bytes"] * nt, what)

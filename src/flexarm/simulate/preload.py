@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..model.arm import PAPER_ARM, Arm
+from ..ranges import T_END_RANGE
 from ..validation import InputError, check_count, check_finite
 
 __all__ = ["Preload", "contact_preload"]
@@ -153,10 +154,15 @@ def contact_preload(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, ar
     dt : float
         Step [s] of the grid on which the minimum and the sign changes are first located.
     """
-    from . import simulate, time_grid
+    from . import MAX_SAMPLES, simulate, time_grid
 
     N = check_count("modes", modes, maximum=2500)
     dt = check_finite("dt", dt)
+    t_end = T_END_RANGE.check("t_end", t_end)
+    if dt > 0 and t_end / dt + 1 > MAX_SAMPLES:  # the grid's length is set by t_end here (dt is the locating step)
+        raise InputError(f"t_end = {t_end:g} s gives {t_end / dt:.3g} samples of the {dt:g} s grid that locates the "
+                         f"minimum, more than {MAX_SAMPLES}; shorten t_end to at most {(MAX_SAMPLES - 1) * dt:.7g} s",
+                         "t_end")
     if damping is None:
         damping = arm.damping
     if controller is not None and not controller.linear:
