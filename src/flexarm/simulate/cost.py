@@ -90,7 +90,6 @@ def simulation_cost(method: str, *, modes: int = 128, elements: int = 32, sample
     return total
 
 
-
 def preload_cost(*, modes: int = 256, t_end: float = 2.0, dt: float = 5e-5, rate: float = 0.0) -> Cost:
     """Estimated cost of :func:`flexarm.simulate.preload.contact_preload`: lambda on its ``t_end/dt`` grid
     with N, 2N and 4N modes, each minimum refined by 5 short runs (and the sign changes by 5 more at N); a
