@@ -5,7 +5,13 @@ from __future__ import annotations
 import pytest
 
 from flexarm.budget import BudgetError, check_cost
-from flexarm.study.spec import STUDY_SECONDS_PER_ALONE_POINT, STUDY_SECONDS_PER_POINT, estimate_cost, make_spec
+from flexarm.study.spec import (
+    STUDY_SECONDS_PER_ALONE_POINT,
+    STUDY_SECONDS_PER_DELAY_POINT,
+    STUDY_SECONDS_PER_POINT,
+    estimate_cost,
+    make_spec,
+)
 
 
 def test_batched_studies_fit_the_budget_and_large_gains_do_not():
@@ -23,6 +29,8 @@ def test_batched_studies_fit_the_budget_and_large_gains_do_not():
 
 def test_points_solved_alone_cost_more_than_batched_ones():
     batched = estimate_cost(make_spec(ranges={"k": "0.3:0.45:4", "ki": "5"}))
-    for fixed in ({"delay": 1e-4}, {"sample_rate": 1000.0, "damping": 1e-3}, {"contact_stiffness": 5e4}):
+    for fixed in ({"sample_rate": 1000.0, "damping": 1e-3}, {"contact_stiffness": 5e4}):
         alone = estimate_cost(make_spec(ranges={"k": "0.3:0.45:4", "ki": "5"}, fixed=fixed))
         assert alone.seconds >= 4 * STUDY_SECONDS_PER_ALONE_POINT > batched.seconds, fixed
+    delayed = estimate_cost(make_spec(ranges={"k": "0.3:0.45:4", "ki": "5"}, fixed={"delay": 1e-4}))
+    assert delayed.seconds >= 4 * STUDY_SECONDS_PER_DELAY_POINT > 10 * batched.seconds

@@ -379,9 +379,13 @@ STUDY_BYTES_PER_POINT = 400.0
 #: table, the chunk's Parquet; measured 0.15 ms for a 100 x 100 grid, 0.17 ms for the 10,000-sample Monte Carlo
 #: with damping and an inertia error, 0.32 ms for undamped inertia errors)
 STUDY_SECONDS_PER_POINT = 1e-3
-#: seconds per point evaluated alone -- a digital controller, a real arm, a loop delay -- beyond its own estimate
+#: seconds per point evaluated alone -- a digital controller, a real arm -- beyond its own estimate
 #: (the point's plant and verdicts; measured 0.04-0.09 s per point)
 STUDY_SECONDS_PER_ALONE_POINT = 0.1
+#: seconds per point with a loop delay beyond its continuation in k_I: its thousands of modes to the Lambert limit
+#: (measured 16 ms a point in a 400-point Monte Carlo of delays 0.1-1 ms, 30 ms with delays up to 5 ms and an
+#: inertia error, where a retarded root in the search box sends a point to the one-by-one solver: 41 ms alone)
+STUDY_SECONDS_PER_DELAY_POINT = 0.04
 #: the loop gain up to which a batch's continuation costs no more than its per-point overhead (measured: a
 #: 100 x 100 grid with k_I up to 20 at 0.15 ms a point)
 BATCH_FREE_GAIN = 20.0
@@ -406,8 +410,8 @@ def _point_cost(cols, i, nominal) -> tuple:
         return c.seconds + STUDY_SECONDS_PER_ALONE_POINT, max(c.bytes, sd.bytes)
     if not arm.rigid_contact or arm.tip_inertia > 0:  # a real arm: its general engine, point by point
         return stability_degree_cost(k, ki, arm=arm).seconds + STUDY_SECONDS_PER_ALONE_POINT, sd.bytes
-    if point["delay"] > 0:  # a loop delay: thousands of modes to its Lambert limit (as if alone: an upper bound)
-        return 3.0 * sd.seconds + STUDY_SECONDS_PER_ALONE_POINT, sd.bytes
+    if point["delay"] > 0:  # a loop delay: thousands of modes to its Lambert limit
+        return sd.seconds + STUDY_SECONDS_PER_DELAY_POINT, sd.bytes
     # batched: the continuation in k_I beyond what the batch absorbs (three times for a perturbed plant)
     extra = sd.seconds - stability_degree_cost(k, min(ki, BATCH_FREE_GAIN)).seconds
     return max(extra, 0.0) * (1.0 if nominal else 3.0) + STUDY_SECONDS_PER_POINT, sd.bytes
@@ -421,9 +425,9 @@ def estimate_cost(spec: StudySpec, *, workers: int = 1):
     continuation in k_I beyond :data:`BATCH_FREE_GAIN` (:func:`flexarm.control.cost.stability_degree_cost`;
     three times that under implementation errors); a point with a digital controller
     (:func:`flexarm.control.cost.sampled_poles_cost`) or on a real arm is solved alone, at its own estimate plus
-    :data:`STUDY_SECONDS_PER_ALONE_POINT`; a point with a delay is estimated as one solved alone (an upper
-    bound in a batch: its thousands of modes to the Lambert limit, measured 16 ms a point against 41 ms
-    alone). The response metric adds one simulation per
+    :data:`STUDY_SECONDS_PER_ALONE_POINT`; a point with a delay at :data:`STUDY_SECONDS_PER_DELAY_POINT` plus its
+    continuation (its thousands of modes to the Lambert limit, in the batch or, with a retarded root in its
+    search box, alone). The response metric adds one simulation per
     point (:func:`flexarm.simulate.cost.simulation_cost`). The cost is estimated on up to 64 points spread
     over the study and scaled to all of them.
     """
