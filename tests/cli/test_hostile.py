@@ -197,6 +197,9 @@ def test_any_number_for_any_numeric_option(run_cli, tmp_path, small_budget, case
     (["closedloop", "--k", "0.4", "--ki", "7.533", "--params", "/proc/self/mem"], "cannot be read"),
     (["arm", "--params", "/dev/zero"], "not a file"),
     (["rootlocus", "gain", "--k", "0.4"], "see 'flexarm rootlocus gain --help'"),
+    (["simulate", "--t-end", "5000"], "--t-end = 5000 s gives 5e+06 samples at the default step"),
+    (["simulate", "--t-end", "5000", "--dt", "1e-4"], "--dt = 0.0001 s gives t_end/dt = 5e+07 samples"),
+    (["preload", "--t-end", "2e-5"], "--t-end = 2e-05 s is shorter than the 5e-05 s grid"),
 ])
 def test_reported_hostile_cases(run_cli, tmp_path, args, fragment):
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]

@@ -71,3 +71,11 @@ def test_bad_input():
         contact_preload(controller=SampledController(1000.0, torque_limit=1.0), damping=1e-3)
     with pytest.raises(InputError, match="modes"):
         contact_preload(modes=0)
+
+
+def test_minimum_stays_inside_a_short_manoeuvre():
+    """The zoom around the grid's minimum never leaves (0, t_end]; a t_end below the grid step is refused."""
+    p = contact_preload(0.4, 7.533, 1e-4, modes=8)
+    assert all(0.0 < row["min_time"] <= 1e-4 for row in p.table), p.table
+    with pytest.raises(InputError, match="t_end = 2e-05 s is shorter than the 5e-05 s grid"):
+        contact_preload(0.4, 7.533, 2e-5, modes=8)

@@ -111,13 +111,17 @@ _ESTIMATED = ("lambda", "y", "u", "tau", "theta", "shear", "theta_dot", "theta_d
 def time_grid(t_end, dt=None) -> np.ndarray:
     """Output times 0..t_end [s] with step <= dt (default min(1 ms, t_end/1000)), t_end included."""
     t_end = T_END_RANGE.check("t_end", t_end)
-    if dt is None:
+    default_dt = dt is None
+    if default_dt:
         dt = min(1e-3, t_end / 1000)
     dt = DT_RANGE.check("dt", dt)
     if dt > t_end:
         raise InputError(f"dt must be <= t_end = {t_end:g} s, got {dt:g}", "dt")
     ratio = t_end / dt
     if ratio + 1 > MAX_SAMPLES:
+        if default_dt:  # the step was not given: the length is what to change (or give a step)
+            raise InputError(f"t_end = {t_end:g} s gives {ratio:.3g} samples at the default step dt = {dt:g} s, more "
+                             f"than {MAX_SAMPLES}; shorten t_end or give a larger dt", "t_end")
         raise InputError(f"dt = {dt:g} s gives t_end/dt = {ratio:.3g} samples, more than {MAX_SAMPLES}; increase dt "
                          "or shorten t_end", "dt")
     n = math.ceil(ratio - 1e-9)

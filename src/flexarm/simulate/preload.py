@@ -110,12 +110,12 @@ def _lam(run, times):
     return run(np.concatenate([[0.0], times]))[1:]
 
 
-def _zoom_min(run, t0, width, rounds=6, n=41):
-    """Refine the minimum of lambda near t0: grids of n points narrowing by 8 per round."""
+def _zoom_min(run, t0, width, rounds=6, n=41, t_max=np.inf):
+    """Refine the minimum of lambda near t0 in (0, t_max]: grids of n points narrowing by 8 per round."""
     best_t = t0
     for _ in range(rounds):
         lo = max(best_t - width, 1e-12)
-        ts = np.linspace(lo, best_t + width, n)
+        ts = np.linspace(lo, min(best_t + width, t_max), n)
         v = _lam(run, ts)
         i = int(np.argmin(v))
         best_t, best_v = float(ts[i]), float(v[i])
@@ -159,6 +159,9 @@ def contact_preload(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, ar
     N = check_count("modes", modes, maximum=2500)
     dt = check_finite("dt", dt)
     t_end = T_END_RANGE.check("t_end", t_end)
+    if 0 < t_end < dt:
+        raise InputError(f"t_end = {t_end:g} s is shorter than the {dt:g} s grid that locates the minimum; lengthen "
+                         "t_end (or give a smaller dt)", "t_end")
     if dt > 0 and t_end / dt + 1 > MAX_SAMPLES:  # the grid's length is set by t_end here (dt is the locating step)
         raise InputError(f"t_end = {t_end:g} s gives {t_end / dt:.3g} samples of the {dt:g} s grid that locates the "
                          f"minimum, more than {MAX_SAMPLES}; shorten t_end to at most {(MAX_SAMPLES - 1) * dt:.7g} s",
@@ -185,7 +188,7 @@ def contact_preload(k: float = 0.4, ki: float = 7.533, t_end: float = 2.0, *, ar
         lam = run(grid)
         j = int(np.argmin(lam))
         width = 2 * dt if controller is None else min(2 * dt, 1.0 / controller.rate)
-        t_min, v_min = _zoom_min(run, float(grid[j]), width, rounds=5)
+        t_min, v_min = _zoom_min(run, float(grid[j]), width, rounds=5, t_max=float(grid[-1]))
         table.append({"resolution": f"{n} modes", "modes": n, "min_lambda": v_min, "min_time": t_min})
         if result is None:
             result = (run, lam)
