@@ -96,8 +96,7 @@ def _render(fig) -> dict:
                                 metadata={"Software": None})
         out["png"] = buf.getvalue()
         fig.set_layout_engine("none")  # keep the positions computed for the PNG
-        fig.dpi = DPI  # the resolution of raster artists inside the SVG
-        buf = io.BytesIO()
+        buf = io.BytesIO()  # fig.dpi (DPI) is also the resolution of raster artists inside the SVG
         FigureCanvasSVG(fig).print_svg(buf, metadata={"Date": None})
         out["svg"] = buf.getvalue()
     return out
