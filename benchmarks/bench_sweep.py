@@ -8,8 +8,8 @@ interleaved and the best of each is kept):
 * the README's Monte Carlo (10,000 samples, inertia error ratio ~ N(0, 0.01), damping zeta_1 = 2e-3) with
   ``flexarm sweep`` within 5x of the peer for the same 10^4 samples;
 * per point, in one batch: the exact stability degree at least as fast as the peer; perturbed plants
-  (inertia mismatch, damping, sensor gains, a delay) within 5x of the nominal point (a delay without an
-  inertia error needs its ~11,600 modes solved per plant before the Lambert limit bounds the tail: missed);
+  (inertia mismatch, damping, sensor gains, a delay) within 5x of the nominal point, each in a batch of
+  2000 plants;
 * Dask: a pre-started local cluster of 1 and 2 worker processes against this process (throughput of a
   larger study, start-up timed apart); the runner never starts a local cluster that would not pay;
 * peak memory (RSS) of the two commands, under 1 GB.
@@ -188,7 +188,7 @@ def main():
         "sensor gains lognormal(1, 0.02)": lambda: [RobustPlant(0.4, PAPER_ARM, 0.0, a, b)
                                                     for a, b in rng.lognormal(0, 0.02, (2000, 2))],
         "delay 0.1..1 ms, undamped": lambda: [RobustPlant(0.4, PAPER_ARM, delay=d)
-                                              for d in rng.uniform(1e-4, 1e-3, 40)],
+                                              for d in rng.uniform(1e-4, 1e-3, 2000)],
     }
     for label, make in cases.items():
         plants = make()

@@ -91,5 +91,5 @@ def test_batched_box_count_is_the_argument_principle_count():
         assert count[i] == _box_count(p, ki[i], (-X[i], Xr[i], -Y[i], Y[i])).count
     own, n = robustbatch._pairs(N)
     o, _, val = robustbatch._solve_modes(fam, ki, own, n, True, np.zeros(len(plants), bool))
-    ok = robustbatch._box_check(fam, ki, o, val, (X, Xr, Y))
+    ok = robustbatch._box_check(fam, ki, o, val, (X, Xr, Y), idx)
     assert ok[:3].tolist() == [True, True, False]  # 3 ms: a retarded pair inside the box

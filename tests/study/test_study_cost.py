@@ -8,7 +8,9 @@ from flexarm.budget import BudgetError, check_cost
 from flexarm.study.spec import (
     STUDY_SECONDS_PER_ALONE_POINT,
     STUDY_SECONDS_PER_DELAY_POINT,
+    STUDY_SECONDS_PER_LAMBERT_POINT,
     STUDY_SECONDS_PER_POINT,
+    STUDY_SECONDS_PER_RETARDED_POINT,
     estimate_cost,
     make_spec,
 )
@@ -32,5 +34,10 @@ def test_points_solved_alone_cost_more_than_batched_ones():
     for fixed in ({"sample_rate": 1000.0, "damping": 1e-3}, {"contact_stiffness": 5e4}):
         alone = estimate_cost(make_spec(ranges={"k": "0.3:0.45:4", "ki": "5"}, fixed=fixed))
         assert alone.seconds >= 4 * STUDY_SECONDS_PER_ALONE_POINT > batched.seconds, fixed
-    delayed = estimate_cost(make_spec(ranges={"k": "0.3:0.45:4", "ki": "5"}, fixed={"delay": 1e-4}))
-    assert delayed.seconds >= 4 * STUDY_SECONDS_PER_DELAY_POINT > 10 * batched.seconds
+    grid = {"k": "0.3:0.45:4", "ki": "7.533"}
+    plain = estimate_cost(make_spec(ranges=grid, fixed={"delay": 1e-4})).seconds
+    mismatch = estimate_cost(make_spec(ranges=grid, fixed={"delay": 1e-4, "inertia_error_ratio": 1e-3})).seconds
+    retarded = estimate_cost(make_spec(ranges=grid, fixed={"delay": 5e-3})).seconds  # k_I tau_d/T = 0.22
+    assert 4 * STUDY_SECONDS_PER_LAMBERT_POINT <= plain < 4 * STUDY_SECONDS_PER_DELAY_POINT <= mismatch
+    assert mismatch < 4 * STUDY_SECONDS_PER_RETARDED_POINT <= retarded
+    assert plain > batched.seconds

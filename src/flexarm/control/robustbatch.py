@@ -20,7 +20,10 @@ Which path a plant takes:
   the batch -- each plant's search box, the integrator and the modes in it continued, their number
   checked against the argument-principle count of chi in the box (every plant's contour at once,
   :func:`flexarm.analysis.contour.rectangle_windings`, with the refinement of the one-by-one count), then
-  the modes and the Lambert tail of the delay;
+  the modes and the Lambert tail of the delay. Without an inertia error the count right of -X has a closed
+  form (:mod:`flexarm.control.delaycount`: the roots found must fill it, each mode in its own cell), and of
+  the ~11,600 tail modes only those are solved whose proven enclosure may reach the Lambert limit
+  (:mod:`flexarm.control.delaytail`); the others cannot change the value, label or mode count;
 * a plant the batch cannot finish (a stalled continuation, lost symmetry, a box count that exceeds the
   roots continued: a retarded root in the box, which the one-by-one region search finds), a delay with
   damping, or a gain the exact solver refuses: one by one with
@@ -38,6 +41,8 @@ from ..model.roots import clamped_pinned_values, newton_bracketed
 from ..model.special import SERIES_RADIUS, beta_from_shat, terms, terms_real
 from ..model.transfer import reduced_derivatives
 from .batch import _conjugate_closed, _first_minimum, _pairs, continuation_batch, newton_batch, yu_stability_degrees
+from .delaycount import region_modes
+from .delaytail import unproven_modes
 from .highmodes import TAIL_NMAX
 from .robust import MAX_KI_DELAY, RobustPlant, _lambertw_real, robust_stability_degree
 from .stability import StabilityDegree
@@ -204,9 +209,19 @@ class _Family:
         return s * den + K * l * num, den + s * dden + K * l * dnum, l * num
 
     def residues(self, idx, n):
+        """Residues of num/den at the open-loop poles n; without an inertia error or damping in closed form,
+        ``j g c_n (n pi)^2 e^{-j (n pi)^2 tau} / l`` (``N = sinh(n pi) [(1 - k') (-1)^n + k']`` and
+        ``d den/ds = -j l (-1)^n sinh(n pi)/(n pi)^3`` at ``beta = n pi``)."""
         p = self.poles(idx, n)
         out = np.full(p.shape, np.nan + 0j)
         ok = np.isfinite(p)
+        plain = ok & (self.deps[idx] == 0) & ~self.damped[idx] & (self.n_real[idx] == 0)
+        if np.any(plain):
+            i, nn = idx[plain], n[plain]
+            B2 = (nn * math.pi) ** 2
+            c = 1.0 - self.keff[i] + self.keff[i] * np.where(nn % 2 == 1, -1.0, 1.0)
+            out[plain] = 1j * self.g[i] * c * B2 * np.exp(-1j * B2 * self.tau[i]) / self.l[i]
+            ok &= ~plain
         if np.any(ok):
             out[ok] = _blocked(self._residue, 1, idx[ok], p[ok])[0]
         return out
@@ -404,10 +419,7 @@ class _Family:
                 L[sc] = self._scan(ii[sc], K[rest][sc], b0[sc])[0]
             lim = np.zeros(rest.size)
             if np.any(dz):
-                t = self.tau[ii[dz]]
-                ke = self.keff[ii[dz]]
-                lim[dz] = -np.maximum(_lambertw_real(np.abs(Kg[dz] * (1.0 - 2.0 * ke)) * t),
-                                      _lambertw_real(np.abs(Kg[dz]) * t)) / t
+                lim[dz] = self.lambert_limit(ii[dz], K[rest][dz])
             bb = b[rest]
             use_cut = dm & (bb < L)
             lim_ok = ~dm & ~dz & (L >= 0.0)  # dI != 0 undamped: the decay rates tend to 0
@@ -416,13 +428,30 @@ class _Family:
             cutk[rest] = use_cut
         return inf, att, cutk
 
+    def lambert_limit(self, idx, K):
+        """``-W0(k_I g max|c_n| tau)/tau``, the limit of the decay rates with a delay and no inertia error (the
+        worst phase, both parities); NaN for the other plants."""
+        t, ke, Kg = self.tau[idx], self.keff[idx], K * self.g[idx]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            lim = -np.maximum(_lambertw_real(np.abs(Kg * (1.0 - 2.0 * ke)) * t), _lambertw_real(np.abs(Kg) * t)) / t
+        return np.where((self.deps[idx] == 0) & (t > 0), lim, np.nan)
+
     def tail_modes_needed(self, idx, K, best):
         """``RobustPlant.tail_modes_needed`` (not sensor-only) per plant."""
-        _, last, at_min = self._scan(idx, K, np.full(idx.size, math.pi), best)
+        dz = (self.deps[idx] == 0) & (self.tau[idx] > 0) & (self.c[idx] == 0)  # up to the margin 1e-3
+        last, at_min = np.full(idx.size, np.nan), np.full(idx.size, np.nan)
+        end = math.pi * _GRID[-1]
+        known = np.zeros(idx.size, bool)  # the grid's last point is below best: b is the margin's point
+        if np.any(dz):
+            d = np.flatnonzero(dz)
+            known[d] = self._profile(idx[d], K[d], np.full(d.size, end)) < best[d]
+            last[known] = end
+        sc = np.flatnonzero(~known)
+        if sc.size:
+            _, last[sc], at_min[sc] = self._scan(idx[sc], K[sc], np.full(sc.size, math.pi), best[sc])
         anyb = np.isfinite(last)
         with np.errstate(invalid="ignore"):
             b = np.minimum(last * 1.01, 2.0 * at_min)
-            dz = (self.deps[idx] == 0) & (self.tau[idx] > 0) & (self.c[idx] == 0)  # up to the margin 1e-3
             b = np.where(dz, np.minimum(last * 1.01, 1.01e3 * (6.0 + 4.0 * K * self.g[idx])), b)
             m = np.where(anyb, np.ceil(b / math.pi), 0).astype(np.int64) + 2
         n = np.minimum(np.minimum(self.n_real[idx] + m, TAIL_NMAX), self.max_modes[idx])
@@ -575,9 +604,13 @@ def _real_poles(deps, c, which):
     return p1, p2
 
 
-def _solve_modes(fam, K, own, n, integrator, failed):
+def _solve_modes(fam, K, own, n, integrator, failed, cells=None):
     """:func:`flexarm.control.continuation.solve_modes` for the modes ``n`` of plants ``own`` (flattened,
-    increasing n per plant), all plants together. Returns ``(owner, label, pole)`` sorted by (owner, label)."""
+    increasing n per plant), all plants together. Returns ``(owner, label, pole)`` sorted by (owner, label).
+
+    ``cells = (n_c, X)`` per plant (:mod:`flexarm.control.delaycount`, ``n_c = -1``: none): each mode above
+    ``n_c`` is the only zero of its cell right of ``-X``; Newton from its guess is kept where it lands there
+    (instead of within a fifth of the mode spacing), else the mode is continued."""
     Ko = K[own]
     p_open = fam.poles(own, n)
     below = np.where(n == 1, 0.0, fam.poles(own, np.maximum(n - 1, 1)))
@@ -587,17 +620,24 @@ def _solve_modes(fam, K, own, n, integrator, failed):
         gap = np.minimum(np.abs(p_open - below), np.abs(above - p_open))
         shift = np.abs(Ko * fam.l[own] * res / p_open)
         easy = shift < 0.08 * gap
+    celled = np.zeros(n.size, bool) if cells is None else (cells[0][own] >= 0) & (n > cells[0][own])
+    easy |= celled
     out = np.zeros(n.size, complex)
     e = np.flatnonzero(easy)
     if e.size:
         pe_ = p_open[e]
-        g = pe_ - Ko[e] * fam.l[own[e]] * res[e] / pe_
+        w0 = -Ko[e] * fam.l[own[e]] * res[e] / pe_  # first-order shift; with a delay one Lambert step more
+        tau = fam.tau[own[e]]
+        g = pe_ + (w0 * np.exp(-w0 * tau) if np.any(tau > 0) else w0)
         on_axis = pe_.imag == 0
         g = np.where(on_axis, g.real + 0j, g)
         oe = own[e]
         pe, conv = newton_batch(lambda i, s, kv: fam.chi(oe[i], s, kv), g, Ko[e], maxstep=0.1 * gap[e],
                                 real=on_axis if np.any(on_axis) else None)
         moved = ~conv | (np.abs(pe - g) > 0.2 * gap[e])
+        ce = np.flatnonzero(celled[e])
+        if ce.size:  # the cell holds one zero: Newton's is it if it lies there
+            moved[ce] = ~conv[ce] | ~_in_cell(pe[ce], n[e[ce]], cells[1][own[e[ce]]])
         out[e] = pe
         easy[e[moved]] = False
     hard = np.flatnonzero(~easy)
@@ -646,15 +686,36 @@ def _solve_modes(fam, K, own, n, integrator, failed):
     return o_all[srt], l_all[srt], v_all[srt]
 
 
-def _box_check(fam, K, o, val, box):
-    """Per plant: the argument-principle count of chi in ``box = (X, X_r, Y)``, ``[-X, X_r] x [-Y, Y]``, equals
-    the roots found there (``val`` of owners ``o``, Im >= 0, the others their conjugates); the count of
-    ``robust._box_count`` (``n0 = 1024``, the distance-to-zero refinement) on every plant's contour at once."""
+def _box_check(fam, K, o, val, box, which):
+    """For the plants ``which``: the argument-principle count of chi in ``box = (X, X_r, Y)``,
+    ``[-X, X_r] x [-Y, Y]``, equals the roots found there (``val`` of owners ``o``, Im >= 0, the others their
+    conjugates); the count of ``robust._box_count`` (``n0 = 1024``, the distance-to-zero refinement) on every
+    plant's contour at once."""
     X, Xr, Y = box
     inside = (val.real > -X[o]) & (val.real < Xr[o]) & (np.abs(val.imag) < Y[o])
-    found = np.bincount(o, weights=inside * np.where(val.imag > 0, 2.0, 1.0), minlength=fam.P)
-    count, bad = rectangle_windings(lambda r, z: fam.chi(r, z, K[r])[:2], np.stack([-X, Xr, -Y, Y], axis=1), n0=1024)
+    found = np.bincount(o, weights=inside * np.where(val.imag > 0, 2.0, 1.0), minlength=fam.P)[which]
+    boxes = np.stack([-X[which], Xr[which], -Y[which], Y[which]], axis=1)
+    count, bad = rectangle_windings(lambda r, z: fam.chi(which[r], z, K[which[r]])[:2], boxes, n0=1024)
     return ~bad & (count == np.rint(found))
+
+
+def _in_cell(val, lab, X):
+    """The pole ``val`` (Im >= 0) of mode ``lab`` lies in its cell ``|Re beta - lab pi| < pi/2`` right of ``-X``."""
+    beta = np.sqrt(-1j * val)
+    return (val.real > -X) & (np.abs(beta.real - lab * math.pi) < 0.5 * math.pi) & (val.imag >= 0)
+
+
+def _region_check(o, lab, val, X, nc, P):
+    """Per plant: the roots found fill the closed-form count of :mod:`flexarm.control.delaycount` -- ``2 n_c + 1``
+    of them (conjugates counted) in ``{Re beta < (n_c + 1/2) pi, Re s_hat > -X}``, labels ``<= n_c``, and every
+    mode above ``n_c`` in its own cell."""
+    ncp, Xp = nc[o], X[o]
+    beta = np.sqrt(-1j * val)
+    in_d = (val.real > -Xp) & (beta.real < (ncp + 0.5) * math.pi)
+    found = np.bincount(o, weights=in_d * np.where(val.imag > 0, 2.0, 1.0), minlength=P)
+    placed = np.where(lab <= ncp, in_d, _in_cell(val, lab, Xp))
+    wrong = np.bincount(o, weights=~placed, minlength=P)
+    return (found == 2 * nc + 1) & (wrong == 0)
 
 
 def _family_stability_degrees(fam, K, boxed=False):
@@ -664,29 +725,62 @@ def _family_stability_degrees(fam, K, boxed=False):
     P = fam.P
     idx = np.arange(P)
     failed = np.zeros(P, bool)
+    # no inertia error, undamped (labels n = B/pi, no real poles): the tail's limit is the Lambert limit, and
+    # the count right of -X has a closed form (nc; Xc its half-plane)
+    lambertian = boxed & (fam.deps == 0) & (fam.tau > 0) & ~fam.damped & (fam.n_real == 0)
+    nc = np.full(P, -1, np.int64)
+    cells = None
     if boxed:
         X, Xr, Y, n_base = fam.search_box(idx, K)
+        Xc = X.copy()
+        lm = np.flatnonzero(lambertian)
+        if lm.size:
+            nc[lm], Xc[lm] = region_modes(K[lm] * fam.g[lm], fam.keff[lm], fam.tau[lm], X[lm])
+            nc[nc > n_base] = -1
+            cells = (nc, Xc)
     else:
         n_base = np.maximum(fam.mode_count(idx, np.maximum(200.0, 4.0 * K * K)), 2)
     own, n = _pairs(n_base)
-    o, lab, val = _solve_modes(fam, K, own, n, True, failed)
+    o, lab, val = _solve_modes(fam, K, own, n, True, failed, cells)
     who, best = _first_minimum(o, -val.real, P)
     label = np.where(who >= 0, lab[np.maximum(who, 0)], 0)
     nmax = np.zeros(P, np.int64)
     np.maximum.at(nmax, o, lab)
+    counted = np.zeros(P, bool)
     if boxed:
-        failed |= ~_box_check(fam, K, o, val, (X, Xr, Y))
+        counted = nc >= 0
+        counted &= _region_check(o, lab, val, Xc, nc, P) | ~counted
+        rest = np.flatnonzero(~counted)
+        if rest.size:
+            failed[rest] |= ~_box_check(fam, K, o, val, (X, Xr, Y), rest)
         nmax = n_base.copy()
-    tinf, tatt, tcut = fam.tail(idx, K, nmax + 1)
+    tinf, tatt, tcut = np.full(P, -np.inf), np.ones(P, bool), np.zeros(P, bool)
+    # the Lambert limit at most the minimum: the tail's profile is below it, so modes are needed (no scan)
+    ahead = lambertian & (fam.lambert_limit(idx, K) <= best) & (nmax < TAIL_NMAX)
+    rest = np.flatnonzero(~ahead)
+    if rest.size:
+        tinf[rest], tatt[rest], tcut[rest] = fam.tail(rest, K[rest], nmax[rest] + 1)
     loop = ~failed & ~((tinf >= best) | ~tatt | (nmax >= TAIL_NMAX))
     while np.any(loop):
         i = np.flatnonzero(loop)
         need = fam.tail_modes_needed(i, K[i], best[i])
         top = np.minimum(np.minimum(np.maximum(need, 2 * nmax[i]), TAIL_NMAX), fam.max_modes[i])
         cnt = np.maximum(top - nmax[i], 0)
-        oo, nn = _pairs(cnt, nmax[i])
+        lam = lambertian[i]
+        if np.any(lam):  # undamped, no inertia error: only the modes whose enclosure may reach the limit are solved
+            il, other = np.flatnonzero(lam), np.flatnonzero(~lam)
+            ol, nl = unproven_modes(K[i[il]] * fam.g[i[il]], fam.keff[i[il]], fam.tau[i[il]], nmax[i[il]], top[il])
+            op, npr = _pairs(cnt[other], nmax[i[other]])
+            oo, nn = np.concatenate([il[ol], other[op]]), np.concatenate([nl, npr])
+            srt = np.lexsort((nn, oo))
+            oo, nn = oo[srt], nn[srt]
+        else:
+            oo, nn = _pairs(cnt, nmax[i])
         for lo in range(0, oo.size, _CHUNK):  # in increasing labels per plant; chunks keep the memory small
             o2, l2, v2 = _solve_modes(fam, K, i[oo[lo:lo + _CHUNK]], nn[lo:lo + _CHUNK], False, failed)
+            if np.any(counted):  # the closed-form count needs each mode's pole in its own cell
+                c2 = counted[o2]
+                failed[o2[c2 & ~_in_cell(v2, l2, Xc[o2])]] = True
             w2, d2 = _first_minimum(o2, -v2.real, P)
             better = (w2 >= 0) & (d2 < best)
             best[better] = d2[better]

@@ -382,10 +382,18 @@ STUDY_SECONDS_PER_POINT = 1e-3
 #: seconds per point evaluated alone -- a digital controller, a real arm -- beyond its own estimate
 #: (the point's plant and verdicts; measured 0.04-0.09 s per point)
 STUDY_SECONDS_PER_ALONE_POINT = 0.1
-#: seconds per point with a loop delay beyond its continuation in k_I: its thousands of modes to the Lambert limit
-#: (measured 16 ms a point in a 400-point Monte Carlo of delays 0.1-1 ms, 30 ms with delays up to 5 ms and an
-#: inertia error, where a retarded root in the search box sends a point to the one-by-one solver: 41 ms alone)
-STUDY_SECONDS_PER_DELAY_POINT = 0.04
+#: seconds per point with a loop delay beyond its continuation in k_I, by how the batch solves it (measured in
+#: 100-point Monte Carlo studies of delays, k_I = 7.533):
+#: without an inertia error or damping and with ``k_I g tau_d/T <= DELAY_RETARDED_GAIN``, the closed-form count and
+#: the proven tail enclosures (0.6 ms a point for delays 0.1-2 ms);
+STUDY_SECONDS_PER_LAMBERT_POINT = 0.002
+#: with an inertia error or damping, the search box's count and thousands of tail modes (43 ms a point for delays
+#: 0.1-1 ms and an inertia error ratio ~ N(0, 0.001); 16-30 ms in earlier mixes);
+STUDY_SECONDS_PER_DELAY_POINT = 0.06
+#: above DELAY_RETARDED_GAIN a retarded root may be in the search box: the one-by-one region search (97 ms a point
+#: for delays 3-5 ms, 202 ms with an inertia error)
+STUDY_SECONDS_PER_RETARDED_POINT = 0.3
+DELAY_RETARDED_GAIN = 0.1  # k_I g tau_d/T (the first retarded pair enters the box near 0.13)
 #: the loop gain up to which a batch's continuation costs no more than its per-point overhead (measured: a
 #: 100 x 100 grid with k_I up to 20 at 0.15 ms a point)
 BATCH_FREE_GAIN = 20.0
@@ -410,10 +418,14 @@ def _point_cost(cols, i, nominal) -> tuple:
         return c.seconds + STUDY_SECONDS_PER_ALONE_POINT, max(c.bytes, sd.bytes)
     if not arm.rigid_contact or arm.tip_inertia > 0:  # a real arm: its general engine, point by point
         return stability_degree_cost(k, ki, arm=arm).seconds + STUDY_SECONDS_PER_ALONE_POINT, sd.bytes
-    if point["delay"] > 0:  # a loop delay: thousands of modes to its Lambert limit
-        return sd.seconds + STUDY_SECONDS_PER_DELAY_POINT, sd.bytes
+    if point["delay"] > 0 and ki * point["delay"] / arm.T > DELAY_RETARDED_GAIN:  # alone, the region search
+        return sd.seconds + STUDY_SECONDS_PER_RETARDED_POINT, sd.bytes
     # batched: the continuation in k_I beyond what the batch absorbs (three times for a perturbed plant)
     extra = sd.seconds - stability_degree_cost(k, min(ki, BATCH_FREE_GAIN)).seconds
+    if point["delay"] > 0:  # a loop delay: thousands of modes to its Lambert limit
+        plain = point["delta_inertia"] == 0 and point["damping"] == 0
+        return max(extra, 0.0) * 3.0 + (STUDY_SECONDS_PER_LAMBERT_POINT if plain else STUDY_SECONDS_PER_DELAY_POINT), \
+            sd.bytes
     return max(extra, 0.0) * (1.0 if nominal else 3.0) + STUDY_SECONDS_PER_POINT, sd.bytes
 
 
@@ -425,11 +437,13 @@ def estimate_cost(spec: StudySpec, *, workers: int = 1):
     continuation in k_I beyond :data:`BATCH_FREE_GAIN` (:func:`flexarm.control.cost.stability_degree_cost`;
     three times that under implementation errors); a point with a digital controller
     (:func:`flexarm.control.cost.sampled_poles_cost`) or on a real arm is solved alone, at its own estimate plus
-    :data:`STUDY_SECONDS_PER_ALONE_POINT`; a point with a delay at :data:`STUDY_SECONDS_PER_DELAY_POINT` plus its
-    continuation (its thousands of modes to the Lambert limit, in the batch or, with a retarded root in its
-    search box, alone). The response metric adds one simulation per
-    point (:func:`flexarm.simulate.cost.simulation_cost`). The cost is estimated on up to 64 points spread
-    over the study and scaled to all of them.
+    :data:`STUDY_SECONDS_PER_ALONE_POINT`; a point with a delay at its continuation beyond the batch's plus
+    :data:`STUDY_SECONDS_PER_LAMBERT_POINT` (no inertia error or damping: the closed-form count and tail
+    enclosures), :data:`STUDY_SECONDS_PER_DELAY_POINT` (its search box and thousands of tail modes) or, above
+    ``k_I g tau_d/T = DELAY_RETARDED_GAIN`` where a retarded root may be in its search box,
+    :data:`STUDY_SECONDS_PER_RETARDED_POINT` (alone, with the region search). The response metric adds one
+    simulation per point (:func:`flexarm.simulate.cost.simulation_cost`). The cost is estimated on up to 64
+    points spread over the study and scaled to all of them.
     """
     from ..budget import Cost
     from ..simulate.cost import simulation_cost
