@@ -237,6 +237,20 @@ def test_large_delay_every_root_in_the_box_accounted_for():
     assert _box_count(p, KI, (-sd.value - 1e-3, Xr, -Y, Y)).count == 2  # the limiting pair
 
 
+def test_a_mode_above_the_box_that_meets_a_retarded_root():
+    """k' = -0.9, k_I = 27.3, 1 ms: the continuation of a mode above the first box meets a retarded root. The box
+    grows to the modes whose shift is not small, and its right edge is right of the fastest growth (the odd
+    modes grow at up to K|1 - 2k'|, here ~97 1/T): the same pole as at k_I = 27.6, where the first box works."""
+    from flexarm.control.robust import _search_box
+
+    p = RobustPlant(-0.9949011670110126, PAPER_ARM, delay=0.0010297052928898707, g_lambda=0.9602760601377553,
+                    g_shear=1.0101357876593149)
+    a, b = robust_stability_degree(p, 27.29836057607351), robust_stability_degree(p, 27.6)
+    assert -100.0 < b.value < a.value < -95.0  # grows with k_I, continuously
+    assert "region search" in a.limited_by and "+420.8" in a.limited_by and "+420.9" in b.limited_by
+    assert _search_box(p, 27.3)[1] > -a.value
+
+
 @pytest.mark.parametrize("dI", [1e-6, 1e-4, -1e-4])
 def test_mechanism_negative_residue_iff_pole_below_its_zero(dI):
     from flexarm.model.roots import output_zero_roots

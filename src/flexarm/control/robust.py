@@ -641,10 +641,11 @@ def robust_stability_degree(plant: RobustPlant, ki: float) -> StabilityDegree:
 
     With a delay, chi also has roots that come in from infinity (the retarded chain, ``Re s_hat ~
     -ln|s_hat| / (2 tau_hat)``), which no continuation starts from: their count in the box
-    ``[-X, X_r] x [-Y, Y]`` (``X = 3 k_I g + 10``, Y between two modes and above the height where the
-    chain has left the box) is checked with the argument principle, missing roots are found by the
-    rectangle search :func:`flexarm.control.poles.search_missing`, and when the continuation itself
-    fails (a retarded root meets a tracked one) every root in the box is found by the search.
+    ``[-X, X_r] x [-Y, Y]`` (``X = 3 k_I g (1 + |k'|) + 10``, ``X_r = max(60, X)``, Y between two modes and
+    above the height where the chain has left the box) is checked with the argument principle, missing roots
+    are found by the rectangle search :func:`flexarm.control.poles.search_missing`, and when the continuation
+    itself fails (a retarded root meets a tracked one) every root in the box is found by the search; when it
+    fails for a mode above the box, the box is taken again over every mode whose shift is not small.
     """
     ki = check_ki(ki)
     if ki * plant.gain * plant.tau_hat > MAX_KI_DELAY:
@@ -664,16 +665,17 @@ def robust_stability_degree(plant: RobustPlant, ki: float) -> StabilityDegree:
     return sd
 
 
-def _search_box(plant, ki):
-    """(X, X_r, Y, N): the box of :func:`robust_stability_degree` and the last mode label inside it."""
+def _search_box(plant, ki, n_min=0):
+    """(X, X_r, Y, N): the box of :func:`robust_stability_degree` and the last mode label inside it (at least
+    ``n_min``)."""
     K = float(ki) * plant.gain
     X = 3.0 * K * (1.0 + abs(plant.k_eff)) + 10.0
     if plant.c_hat > 0:  # keep the essential singularity at -1/c_hat out of the box
         X = min(X, 0.5 / plant.c_hat)
-    Xr = max(60.0, 3.0 * K + 10.0)
+    Xr = max(60.0, 3.0 * K * (1.0 + abs(plant.k_eff)) + 10.0)  # an odd mode grows at up to K |1 - 2k'|
     if plant.delta_inertia < 0:
         Xr = max(Xr, 4.0 * float(plant.poles(np.array([1]))[0].real))
-    N = min(max(plant.mode_count(max(200.0, 4.0 * ki * ki)), plant.n_real + 2), plant.max_modes)
+    N = min(max(plant.mode_count(max(200.0, 4.0 * ki * ki)), plant.n_real + 2, n_min), plant.max_modes)
     for _ in range(12):
         m = N - plant.n_real
         w = plant._omega(m + 1)
@@ -699,8 +701,24 @@ def _box_count(plant, ki, box):
     return count_zeros(plant, ki, rectangle(*box), n0=1024)
 
 
+class _AboveTheBox(PoleCountError):
+    """The continuation of a mode above the search box failed (a retarded root met it)."""
+
+
 def _boxed_stability_degree(plant, ki):
-    X, Xr, Y, N = _search_box(plant, ki)
+    try:
+        return _boxed_once(plant, ki)
+    except _AboveTheBox:
+        # the continuation of a mode above the box met a retarded root: take every mode whose first-order shift
+        # is not small against its spacing (those continued) into the box, where the count and the region
+        # search cover them
+        shift = float(ki) * plant.gain * max(abs(1.0 - 2.0 * plant.k_eff), 1.0)
+        n_easy = plant.n_real + int(math.ceil(0.5 * (shift / (0.08 * math.pi**2) - 1.0))) + 2
+        return _boxed_once(plant, ki, 2 * n_easy)
+
+
+def _boxed_once(plant, ki, n_min=0):
+    X, Xr, Y, N = _search_box(plant, ki, n_min)
     continued = True
     try:
         P, L, _ = mode_poles(plant, ki, N)
@@ -721,18 +739,24 @@ def _boxed_stability_degree(plant, ki):
     if w.count != inbox.size:
         extra = np.array(search_missing(plant, ki, inbox, max(X, Y), box=(-X, Xr, -Y, Y)), dtype=complex)
         extra = extra[extra.imag >= -1e-12 * np.abs(extra)]
-        if w.count != inbox.size + 2 * np.sum(extra.imag > 1e-12 * np.abs(extra)) + np.sum(
-                np.abs(extra.imag) <= 1e-12 * np.abs(extra)):
+        found = inbox.size + 2 * int(np.sum(extra.imag > 1e-12 * np.abs(extra))) + int(np.sum(
+            np.abs(extra.imag) <= 1e-12 * np.abs(extra)))  # with the conjugates of the roots searched
+        if w.count != found:
             raise PoleCountError(f"{plant.describe()}, k_I = {ki:g} (k_I tau/T = {ki * plant.tau_hat:.3g}): the "
                                  f"argument principle counts {w.count} closed-loop poles in the box [-{X:.3g}, "
-                                 f"{Xr:.3g}] x [-{Y:.4g}, {Y:.4g}] but {inbox.size + extra.size} were found")
+                                 f"{Xr:.3g}] x [-{Y:.4g}, {Y:.4g}] but {found} were found")
     # modes inside the box are covered (continued or searched); the tail loop of stability_degree goes on from N + 1
     cand = np.concatenate([P[P.imag >= 0], extra]) if P.size or extra.size else np.zeros(0, complex)
     if cand.size == 0:
         raise PoleCountError("no closed-loop pole found in the box")
     j = int(np.argmax(cand.real))
     lab = L[j] if j < P[P.imag >= 0].size and P.size else -1
-    sd = stability_degree(plant, ki, arm=plant.arm, poles=(np.array([cand[j]]), np.array([N])))
+    try:
+        sd = stability_degree(plant, ki, arm=plant.arm, poles=(np.array([cand[j]]), np.array([N])))
+    except PoleCountError as e:
+        if n_min:
+            raise
+        raise _AboveTheBox(str(e)) from e
     who = sd.limited_by
     if who == f"mode {N}" and lab != N:
         where = f"{cand[j].real:.6g}{cand[j].imag:+.6g}j"

@@ -358,7 +358,7 @@ class _Family:
         c = self.c[idx]
         with np.errstate(divide="ignore"):
             X = np.where(c > 0, np.minimum(X, 0.5 / c), X)
-        Xr = np.maximum(60.0, 3.0 * K + 10.0)
+        Xr = np.maximum(60.0, 3.0 * K * (1.0 + np.abs(self.keff[idx])) + 10.0)
         neg = np.flatnonzero(self.deps[idx] < 0)
         if neg.size:
             Xr[neg] = np.maximum(Xr[neg], 4.0 * self.poles(idx[neg], np.ones(neg.size, np.int64)).real)
