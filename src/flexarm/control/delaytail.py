@@ -2,7 +2,8 @@ r"""Proven enclosures of the high-mode poles of an undamped loop with a delay an
 
 For the plant ``G = g G_yu(k')`` with ``num`` times ``exp(-s_hat tau)`` (:class:`~flexarm.control.robust.RobustPlant`
 with ``delta_inertia = 0``, no damping, ``tau = tau_hat > 0``) the pole of mode n (``B = n pi``) is, by Rouché's
-theorem, the only zero of chi in the disc ``|s_hat - j B^2 - w_F| < rho + r^2`` around the principal Lambert root
+theorem, the only zero of chi in a disc of its cell, and lies within ``rho + r^2`` of ``j B^2 + w_F``, ``w_F`` the
+principal Lambert root
 
 .. math:: w_F\,e^{w_F \tau} = -K c_n\,e^{-j B^2 \tau}, \qquad K = k_I g,\quad c_n = 1 - k' + k'(-1)^n,
 
@@ -132,7 +133,7 @@ def unproven_modes(K, keff, tau, n_from, n_to):
     alpha = 0.5 * math.pi * tau  # phi/(2 pi) = alpha n^2
     parts_o, parts_n = [], []
     for par, psi_c in ((0, even), (1, odd)):
-        off = np.zeros(P) if par == 0 else np.where(1.0 - 2.0 * keff > 0, 0.0, 0.5)  # arg(-c)/(2 pi) + 1/2
+        off = np.zeros(P) if par == 0 else np.where(1.0 - 2.0 * keff > 0, 0.0, 0.5)  # 1/2 - arg(-c)/(2 pi)
         for j in range(j0, J):
             first, last = (1 << j) + ((1 << j) - par) % 2, (1 << (j + 1)) - 1  # the parity's n in [2^j, 2^(j+1))
             if first > last:
