@@ -387,8 +387,8 @@ STUDY_SECONDS_PER_ALONE_POINT = 0.1
 #: without an inertia error or damping and with ``k_I g tau_d/T <= DELAY_RETARDED_GAIN``, the closed-form count and
 #: the proven tail enclosures (0.6 ms a point for delays 0.1-2 ms);
 STUDY_SECONDS_PER_LAMBERT_POINT = 0.002
-#: with an inertia error or damping, the search box's count and thousands of tail modes (43 ms a point for delays
-#: 0.1-1 ms and an inertia error ratio ~ N(0, 0.001); 16-30 ms in earlier mixes);
+#: with an inertia error or damping, the search box's count and thousands of tail modes, or one by one (43 ms a
+#: point for delays 0.1-1 ms and an inertia error ratio ~ N(0, 0.001); 14 ms with damping zeta_1 = 2e-3);
 STUDY_SECONDS_PER_DELAY_POINT = 0.06
 #: above DELAY_RETARDED_GAIN a retarded root may be in the search box: the one-by-one region search (97 ms a point
 #: for delays 3-5 ms, 202 ms with an inertia error)
