@@ -215,7 +215,7 @@ class _Family:
         p = self.poles(idx, n)
         out = np.full(p.shape, np.nan + 0j)
         ok = np.isfinite(p)
-        plain = ok & (self.deps[idx] == 0) & ~self.damped[idx] & (self.n_real[idx] == 0)
+        plain = ok & (self.deps[idx] == 0) & ~self.damped[idx]  # no real poles: label n is beta = n pi
         if np.any(plain):
             i, nn = idx[plain], n[plain]
             B2 = (nn * math.pi) ** 2
@@ -699,9 +699,10 @@ def _box_check(fam, K, o, val, box, which):
     return ~bad & (count == np.rint(found))
 
 
-def _in_cell(val, lab, X):
-    """The pole ``val`` (Im >= 0) of mode ``lab`` lies in its cell ``|Re beta - lab pi| < pi/2`` right of ``-X``."""
-    beta = np.sqrt(-1j * val)
+def _in_cell(val, lab, X, beta=None):
+    """The pole ``val`` (Im >= 0) of mode ``lab`` lies in its cell ``|Re beta - lab pi| < pi/2`` right of ``-X``
+    (``beta = sqrt(-j val)``, computed when not given)."""
+    beta = np.sqrt(-1j * val) if beta is None else beta
     return (val.real > -X) & (np.abs(beta.real - lab * math.pi) < 0.5 * math.pi) & (val.imag >= 0)
 
 
@@ -713,7 +714,7 @@ def _region_check(o, lab, val, X, nc, P):
     beta = np.sqrt(-1j * val)
     in_d = (val.real > -Xp) & (beta.real < (ncp + 0.5) * math.pi)
     found = np.bincount(o, weights=in_d * np.where(val.imag > 0, 2.0, 1.0), minlength=P)
-    placed = np.where(lab <= ncp, in_d, _in_cell(val, lab, Xp))
+    placed = np.where(lab <= ncp, in_d, _in_cell(val, lab, Xp, beta))
     wrong = np.bincount(o, weights=~placed, minlength=P)
     return (found == 2 * nc + 1) & (wrong == 0)
 
@@ -725,9 +726,9 @@ def _family_stability_degrees(fam, K, boxed=False):
     P = fam.P
     idx = np.arange(P)
     failed = np.zeros(P, bool)
-    # no inertia error, undamped (labels n = B/pi, no real poles): the tail's limit is the Lambert limit, and
+    # no inertia error (so no real poles: labels n = B/pi), undamped: the tail's limit is the Lambert limit, and
     # the count right of -X has a closed form (nc; Xc its half-plane)
-    lambertian = boxed & (fam.deps == 0) & (fam.tau > 0) & ~fam.damped & (fam.n_real == 0)
+    lambertian = boxed & (fam.deps == 0) & (fam.tau > 0) & ~fam.damped
     nc = np.full(P, -1, np.int64)
     cells = None
     if boxed:
