@@ -6,7 +6,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: reproduce test lint bench venv clean browser-deps
+.PHONY: reproduce test lint bench venv clean browser-deps bytecode
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -16,7 +16,12 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)
 
-reproduce: $(STAMP)
+# flexarm's own modules as bytecode (an editable install has none, and with PYTHONDONTWRITEBYTECODE set Python
+# never writes them): each process of a report would otherwise compile them again, about 0.5 s
+bytecode: $(STAMP)
+	@$(BIN)/python -m compileall -q src >/dev/null
+
+reproduce: bytecode
 	$(BIN)/flexarm reproduce --certified --out report
 
 # Headless Chromium for tests/report/test_browser.py, installed with apt-get when missing. Best effort: without
@@ -36,7 +41,7 @@ browser-deps:
 	  fi; \
 	fi
 
-test: $(STAMP) browser-deps
+test: bytecode browser-deps
 	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(BIN)/python -m pytest -n 2 -q
 
 lint: $(STAMP)
@@ -48,3 +53,4 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) report .pytest_cache
+	find src tests benchmarks examples -name __pycache__ -prune -exec rm -rf {} +

@@ -130,6 +130,15 @@ def json_ready(obj):
 
     NaN becomes ``None``; +-inf become the strings ``"inf"`` / ``"-inf"``.
     """
+    t = type(obj)  # the common exact types first: a report converts about 10^5 values
+    if t is float:
+        return obj if math.isfinite(obj) else (None if math.isnan(obj) else ("inf" if obj > 0 else "-inf"))
+    if t is int or t is str or t is bool or obj is None:
+        return obj
+    if t is list or t is tuple:
+        return [json_ready(v) for v in obj]
+    if t is np.ndarray and (obj.dtype.kind in "biu" or (obj.dtype.kind == "f" and np.isfinite(obj).all())):
+        return obj.tolist()  # plain ints, bools or finite floats
     if isinstance(obj, dict):
         return {str(k): json_ready(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):

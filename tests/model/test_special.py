@@ -88,3 +88,18 @@ def test_output_zero_function_k_minus_inf_no_cancellation():
     F = output_zero_function(b, -np.inf) * np.exp(b)
     ref = [complex(mp.cosh(x) * mp.sin(x) + mp.cos(x) * mp.sinh(x) - mp.sin(x) - mp.sinh(x)).real for x in b]
     np.testing.assert_allclose(F, ref, rtol=1e-12)
+
+
+def test_polyval_rows_is_numpy_polyval_row_by_row():
+    """The stacked Horner evaluation gives numpy.polyval's values to the bit, short rows padded with zeros."""
+    from flexarm.model.special import polyval_rows, series_matrix
+
+    rng = np.random.default_rng(3)
+    rows = [rng.normal(size=16), rng.normal(size=15), np.array([1.0]), rng.normal(size=3)]
+    M = series_matrix(rows)
+    assert M.shape == (4, 16) and np.all(M[1, :1] == 0) and np.all(M[2, :15] == 0)
+    for z in (rng.normal(size=50) + 1j * rng.normal(size=50), rng.uniform(0, 16, size=(4, 5)), np.array(0.3 - 2j)):
+        got = polyval_rows(M, z)
+        assert got.shape == (4, *np.shape(z))
+        for r, g in zip(rows, got, strict=True):
+            assert np.array_equal(g, np.polyval(r, z))

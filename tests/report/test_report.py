@@ -361,11 +361,12 @@ def test_html_figures_claims_errata(quick_report):
     for f in figs:
         png = (out / f["png"]).read_bytes()
         assert png[:8] == b"\x89PNG\r\n\x1a\n"
-        assert (out / f["svg"]).read_text().lstrip().startswith(("<?xml", "<svg"))
+        assert f["svg"] is None  # --quick writes the PNG only
         assert f"data:image/png;base64,{base64.b64encode(png).decode()}" in page.imgs, f["png"]
         assert "fig-" + f["png"][len("figures/"):-len(".png")] in page.ids
         assert to_text(f["caption"])[:40] in html_unescape(html)  # in the alt text; the caption itself has MathML
     assert all(src.startswith("data:image/png;base64,") for src in page.imgs)
+    assert not list((out / "figures").glob("*.svg")) and ">SVG</a>" not in html
     assert len(page.imgs) == len(figs)  # each figure once: the errata link to it
     assert sorted(page.claim_rows) == sorted(c["id"] for c in res["claims"]) and not page.duplicate_ids
     assert page.errata_rows == [c["id"] for c in res["claims"] if c["verdict"] in (DISAGREES, DOES_NOT_HOLD)]
@@ -442,7 +443,7 @@ def test_robustness_section(quick_robustness_report):
         assert st["section"] == "beyond the paper"
         assert sorted(st["figures"]) == sorted(ROBUSTNESS_FIGURES[n])
         for f in st["figures"].values():
-            assert (out / f["png"]).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and (out / f["svg"]).is_file()
+            assert (out / f["png"]).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and f["svg"] is None
         for t in st["tables"].values():
             rows = list(csv.reader(io.StringIO((out / t["csv"]).read_text())))
             assert rows[0] == t["columns"] and len(rows) - 1 == t["shape"][0] > 0
@@ -614,6 +615,11 @@ def test_rerun_replaces_previous_report(tmp_path, monkeypatch):
     second = json.loads((out / "results.json").read_text())
     assert second["steps"]["one"]["numbers"] == {"x": 2.0}
     assert second["claims"][0]["verdict"] == DISAGREES
+    # the full report writes each figure as PNG and SVG, and the page links both
+    fig = second["steps"]["one"]["figures"]["line"]
+    assert fig["svg"] == "figures/one-line.svg"
+    assert (out / fig["svg"]).read_text().lstrip().startswith(("<?xml", "<svg"))
+    assert f'<a href="{fig["svg"]}">SVG</a>' in (out / "index.html").read_text()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]  # no staging or old copies left
     # a file the report did not write makes the directory foreign again
     (out / "figures" / "mine.txt").write_text("keep")
@@ -875,7 +881,7 @@ def test_render_draws_each_format_once_with_savefigs_bytes():
     import matplotlib
     from matplotlib.figure import Figure
 
-    from flexarm.report.runner import DPI, _render
+    from flexarm.report.runner import DPI, PNG_OPTIONS, _render
 
     def make():
         fig = Figure(figsize=(4, 3), layout="constrained")
@@ -893,12 +899,77 @@ def test_render_draws_each_format_once_with_savefigs_bytes():
     assert len(draws) == 2  # one per format
     ref, fig = {}, make()
     with matplotlib.rc_context({"svg.hashsalt": "flexarm"}):
-        for fmt, meta in (("png", {"Software": None}), ("svg", {"Date": None})):
+        for fmt, extra in (("png", {"metadata": {"Software": None}, "pil_kwargs": PNG_OPTIONS}),
+                           ("svg", {"metadata": {"Date": None}})):
             buf = io.BytesIO()
-            fig.savefig(buf, format=fmt, dpi=DPI, metadata=meta)
+            fig.savefig(buf, format=fmt, dpi=DPI, **extra)
             ref[fmt] = buf.getvalue()
             fig.set_layout_engine("none")
     assert got["png"] == ref["png"] and got["svg"] == ref["svg"]
+    assert _render(make(), ("png",)).keys() == {"png"}  # --quick: the PNG only, the same bytes
+    assert _render(make(), ("png",))["png"] == ref["png"]
+
+
+def _savefig_bytes(fig):
+    import io
+
+    import matplotlib
+
+    from flexarm.report.runner import DPI, PNG_OPTIONS
+
+    out = {}
+    with matplotlib.rc_context({"svg.hashsalt": "flexarm"}):
+        for fmt, extra in (("png", {"metadata": {"Software": None}, "pil_kwargs": PNG_OPTIONS}),
+                           ("svg", {"metadata": {"Date": None}})):
+            buf = io.BytesIO()
+            fig.savefig(buf, format=fmt, dpi=DPI, **extra)
+            out[fmt] = buf.getvalue()
+            fig.set_layout_engine("none")
+    return out
+
+
+@pytest.mark.parametrize("case", ["offset", "secondary", "twin", "top"])
+def test_render_places_titles_as_matplotlib_does(case):
+    """Titles fixed at the top of their axes where nothing can move them; where something can (a y offset
+    text, a secondary or twin axis, top ticks), matplotlib places them: the bytes of ``savefig`` in each case."""
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    from flexarm.report.runner import _fix_titles, _render
+
+    def make():
+        fig = Figure(figsize=(5, 3), layout="constrained")
+        a, b = fig.subplots(1, 2)
+        x = np.linspace(0.0, 1.0, 20)
+        a.plot(x, 1e5 + 1e-3 * x if case == "offset" else x)
+        a.set_title("a title, left", loc="left")
+        b.plot(x, x**2)
+        b.set_title("b: nothing above it")
+        if case == "secondary":
+            a.secondary_xaxis("top", functions=(lambda v: 2 * v, lambda v: v / 2)).set_xlabel("top")
+        elif case == "twin":
+            a.twiny().plot(x, x)
+        elif case == "top":
+            a.xaxis.tick_top()
+        return fig
+
+    assert len(_fix_titles(make())) == (2 if case == "offset" else 1)  # the offset is only known after a draw
+    if case != "offset":
+        got, ref = _render(make()), _savefig_bytes(make())
+        assert got["png"] == ref["png"] and got["svg"] == ref["svg"]
+        return
+    # an offset text under a fixed title: drawn again with matplotlib's placement, the title above the offset
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = make()
+    draws = []
+    fig.draw = lambda r, _d=fig.draw: (draws.append(type(r).__name__), _d(r))[1]
+    _render(fig)
+    assert draws[:2] == ["RendererAgg", "RendererAgg"] and len(draws) == 3  # PNG, PNG again, SVG
+    ax = fig.axes[0]
+    r = FigureCanvasAgg(fig).get_renderer()
+    assert ax.yaxis.offsetText.get_text()
+    assert ax._left_title.get_window_extent(r).y0 >= ax.yaxis.offsetText.get_window_extent(r).y1 - 1e-9
 
 
 def test_renderer_parallel_matches_serial_and_failures_fail_the_step():

@@ -10,6 +10,7 @@ control, simulate, analysis, model and the shared modules); nothing imports it b
 
 from __future__ import annotations
 
+import gc
 import importlib
 import os
 import sys
@@ -101,5 +102,16 @@ def main(argv=None) -> int:
     return rv if isinstance(rv, int) and not isinstance(rv, bool) else 0
 
 
+def run() -> None:  # pragma: no cover - the console script (a process of its own)
+    """The ``flexarm`` command: :func:`main`, then the exit.
+
+    The objects of the run (figures, roots, results) are left to the end of the process: ``gc.freeze``
+    keeps the interpreter's final garbage collection from traversing them (about 0.25 s after a report).
+    """
+    rc = main()
+    gc.freeze()
+    sys.exit(rc)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run()

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.special import REDUCED_SERIES, SERIES_RADIUS
+from ..model.special import REDUCED_SERIES, SERIES_RADIUS, polyval_rows, series_matrix
 from .certificate import yu_lens_modes, yu_tail_certificate
 from .highmodes import TAIL_NMAX
 
@@ -101,18 +101,10 @@ def yu_chi(s, k, K, l, derivative=False):
 
 # the Taylor series in z = beta^4 (highest power first, for Horner) of S/beta^2, P/beta - 2, Q/beta - 2 and
 # of their z-derivatives (elementwise, so every point's value is independent of the batch it is in)
-_SER = {"Sr": np.asarray(REDUCED_SERIES["Sr"], dtype=float),
-        "Pr2": np.asarray(REDUCED_SERIES["Pr"], dtype=float)[:-1],  # the constant 2 dropped: times z below
-        "Qr2": np.asarray(REDUCED_SERIES["Qr"], dtype=float)[:-1]}
-_DSER = {"Sr": np.polyder(REDUCED_SERIES["Sr"]), "Pr": np.polyder(REDUCED_SERIES["Pr"]),
-         "Qr": np.polyder(REDUCED_SERIES["Qr"])}
-
-
-def _horner(coef, z):
-    out = np.full(z.shape, coef[0], dtype=complex)
-    for c in coef[1:]:
-        out = out * z + c
-    return out
+_SER = series_matrix([REDUCED_SERIES["Sr"], REDUCED_SERIES["Pr"][:-1],  # Pr2, Qr2: the constant 2 dropped,
+                      REDUCED_SERIES["Qr"][:-1]])  # times z below
+_DSER = series_matrix([np.polyder(REDUCED_SERIES["Sr"]), np.polyder(REDUCED_SERIES["Pr"]),
+                       np.polyder(REDUCED_SERIES["Qr"])])
 
 
 def _chi_series(s, k, K, l, derivative=False):
@@ -121,17 +113,19 @@ def _chi_series(s, k, K, l, derivative=False):
     beta = np.sqrt(-1j * s)
     scale = np.exp(-(np.abs(beta.real) + np.abs(beta.imag)))
     z = -s * s
-    Sr = _horner(_SER["Sr"], z) * scale
-    Pr2 = _horner(_SER["Pr2"], z) * z * scale
-    Qr2 = _horner(_SER["Qr2"], z) * z * scale
+    hs = polyval_rows(_SER, z)
+    Sr = hs[0] * scale
+    Pr2 = hs[1] * z * scale
+    Qr2 = hs[2] * z * scale
     num = 2.0 * scale + (1.0 - k) * Pr2 + k * Qr2
     den = 2.0 * l * Sr
     chi = s * den + K * l * num
     if not derivative:
         return (chi,)
     dz = -2.0 * s * scale
-    dnum = ((1.0 - k) * _horner(_DSER["Pr"], z) + k * _horner(_DSER["Qr"], z)) * dz
-    dden = 2.0 * l * _horner(_DSER["Sr"], z) * dz
+    dS, dP, dQ = polyval_rows(_DSER, z)
+    dnum = ((1.0 - k) * dP + k * dQ) * dz
+    dden = 2.0 * l * dS * dz
     return chi, den + s * dden + K * l * dnum, l * num
 
 

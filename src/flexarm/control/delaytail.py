@@ -19,7 +19,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import lambertw
 
 __all__ = ["enclosure_radius", "unproven_modes"]
 
@@ -32,6 +31,8 @@ _X_MAX = 0.9 / math.e  # |K c tau| below 1/e: the Lambert series converges, |W_0
 
 def _w_max(x):
     """``-W_0(-x)`` for ``0 <= x < 1/e``: the bound ``|W_0(z)| <= -W_0(-|z|)`` of the series of W_0."""
+    from scipy.special import lambertw  # here: scipy.special takes 0.1-0.3 s to import
+
     return -np.real(lambertw(-x, 0))
 
 
@@ -89,6 +90,8 @@ def _window(K, keff, tau, B0):
     K = np.abs(K)
     cs = (1.0, 1.0 - 2.0 * np.asarray(keff, dtype=float))  # c_n for even, odd n
     xs = [np.abs(K * c) * tau for c in cs]
+    from scipy.special import lambertw
+
     ustar = np.real(lambertw(np.maximum(xs[0], xs[1]), 0))  # tau times minus the limit
     out = []
     for c, x in zip(cs, xs, strict=True):

@@ -35,6 +35,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .special import polyval_rows, series_matrix
+
 __all__ = ["NAMES", "ReducedValues", "SERIES_RADIUS", "SERIES", "beta_of_z", "reduced", "reduced_real"]
 
 #: the functions, in the order of :class:`ReducedValues`
@@ -72,6 +74,10 @@ SERIES = {
     "One": np.array([1.0]),
 }
 _DSERIES = {name: (np.polyder(c) if c.size > 1 else np.array([0.0])) for name, c in SERIES.items()}
+#: the series (and those of the derivatives) as the rows of one matrix each, in the order of NAMES
+_SERIES_MATRIX = series_matrix([SERIES[n] for n in NAMES])
+_DSERIES_MATRIX = series_matrix([_DSERIES[n] for n in NAMES])
+_ROW = {n: i for i, n in enumerate(NAMES)}
 
 
 class ReducedValues(NamedTuple):
@@ -166,10 +172,11 @@ def reduced(z, beta=None, *, derivative: bool = True) -> ReducedValues:
     if any_small:
         zs = z[small]
         sc = scale[small] if np.ndim(scale) else scale
-        for name in NAMES:
-            vals[name][small] = np.polyval(SERIES[name], zs) * sc
-            if derivative:
-                der[name][small] = np.polyval(_DSERIES[name], zs) * sc
+        for name, v in zip(NAMES, polyval_rows(_SERIES_MATRIX, zs), strict=True):
+            vals[name][small] = v * sc
+        if derivative:
+            for name, v in zip(NAMES, polyval_rows(_DSERIES_MATRIX, zs), strict=True):
+                der[name][small] = v * sc
     if np.shape(scale) != shape:
         scale = np.array(np.broadcast_to(scale, shape), dtype=float)
     if not derivative:
@@ -209,9 +216,11 @@ def reduced_real(beta, derivative: bool = False, names=NAMES) -> dict:
     zs = b[small] ** 4 if np.any(small) else None
     if zs is not None:
         sc = ex[small]
-        for name in out:
+        names_out = list(out)
+        series = polyval_rows(_SERIES_MATRIX[[_ROW[n] for n in names_out]], zs)
+        for name, s_ in zip(names_out, series, strict=True):
             v = np.array(np.broadcast_to(out[name], b.shape), dtype=float)
-            v[small] = np.polyval(SERIES[name], zs) * sc
+            v[small] = s_ * sc
             out[name] = v
     if derivative:
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -225,9 +234,10 @@ def reduced_real(beta, derivative: bool = False, names=NAMES) -> dict:
             for name in names:
                 out["d" + name] = dmake[name]()
         if zs is not None:
-            for name in names:
+            dseries = polyval_rows(_DSERIES_MATRIX[[_ROW[n] for n in names]], zs)
+            for name, s_ in zip(names, dseries, strict=True):
                 dv = np.array(np.broadcast_to(out["d" + name], b.shape), dtype=float)
-                dv[small] = np.polyval(_DSERIES[name], zs) * sc
+                dv[small] = s_ * sc
                 out["d" + name] = dv
     out["scale"] = ex
     return out

@@ -121,11 +121,34 @@ def beta_from_shat(shat):
     return np.sqrt(-1j * np.asarray(shat, dtype=complex))
 
 
-def _horner(coef, z):
-    out = np.zeros_like(z) + coef[0]
-    for c in coef[1:]:
-        out = out * z + c
+def series_matrix(series) -> np.ndarray:
+    """Horner-ordered coefficient arrays (highest power first) as the rows of one matrix, shorter rows padded
+    with leading zeros: one :func:`polyval_rows` evaluates them all."""
+    width = max(len(c) for c in series)
+    out = np.zeros((len(series), width))
+    for i, c in enumerate(series):
+        out[i, width - len(c):] = c
     return out
+
+
+def polyval_rows(coef: np.ndarray, z) -> np.ndarray:
+    """Each row of ``coef`` (highest power first) at ``z`` by Horner's rule, shape ``(rows, *z.shape)``.
+
+    Row by row the operations of :func:`numpy.polyval`, so the same values, but in one pass over the
+    powers for all rows: the series of the reduced functions cost one loop of 16 steps instead of one
+    per function.
+    """
+    z = np.asarray(z)
+    c = coef.reshape(coef.shape + (1,) * z.ndim)
+    out = np.zeros((coef.shape[0],) + z.shape, dtype=np.result_type(coef, z))
+    for j in range(coef.shape[1]):
+        out = out * z + c[:, j]
+    return out
+
+
+#: the rows of :data:`REDUCED_SERIES` and the tails of Pr, Qr (``sum_{n>=1} c_n z^(n-1)``: the constant dropped)
+_SERIES_ROWS = (*REDUCED_SERIES, "Pr_tail", "Qr_tail")
+_SERIES_MATRIX = series_matrix([*REDUCED_SERIES.values(), REDUCED_SERIES["Pr"][:-1], REDUCED_SERIES["Qr"][:-1]])
 
 
 def _apply_series(vals: dict, beta, scale, small):
@@ -133,7 +156,8 @@ def _apply_series(vals: dict, beta, scale, small):
     b = beta[small]
     z = b**4
     sc = scale[small]
-    red = {k: _horner(c, z) for k, c in REDUCED_SERIES.items()}
+    rows = polyval_rows(_SERIES_MATRIX, z)
+    red = dict(zip(_SERIES_ROWS, rows, strict=True))
     vals["Sr"][small] = red["Sr"] * sc
     vals["Pr"][small] = red["Pr"] * sc
     vals["Rr"][small] = red["Rr"] * sc
@@ -146,14 +170,8 @@ def _apply_series(vals: dict, beta, scale, small):
     vals["R"][small] = red["Rr"] * b**3 * sc
     vals["Q"][small] = red["Qr"] * b * sc
     # P/beta - 2 and Q/beta - 2 without cancellation: drop the n = 0 term
-    vals["Pr2"][small] = _tail(REDUCED_SERIES["Pr"], z) * sc
-    vals["Qr2"][small] = _tail(REDUCED_SERIES["Qr"], z) * sc
-
-
-def _tail(coef, z):
-    """sum_{n>=1} c_n z^n for Horner-ordered ``coef`` (constant term dropped)."""
-    c = coef[:-1]  # drop constant (last in Horner order)
-    return _horner(c, z) * z
+    vals["Pr2"][small] = red["Pr_tail"] * z * sc
+    vals["Qr2"][small] = red["Qr_tail"] * z * sc
 
 
 def terms(beta) -> Terms:

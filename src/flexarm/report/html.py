@@ -63,6 +63,13 @@ def _environment():
     return _ENV
 
 
+def load_templates() -> None:
+    """Compile the page's templates now (about 0.1 s), so that :func:`render_html` only renders them."""
+    env = _environment()
+    for name in env.list_templates(extensions=["j2"]):
+        env.get_template(name)
+
+
 def slug(text: str) -> str:
     """An HTML id fragment from a claim or step id (``table1.k=0.5.n=1`` -> ``table1-k-0_5-n-1``)."""
     s = text.replace("-inf", "minf").replace("-", "m").replace(".", "_").replace("=", "-")
@@ -209,7 +216,8 @@ class _Page:
         w, h = _png_size(im["png"])
         return {"anchor": f"fig-{step}-{name}", "number": self.fig_no[key], "caption": im["caption"],
                 "data": base64.b64encode(im["png"]).decode("ascii"), "width": w, "height": h,
-                "wide": w >= WIDE_FIGURE_PX, "png": f"figures/{step}-{name}.png", "svg": f"figures/{step}-{name}.svg"}
+                "wide": w >= WIDE_FIGURE_PX, "png": f"figures/{step}-{name}.png",
+                "svg": f"figures/{step}-{name}.svg" if "svg" in im else None}
 
     def step(self, rec, number: str) -> dict:
         res = rec.result

@@ -62,10 +62,19 @@ MARKER = ".flexarm-report"
 SCHEMA = "flexarm.reproduce/1"
 #: PNG resolution of the report's figures
 DPI = 120
+#: PNG encoder options: zlib level 3 encodes the report's figures in 60 % of the default level's time (6),
+#: in files about 4 % larger
+PNG_OPTIONS = {"compress_level": 3}
 
 
-def _render(fig) -> dict:
-    """PNG and SVG of ``fig``, each from one draw.
+def _figure_formats(ctx: Context) -> tuple:
+    """The formats the report writes its figures in: PNG (embedded in the page) and SVG; ``--quick``
+    writes the PNG only (the SVG's draw is about 40 % of the figures' time)."""
+    return ("png",) if ctx.quick else ("png", "svg")
+
+
+def _render(fig, formats=("png", "svg")) -> dict:
+    """The figure ``fig`` in each of ``formats`` (``"png"``, ``"svg"``), each from one draw.
 
     A figure with a layout engine (constrained/tight) is laid out once, in the
     PNG's draw, and the SVG reuses that layout. ``savefig`` would draw such a
@@ -83,27 +92,61 @@ def _render(fig) -> dict:
     out = {}
     with matplotlib.rc_context({"svg.hashsalt": "flexarm"}):  # reproducible SVG ids
         if fig.get_layout_engine() is None:
-            for fmt, meta in (("png", {"Software": None}), ("svg", {"Date": None})):
-                buf = io.BytesIO()
-                fig.savefig(buf, format=fmt, dpi=DPI, bbox_inches="tight", metadata=meta)
-                out[fmt] = buf.getvalue()
+            for fmt, extra in (("png", {"metadata": {"Software": None}, "pil_kwargs": PNG_OPTIONS}),
+                               ("svg", {"metadata": {"Date": None}})):
+                if fmt in formats:
+                    buf = io.BytesIO()
+                    fig.savefig(buf, format=fmt, dpi=DPI, bbox_inches="tight", **extra)
+                    out[fmt] = buf.getvalue()
             return out
         fig.dpi = DPI
         canvas = FigureCanvasAgg(fig)
+        fixed = _fix_titles(fig)
         canvas.draw()  # runs the layout engine, then draws
+        if _title_meets_offset(fixed):  # rare: matplotlib places these titles above the offset text
+            for ax in fixed:
+                ax._autotitlepos = True
+            canvas.draw()
         buf = io.BytesIO()
         matplotlib.image.imsave(buf, canvas.buffer_rgba(), format="png", origin="upper", dpi=DPI,
-                                metadata={"Software": None})
+                                metadata={"Software": None}, pil_kwargs=PNG_OPTIONS)
         out["png"] = buf.getvalue()
-        fig.set_layout_engine("none")  # keep the positions computed for the PNG
-        buf = io.BytesIO()  # fig.dpi (DPI) is also the resolution of raster artists inside the SVG
-        FigureCanvasSVG(fig).print_svg(buf, metadata={"Date": None})
-        out["svg"] = buf.getvalue()
+        if "svg" in formats:
+            fig.set_layout_engine("none")  # keep the positions computed for the PNG
+            buf = io.BytesIO()  # fig.dpi (DPI) is also the resolution of raster artists inside the SVG
+            FigureCanvasSVG(fig).print_svg(buf, metadata={"Date": None})
+            out["svg"] = buf.getvalue()
     return out
 
 
-def _render_pickled(data: bytes) -> dict:
-    return _render(pickle.loads(data))
+def _fix_titles(fig) -> list:
+    """The axes whose titles matplotlib would place at the top of the axes anyway, now placed there.
+
+    Left to itself, each draw (and each pass of the layout engine) measures every axes' top
+    decorations and y-axis offset text to see whether the title must move up: about 15 % of a
+    figure's time. Without top ticks, top labels, child axes (a secondary axis), twins or aligned
+    titles, only an offset text of the y axis can move a title; :func:`_title_meets_offset` checks
+    that after the draw. The image is the same, byte for byte (``tests/report/test_report.py``).
+    """
+    fixed = []
+    groups = fig._align_label_groups["title"]
+    for ax in fig.axes:
+        if (getattr(ax, "_autotitlepos", None) and not ax.child_axes
+                and ax.xaxis.get_ticks_position() == "bottom" and ax.xaxis.get_label_position() == "bottom"
+                and list(ax._twinned_axes.get_siblings(ax)) == [ax] and list(groups.get_siblings(ax)) == [ax]):
+            ax._autotitlepos = False
+            fixed.append(ax)
+    return fixed
+
+
+def _title_meets_offset(axes) -> bool:
+    """Whether one of ``axes`` (drawn) has a title and a visible offset text on its y axis."""
+    return any((ax.title.get_text() or ax._left_title.get_text() or ax._right_title.get_text())
+               and ax.yaxis.offsetText.get_visible() and ax.yaxis.offsetText.get_text() for ax in axes)
+
+
+def _render_pickled(data: bytes, formats) -> dict:
+    return _render(pickle.loads(data), formats)
 
 
 class _Renderer:
@@ -126,15 +169,15 @@ class _Renderer:
             except (OSError, ValueError, RuntimeError):  # pragma: no cover - no processes here
                 self.pool = None
 
-    def submit(self, fig) -> Future:
+    def submit(self, fig, formats=("png", "svg")) -> Future:
         if self.pool is not None:
             try:
-                return self.pool.submit(_render_pickled, pickle.dumps(fig))
+                return self.pool.submit(_render_pickled, pickle.dumps(fig), formats)
             except (pickle.PicklingError, TypeError, AttributeError, RuntimeError):
                 pass  # not picklable (or the pool is gone): draw it here
         fut: Future = Future()
         try:
-            fut.set_result(_render(fig))
+            fut.set_result(_render(fig, formats))
         except Exception as e:  # noqa: BLE001 -- reported as the step's failure when collected
             fut.set_exception(e)
         return fut
@@ -314,20 +357,20 @@ def _units(steps) -> list:
 class _Drawn:
     """A figure drawn in the lane that computed it, when its step's images are collected (after the step's time)."""
 
-    def __init__(self, fig):
-        self.fig = fig
+    def __init__(self, fig, formats):
+        self.fig, self.formats = fig, formats
 
     def result(self) -> dict:
         fig, self.fig = self.fig, None
-        return _render(fig)
+        return _render(fig, self.formats)
 
 
 class _InLane:
     """The renderer of a lane (:func:`_run_unit`)."""
 
     @staticmethod
-    def submit(fig) -> _Drawn:
-        return _Drawn(fig)
+    def submit(fig, formats=("png", "svg")) -> _Drawn:
+        return _Drawn(fig, formats)
 
 
 def _run_unit(ctx: Context, steps, unit, display=None) -> list:
@@ -375,6 +418,16 @@ def _longest_first(ctx: Context, steps, units) -> list:
     return [units[j] for j in sorted(range(len(units)), key=lambda j: (-cost[j], j))]
 
 
+def _while_waiting() -> None:
+    """Work for the page that this lane does while the other lane finishes its units: the templates."""
+    from .html import load_templates
+
+    try:
+        load_templates()
+    except Exception:  # noqa: BLE001, S110 -- a broken template is reported by render_html, where it is used
+        pass
+
+
 def _run_lanes(ctx: Context, steps, units, show) -> list:
     """Two lanes (this process and a forked worker) take the units, longest first, from a shared counter."""
     units = _longest_first(ctx, steps, units)
@@ -395,6 +448,7 @@ def _run_lanes(ctx: Context, steps, units, show) -> list:
                 got[i] = (rec, deferred)
                 if display:
                     display.done(rec)
+        _while_waiting()
         done = False
         while not done:
             try:
@@ -478,7 +532,9 @@ def _run_one(st: Step, rec: StepRecord, ctx: Context, seen_claims: dict, rendere
                 ctx.result(n)
             res = st.func(ctx)
             _validate(st, res, seen_claims, ctx.records, deferred)
-            images = {n: {"future": renderer.submit(p.figure), "caption": p.caption} for n, p in res.figures.items()}
+            formats = _figure_formats(ctx)
+            images = {n: {"future": renderer.submit(p.figure, formats), "caption": p.caption}
+                      for n, p in res.figures.items()}
         except Exception as e:  # noqa: BLE001 -- isolation is the point: record it, go on
             rec.status = "failed"
             rec.error = f"{type(e).__name__}: {e}"
@@ -829,7 +885,8 @@ def write_report(report: Report, out) -> Path:
                 put(f"tables/{rec.name}-{n}.csv", t.to_csv())
             for n, im in rec.images.items():
                 put(f"figures/{rec.name}-{n}.png", im["png"])
-                put(f"figures/{rec.name}-{n}.svg", im["svg"])
+                if "svg" in im:
+                    put(f"figures/{rec.name}-{n}.svg", im["svg"])
         put("results.json", json.dumps(report.to_json(), indent=2) + "\n")
         put("index.html", render_html(report))
         marker = {"generator": "flexarm reproduce", "schema": SCHEMA, "created": report.created,

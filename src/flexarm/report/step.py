@@ -411,7 +411,8 @@ class StepRecord:
                 if t.in_json:
                     td["rows"] = json_ready(t.rows)
                 d["tables"][n] = td
-            d["figures"] = {n: {"png": f"figures/{self.name}-{n}.png", "svg": f"figures/{self.name}-{n}.svg",
+            d["figures"] = {n: {"png": f"figures/{self.name}-{n}.png",
+                                "svg": f"figures/{self.name}-{n}.svg" if "svg" in im else None,
                                 "caption": im["caption"]} for n, im in self.images.items()}
             d["claims"] = [c.id for c in r.claims if not c.is_finding]
             d["findings"] = [c.id for c in r.claims if c.is_finding]
