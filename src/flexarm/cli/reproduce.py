@@ -47,7 +47,8 @@ def summary_lines(report, out) -> list:
 @click.command("reproduce", short_help="Reproduce and audit the paper as one HTML report.")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default="report", show_default=True,
               help="Report directory (created; a previous report there is replaced, any other directory is refused).")
-@click.option("--quick", is_flag=True, help="Smaller grids and fewer modes: the same claims and outputs, faster.")
+@click.option("--quick", is_flag=True, help="Smaller grids and fewer modes: the same claims, faster; figures as "
+              "PNG only (no SVG).")
 @click.option("--certified", is_flag=True,
               help="Also run the certified (interval-arithmetic) steps, where available (results.json says which).")
 @click.option("--robustness", is_flag=True,
@@ -65,7 +66,7 @@ def reproduce_cmd(out_dir, quick, certified, robustness, real_arms, arm, as_json
     Writes DIR/index.html (one self-contained page: summary, claims table with
     verdicts, figures, errata, arm and software versions, timings),
     DIR/results.json (the claims, every computed table and number, the time
-    of each step), DIR/tables/*.csv and DIR/figures/*.png|svg. A failing step
+    of each step), DIR/tables/*.csv and DIR/figures/*.png|svg (--quick: PNG only). A failing step
     is reported in the page and the exit code is 1; the other steps still run.
     With --params, printed values that depend on the paper's arm are marked
     'not applicable'. With --robustness the page gets a section "Beyond the

@@ -20,6 +20,7 @@ identifier is a symbol only if its base is one letter or a Greek name (``k_I``, 
 
 from __future__ import annotations
 
+import functools
 import html
 import re
 import unicodedata
@@ -142,7 +143,11 @@ def _math(inner: str) -> str:
 
 def to_html(text) -> str:
     """``text`` escaped for HTML, with its mathematics as MathML (see the module docstring)."""
-    text = "" if text is None else str(text)
+    return _to_html("" if text is None else str(text))
+
+
+@functools.lru_cache(maxsize=4096)
+def _to_html(text: str) -> str:  # a page converts each of its ~400 distinct strings about 3 times
     out, pos = [], 0
     for m in _TOKEN.finditer(text):
         out.append(_e(text[pos:m.start()]))
