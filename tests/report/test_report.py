@@ -367,6 +367,7 @@ def test_html_figures_claims_errata(quick_report):
         assert to_text(f["caption"])[:40] in html_unescape(html)  # in the alt text; the caption itself has MathML
     assert all(src.startswith("data:image/png;base64,") for src in page.imgs)
     assert not list((out / "figures").glob("*.svg")) and ">SVG</a>" not in html
+    assert "figures as PNG in <code>figures/</code>" in html and "the figures as PNG only" in html
     assert len(page.imgs) == len(figs)  # each figure once: the errata link to it
     assert sorted(page.claim_rows) == sorted(c["id"] for c in res["claims"]) and not page.duplicate_ids
     assert page.errata_rows == [c["id"] for c in res["claims"] if c["verdict"] in (DISAGREES, DOES_NOT_HOLD)]
@@ -619,7 +620,8 @@ def test_rerun_replaces_previous_report(tmp_path, monkeypatch):
     fig = second["steps"]["one"]["figures"]["line"]
     assert fig["svg"] == "figures/one-line.svg"
     assert (out / fig["svg"]).read_text().lstrip().startswith(("<?xml", "<svg"))
-    assert f'<a href="{fig["svg"]}">SVG</a>' in (out / "index.html").read_text()
+    page = (out / "index.html").read_text()
+    assert f'<a href="{fig["svg"]}">SVG</a>' in page and "figures as PNG and SVG in <code>figures/</code>" in page
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]  # no staging or old copies left
     # a file the report did not write makes the directory foreign again
     (out / "figures" / "mine.txt").write_text("keep")
@@ -995,3 +997,15 @@ def test_renderer_parallel_matches_serial_and_failures_fail_the_step():
         assert rec.status == "failed" and "rendering figure 'f' failed" in rec.error and rec.images == {}
     finally:
         r.close()
+
+
+def test_fix_titles_leaves_titles_to_matplotlib_without_its_attributes():
+    from matplotlib.figure import Figure
+
+    from flexarm.report.runner import _fix_titles
+
+    fig = Figure()
+    ax = fig.subplots()
+    ax.set_title("t")
+    fig._align_label_groups = {}  # a matplotlib that keeps these elsewhere
+    assert _fix_titles(fig) == [] and ax._autotitlepos

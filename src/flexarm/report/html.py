@@ -286,8 +286,8 @@ class _Page:
                                                  "that depend on the arm are marked not applicable and are not "
                                                  "compared; dimensionless results are still compared."})
         if r.options.get("quick"):
-            notes.append({"cls": "warn", "text": "Run with --quick: smaller grids and fewer modes (the same claims "
-                                                 "and outputs)."})
+            notes.append({"cls": "warn", "text": "Run with --quick: smaller grids and fewer modes (the same claims; "
+                                                 "the figures as PNG only)."})
         if cert["steps"] and not cert["requested"]:
             notes.append({"cls": "", "text": "The interval-arithmetic step (" + ", ".join(cert["steps"])
                                              + ") was not run; add --certified."})
@@ -308,6 +308,7 @@ class _Page:
             "journal": "Trans. CSME 37(3), 2013",
             "flexarm": r.software.get("flexarm", ""), "created": r.created, "arm_name": r.arm.name,
             "command": r.command, "summary": s, "verdicts": verdicts, "notes": notes,
+            "figure_formats": "PNG" if r.options.get("quick") else "PNG and SVG",
             "failed": [{"name": f.name, "anchor": "step-" + slug(f.name), "error": f.error} for f in r.failed],
             "skipped": [{"name": x.name, "anchor": "step-" + slug(x.name), "note": x.note} for x in r.records
                         if x.status == "skipped"],

@@ -63,7 +63,7 @@ SCHEMA = "flexarm.reproduce/1"
 #: PNG resolution of the report's figures
 DPI = 120
 #: PNG encoder options: zlib level 3 encodes the report's figures in 60 % of the default level's time (6),
-#: in files about 4 % larger
+#: in files 4-6 % larger (the same pixels)
 PNG_OPTIONS = {"compress_level": 3}
 
 
@@ -123,26 +123,34 @@ def _fix_titles(fig) -> list:
     """The axes whose titles matplotlib would place at the top of the axes anyway, now placed there.
 
     Left to itself, each draw (and each pass of the layout engine) measures every axes' top
-    decorations and y-axis offset text to see whether the title must move up: about 15 % of a
-    figure's time. Without top ticks, top labels, child axes (a secondary axis), twins or aligned
+    decorations and y-axis offset text to see whether the title must move up: about 12 % of a
+    figure's PNG time. Without top ticks, top labels, child axes (a secondary axis), twins or aligned
     titles, only an offset text of the y axis can move a title; :func:`_title_meets_offset` checks
-    that after the draw. The image is the same, byte for byte (``tests/report/test_report.py``).
+    that after the draw. The image is the same, byte for byte (``tests/report/test_report.py``). The
+    attributes read are matplotlib's own (3.8 to 3.11); without them nothing is fixed.
     """
     fixed = []
-    groups = fig._align_label_groups["title"]
-    for ax in fig.axes:
-        if (getattr(ax, "_autotitlepos", None) and not ax.child_axes
-                and ax.xaxis.get_ticks_position() == "bottom" and ax.xaxis.get_label_position() == "bottom"
-                and list(ax._twinned_axes.get_siblings(ax)) == [ax] and list(groups.get_siblings(ax)) == [ax]):
-            ax._autotitlepos = False
-            fixed.append(ax)
+    try:
+        groups = fig._align_label_groups["title"]
+        for ax in fig.axes:
+            if (ax._autotitlepos and not ax.child_axes
+                    and ax.xaxis.get_ticks_position() == "bottom" and ax.xaxis.get_label_position() == "bottom"
+                    and list(ax._twinned_axes.get_siblings(ax)) == [ax] and list(groups.get_siblings(ax)) == [ax]):
+                fixed.append(ax)
+    except (AttributeError, KeyError, TypeError):  # another matplotlib: leave the titles to it
+        return []
+    for ax in fixed:
+        ax._autotitlepos = False
     return fixed
 
 
 def _title_meets_offset(axes) -> bool:
     """Whether one of ``axes`` (drawn) has a title and a visible offset text on its y axis."""
-    return any((ax.title.get_text() or ax._left_title.get_text() or ax._right_title.get_text())
-               and ax.yaxis.offsetText.get_visible() and ax.yaxis.offsetText.get_text() for ax in axes)
+    def titled(ax):
+        return any(t.get_text() for t in (ax.title, getattr(ax, "_left_title", ax.title),
+                                          getattr(ax, "_right_title", ax.title)))
+
+    return any(titled(ax) and ax.yaxis.offsetText.get_visible() and ax.yaxis.offsetText.get_text() for ax in axes)
 
 
 def _render_pickled(data: bytes, formats) -> dict:
