@@ -878,12 +878,9 @@ def test_context_figure_needs_no_pyplot():
 
 def test_render_draws_each_format_once_with_savefigs_bytes():
     """The direct canvas draws give the bytes of ``savefig`` (layout by the PNG's draw, reused by the SVG)."""
-    import io
-
-    import matplotlib
     from matplotlib.figure import Figure
 
-    from flexarm.report.runner import DPI, PNG_OPTIONS, _render
+    from flexarm.report.runner import _render
 
     def make():
         fig = Figure(figsize=(4, 3), layout="constrained")
@@ -899,14 +896,7 @@ def test_render_draws_each_format_once_with_savefigs_bytes():
     fig.draw = lambda r, _d=fig.draw: (draws.append(type(r).__name__), _d(r))[1]
     got = _render(fig)
     assert len(draws) == 2  # one per format
-    ref, fig = {}, make()
-    with matplotlib.rc_context({"svg.hashsalt": "flexarm"}):
-        for fmt, extra in (("png", {"metadata": {"Software": None}, "pil_kwargs": PNG_OPTIONS}),
-                           ("svg", {"metadata": {"Date": None}})):
-            buf = io.BytesIO()
-            fig.savefig(buf, format=fmt, dpi=DPI, **extra)
-            ref[fmt] = buf.getvalue()
-            fig.set_layout_engine("none")
+    ref = _savefig_bytes(make())
     assert got["png"] == ref["png"] and got["svg"] == ref["svg"]
     assert _render(make(), ("png",)).keys() == {"png"}  # --quick: the PNG only, the same bytes
     assert _render(make(), ("png",))["png"] == ref["png"]
