@@ -175,9 +175,9 @@ class SimulationResult(TableDisplay):
     # -- display --------------------------------------------------------------------------------
     def plot(self, fig=None, *, label: str | None = None):
         """The three panels of Figs. 5/6: (a) lambda and y_d, (b) tau and EI v_xx(0,t), (c) theta."""
-        import matplotlib.pyplot as plt
-
         if fig is None:
+            import matplotlib.pyplot as plt
+
             fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
         else:
             axes = fig.axes if len(fig.axes) >= 3 else fig.subplots(3, 1, sharex=True)
