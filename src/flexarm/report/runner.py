@@ -69,7 +69,7 @@ PNG_OPTIONS = {"compress_level": 3}
 
 def _figure_formats(ctx: Context) -> tuple:
     """The formats the report writes its figures in: PNG (embedded in the page) and SVG; ``--quick``
-    writes the PNG only (the SVG's draw is about 40 % of the figures' time)."""
+    writes the PNG only (the SVG's draw is about 37 % of the figures' time)."""
     return ("png",) if ctx.quick else ("png", "svg")
 
 
@@ -123,11 +123,12 @@ def _fix_titles(fig) -> list:
     """The axes whose titles matplotlib would place at the top of the axes anyway, now placed there.
 
     Left to itself, each draw (and each pass of the layout engine) measures every axes' top
-    decorations and y-axis offset text to see whether the title must move up: about 12 % of a
-    figure's PNG time. Without top ticks, top labels, child axes (a secondary axis), twins or aligned
-    titles, only an offset text of the y axis can move a title; :func:`_title_meets_offset` checks
-    that after the draw. The image is the same, byte for byte (``tests/report/test_report.py``). The
-    attributes read are matplotlib's own (3.8 to 3.11); without them nothing is fixed.
+    decorations and y-axis offset text to see whether the title must move up: 6 % of the instructions
+    of the PNGs of ``--quick`` (callgrind). Without top ticks, top labels, child axes (a secondary
+    axis), twins or aligned titles, only an offset text of the y axis can move a title;
+    :func:`_title_meets_offset` checks that after the draw. The image is the same, byte for byte
+    (``tests/report/test_report.py``). The attributes read are matplotlib's private ones (those of
+    3.11); where one is missing, nothing is fixed.
     """
     fixed = []
     try:
