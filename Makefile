@@ -19,7 +19,7 @@ venv: $(STAMP)
 # flexarm's own modules as bytecode (an editable install has none, and with PYTHONDONTWRITEBYTECODE set Python
 # never writes them): each process of a report would otherwise compile them again, about 0.5 s
 bytecode: $(STAMP)
-	@$(BIN)/python -m compileall -q src >/dev/null
+	@$(BIN)/python -m compileall -q src >/dev/null || echo "note: could not write bytecode under src/ (each run compiles the modules again)"
 
 reproduce: bytecode
 	$(BIN)/flexarm reproduce --certified --out report
