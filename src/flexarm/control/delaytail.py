@@ -87,11 +87,11 @@ def _radius(K, keff, tau, c, B0):
 def _window(K, keff, tau, B0):
     """``psi_c`` per element and parity ``(even, odd)``: a mode with ``B >= B0`` whose phase ``psi`` has
     ``|psi| >= psi_c`` is proven to have decay >= the limit (``inf``: none is proven; 0: every one)."""
+    from scipy.special import lambertw  # here, as in _w_max
+
     K = np.abs(K)
     cs = (1.0, 1.0 - 2.0 * np.asarray(keff, dtype=float))  # c_n for even, odd n
     xs = [np.abs(K * c) * tau for c in cs]
-    from scipy.special import lambertw
-
     ustar = np.real(lambertw(np.maximum(xs[0], xs[1]), 0))  # tau times minus the limit
     out = []
     for c, x in zip(cs, xs, strict=True):

@@ -49,6 +49,8 @@ __all__ = [
     "output_zero_coefficient",
     "sin_scaled",
     "sinh_scaled",
+    "polyval_rows",
+    "series_matrix",
 ]
 
 #: For ``|beta| <= SERIES_RADIUS`` the Taylor series in beta^4 is used.

@@ -65,15 +65,17 @@ DPI = 120
 #: PNG encoder options: zlib level 3 encodes the report's figures in 60 % of the default level's time (6),
 #: in files 4-6 % larger (the same pixels)
 PNG_OPTIONS = {"compress_level": 3}
+#: the formats of a figure: the PNG (embedded in the page) and the SVG beside it
+FIGURE_FORMATS = ("png", "svg")
 
 
 def _figure_formats(ctx: Context) -> tuple:
     """The formats the report writes its figures in: PNG (embedded in the page) and SVG; ``--quick``
     writes the PNG only (the SVG's draw is about 37 % of the figures' time)."""
-    return ("png",) if ctx.quick else ("png", "svg")
+    return FIGURE_FORMATS[:1] if ctx.quick else FIGURE_FORMATS
 
 
-def _render(fig, formats=("png", "svg")) -> dict:
+def _render(fig, formats=FIGURE_FORMATS) -> dict:
     """The figure ``fig`` in each of ``formats`` (``"png"``, ``"svg"``), each from one draw.
 
     A figure with a layout engine (constrained/tight) is laid out once, in the
@@ -178,7 +180,7 @@ class _Renderer:
             except (OSError, ValueError, RuntimeError):  # pragma: no cover - no processes here
                 self.pool = None
 
-    def submit(self, fig, formats=("png", "svg")) -> Future:
+    def submit(self, fig, formats=FIGURE_FORMATS) -> Future:
         if self.pool is not None:
             try:
                 return self.pool.submit(_render_pickled, pickle.dumps(fig), formats)
@@ -378,7 +380,7 @@ class _InLane:
     """The renderer of a lane (:func:`_run_unit`)."""
 
     @staticmethod
-    def submit(fig, formats=("png", "svg")) -> _Drawn:
+    def submit(fig, formats=FIGURE_FORMATS) -> _Drawn:
         return _Drawn(fig, formats)
 
 
