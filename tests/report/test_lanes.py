@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from flexarm.report.claims import qualitative_claim
 from flexarm.report.runner import _units, run_steps
-from flexarm.report.step import Context, Plot, StepList, StepResult
+from flexarm.report.step import Context, Plot, StepList, StepResult, Table
 
 
 def _in(module, fn):
@@ -30,7 +30,8 @@ def _steps():
     s.add("e", "names a figure nobody has")(_in("m4", lambda ctx: StepResult(
         claims=[qualitative_claim("e", "s", "w", "p", "q", True, evidence={"figure": "a/nope"})])))
     s.add("f", "raises")(_in("m5", lambda ctx: 1 / 0))
-    s.add("g", "ok")(_in("m6", lambda ctx: StepResult(numbers={"z": 3})))
+    s.add("g", "ok")(_in("m6", lambda ctx: StepResult(numbers={"z": 3}, tables={"t": Table(
+        ["x", "y"], [[0.1, None], [1 / 3, "text, with a comma"]])})))
     return s
 
 
@@ -51,6 +52,9 @@ def test_two_lanes_give_the_report_of_one():
     assert by["f"].status == "failed" and "ZeroDivisionError" in by["f"].error
     assert by["g"].status == "ok"
     assert by["a"].images["line"]["png"] == one[0].images["line"]["png"]  # the same figure, drawn in either lane
+    # the lanes also make the tables' CSV text (the report writes it as it is): the table's own
+    assert by["g"].csv == {"t": by["g"].result.tables["t"].to_csv()}
+    assert by["g"].csv["t"] == 'x,y\n0.1,\n0.3333333333333333,"text, with a comma"\n'
 
 
 def test_units_keep_a_module_and_what_it_needs_together():

@@ -24,6 +24,7 @@ from ..ranges import PAIRS_RANGE
 from ..validation import InputError, check_k
 from .plant import truncated_plant
 from .regime import check_ki, k_regime
+from .scalar import brent_minimum
 from .stability import stability_degree, stability_degrees
 
 __all__ = ["GainDesign", "design_ki", "sd_curve"]
@@ -36,10 +37,8 @@ def _optimise(fun, lo, hi, n_scan=41, scan=None):
     v = np.asarray(scan(x), dtype=float) if scan is not None else np.array([fun(xi) for xi in x])
     i = int(np.argmax(v))
     a, b = x[max(i - 1, 0)], x[min(i + 1, n_scan - 1)]
-    from scipy.optimize import minimize_scalar  # here: importing scipy.optimize takes ~1 s
-
-    r = minimize_scalar(lambda t: -fun(t), bounds=(a, b), method="bounded", options={"xatol": 1e-10 * b})
-    xo, vo = float(r.x), float(-r.fun)
+    xo, vo = brent_minimum(lambda t: -fun(t), a, b, xatol=1e-10 * b)
+    vo = -vo
     if v[i] > vo:
         xo, vo = float(x[i]), float(v[i])
     return xo, vo, (x, v)

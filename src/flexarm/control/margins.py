@@ -46,6 +46,7 @@ from ..model.roots import output_zero_roots
 from ..model.transfer import G_yu
 from ..validation import InputError, check_count, check_k
 from .regime import K_PASSIVE, check_ki
+from .scalar import brent_root
 
 __all__ = ["LoopMargins", "frequency_grid", "loop_gain", "loop_margins"]
 
@@ -243,8 +244,6 @@ def loop_margins(k: float = 0.4, ki: float = 7.533, *, arm: Arm = PAPER_ARM, pai
     def excess(w):  # k_I l |G(j w)| - w: negative at a zero, -> +inf at a pole, monotone in between
         return gain * abs(value(w)) - w
 
-    from scipy.optimize import brentq
-
     ends = np.empty(2 * m + 1)
     ends[0] = 0.0
     ends[1::2] = z
@@ -256,13 +255,13 @@ def loop_margins(k: float = 0.4, ki: float = 7.533, *, arm: Arm = PAPER_ARM, pai
         if excess(lo) * excess(hi) > 0:
             raise AssertionError(f"no sign change of k_I l |G| - w on ({a:.6g}, {b:.6g}): the interval between a "
                                  "zero and a pole must hold a crossover (is k < 1/2?)")
-        roots.append(brentq(excess, lo, hi, xtol=1e-14 * b, rtol=4 * np.finfo(float).eps, maxiter=200))
+        roots.append(brent_root(excess, lo, hi, xtol=1e-14 * b, rtol=4 * np.finfo(float).eps, maxiter=200))
     if pairs is not None:  # after the last pole |L| falls from inf to 0 (G_N tends to a constant)
         lo = p[-1] * (1 + 1e-9)
         hi = 2.0 * p[-1]
         while excess(hi) > 0:
             hi *= 2.0
-        roots.append(brentq(excess, lo, hi, xtol=1e-14 * hi, rtol=4 * np.finfo(float).eps, maxiter=200))
+        roots.append(brent_root(excess, lo, hi, xtol=1e-14 * hi, rtol=4 * np.finfo(float).eps, maxiter=200))
     wc = np.array(roots)
     x = np.array([-value(w) / w for w in wc])  # the reactance X = -G/w: L = j k_I l X
     phase = np.where(x < 0, -90.0, 90.0)

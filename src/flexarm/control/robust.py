@@ -66,6 +66,7 @@ from .highmodes import TAIL_NMAX, TailBound, yu_asymptotic_pole, yu_tail
 from .plant import YuPlant
 from .poles import ClosedLoopPoles, closed_loop_poles, count_zeros, search_missing
 from .regime import K_MINIMUM_PHASE, K_PASSIVE, check_ki
+from .scalar import brent_minimum, brent_root
 from .stability import StabilityDegree, stability_degree
 
 __all__ = [
@@ -588,8 +589,6 @@ def _perturbed_frequencies(count: int, deps: float) -> np.ndarray:
 
 def _real_root(deps: float) -> float:
     """``sigma > 0`` with ``S/beta^2 + (d_eps/2) sigma^2 R/beta^3 = 0`` at ``s_hat = sigma`` (d_eps < 0)."""
-    from scipy.optimize import brentq
-
     a = abs(deps)
 
     def f(sig):
@@ -602,7 +601,7 @@ def _real_root(deps: float) -> float:
         lo *= 0.25
     while f(hi) >= 0:
         hi *= 4.0
-    return brentq(f, lo, hi, xtol=1e-15 * s0, rtol=1e-15, maxiter=200)
+    return brent_root(f, lo, hi, xtol=1e-15 * s0, rtol=1e-15, maxiter=200)
 
 
 def perturbed_plant(k: float, *, arm: Arm = PAPER_ARM, delta_inertia: float | None = None,
@@ -803,8 +802,6 @@ def mismatch_asymptotics(k: float) -> dict:
     ``max(-h)`` there, so that as ``dI -> 0+`` the growth rate tends to
     ``k_I max(-h)`` at ``beta* = (2 x*/d_eps)^(1/3)`` (``s_hat ~ j beta*^2 ~ dI^(-2/3)``).
     """
-    from scipy.optimize import minimize_scalar
-
     k = check_k(k)
     out = {"k": k}
     for name, sig in (("odd", -1.0), ("even", 1.0)):
@@ -813,16 +810,14 @@ def mismatch_asymptotics(k: float) -> dict:
 
         arg = -sig * k / (_SQRT2 * (1.0 - k))
         uc = math.asin(arg) if abs(arg) <= 1 else None
-        r = minimize_scalar(h, bounds=(-0.5 * math.pi, 0.25 * math.pi), method="bounded",
-                            options={"xatol": 1e-12})
-        us = float(r.x)
+        us, h_min = brent_minimum(h, -0.5 * math.pi, 0.25 * math.pi, xatol=1e-12)
 
         def x_of(u):
             t = math.tan(u - 0.25 * math.pi)
             return t / (t - 1.0)
 
         out[name] = {"x_crossing": (x_of(uc) if uc is not None and -0.5 * math.pi < uc < 0.25 * math.pi else None),
-                     "x_most_unstable": x_of(us), "growth_per_ki": float(-r.fun) if r.fun < 0 else 0.0,
+                     "x_most_unstable": x_of(us), "growth_per_ki": float(-h_min) if h_min < 0 else 0.0,
                      "u_most_unstable": us}
     out["growth_per_ki"] = max(out["odd"]["growth_per_ki"], out["even"]["growth_per_ki"])
     return out

@@ -396,6 +396,8 @@ def _run_unit(ctx: Context, steps, unit, display=None) -> list:
             display.start(st)
         _run_one(st, rec, ctx, seen_claims, _InLane, deferred)
         _collect_images(rec)
+        if rec.result is not None:  # the tables' files too, while the other lane works
+            rec.csv = {n: t.to_csv() for n, t in rec.result.tables.items()}
         ctx.records[st.name] = rec
         out.append((i, rec, deferred))
     return out
@@ -893,7 +895,7 @@ def write_report(report: Report, out) -> Path:
             if rec.result is None:
                 continue
             for n, t in rec.result.tables.items():
-                put(f"tables/{rec.name}-{n}.csv", t.to_csv())
+                put(f"tables/{rec.name}-{n}.csv", rec.csv[n] if n in rec.csv else t.to_csv())
             for n, im in rec.images.items():
                 put(f"figures/{rec.name}-{n}.png", im["png"])
                 if "svg" in im:

@@ -393,6 +393,7 @@ class StepRecord:
     note: str | None = None
     warnings: list = field(default_factory=list)
     images: dict = field(default_factory=dict)  # figure name -> {"png": bytes, "svg": bytes, "caption": str}
+    csv: dict = field(default_factory=dict)  # table name -> its CSV text, where made before the report is written
     section: str = SECTION_PAPER
     group: str = GROUP_PAPER
 
