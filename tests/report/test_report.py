@@ -999,3 +999,36 @@ def test_fix_titles_leaves_titles_to_matplotlib_without_its_attributes():
     ax.set_title("t")
     fig._align_label_groups = {}  # a matplotlib that keeps these elsewhere
     assert _fix_titles(fig) == [] and ax._autotitlepos
+
+
+def test_matplotlib_imported_without_set_docs_draws_the_same_bytes():
+    """The report command imports matplotlib with the ``set`` docstrings left without property lists, nothing else."""
+    import subprocess
+    import sys
+
+    code = """
+import io, sys
+from flexarm.report.runner import import_matplotlib_without_set_docs as imp
+patch = sys.argv[1] == "1"
+if patch:
+    assert imp() is True
+import matplotlib.artist, matplotlib.lines
+from matplotlib.figure import Figure
+assert imp() is False  # matplotlib is imported now: nothing is done
+assert matplotlib.artist.kwdoc(matplotlib.lines.Line2D).startswith("Properties:")  # the function is restored
+doc = matplotlib.lines.Line2D.set.__doc__
+assert ("    linewidth: float" in doc) is (not patch), doc[-300:]
+fig = Figure(figsize=(3, 2), layout="constrained")
+ax = fig.add_subplot()
+ax.plot([1, 2, 3], [1, 4, 9], label=r"$\\hat{s}^2$")
+ax.set_yscale("log")
+ax.legend()
+ax.set_title("a title")
+buf = io.BytesIO()
+fig.savefig(buf, format="png", dpi=60)
+sys.stdout.buffer.write(buf.getvalue())
+"""
+    out = [subprocess.run([sys.executable, "-c", code, flag], capture_output=True, check=True).stdout
+           for flag in ("1", "0")]
+    assert out[0][:8] == b"\x89PNG\r\n\x1a\n"
+    assert out[0] == out[1]

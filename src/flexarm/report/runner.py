@@ -69,6 +69,33 @@ PNG_OPTIONS = {"compress_level": 3}
 FIGURE_FORMATS = ("png", "svg")
 
 
+def import_matplotlib_without_set_docs() -> bool:
+    """Import the parts of matplotlib the report draws with, without the property lists of the ``set`` docstrings.
+
+    matplotlib writes, when its modules are imported, the docstring of every artist class's ``set`` method: a
+    list of its properties, each read from the setter's own docstring (about 0.2 s of each lane's start-up).
+    A report never shows those docstrings, so the command that writes one imports matplotlib with the lists
+    left empty; everything else of matplotlib is as it is. Returns False, and does nothing, where matplotlib
+    is already imported (a user's session: its docstrings are left alone) or has no such function.
+    """
+    import sys
+
+    if "matplotlib" in sys.modules:
+        return False
+    import matplotlib.artist
+
+    kwdoc = getattr(matplotlib.artist, "kwdoc", None)
+    if kwdoc is None:
+        return False
+    matplotlib.artist.kwdoc = lambda artist: ""
+    try:
+        import matplotlib.backends.backend_agg
+        import matplotlib.figure  # noqa: F401
+    finally:
+        matplotlib.artist.kwdoc = kwdoc
+    return True
+
+
 def _figure_formats(ctx: Context) -> tuple:
     """The formats the report writes its figures in: PNG (embedded in the page) and SVG; ``--quick``
     writes the PNG only (the SVG's draw is about 37 % of the figures' time)."""
