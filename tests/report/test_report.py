@@ -897,9 +897,22 @@ def test_render_draws_each_format_once_with_savefigs_bytes():
     got = _render(fig)
     assert len(draws) == 2  # one per format
     ref = _savefig_bytes(make())
-    assert got["png"] == ref["png"] and got["svg"] == ref["svg"]
-    assert _render(make(), ("png",)).keys() == {"png"}  # --quick: the PNG only, the same bytes
-    assert _render(make(), ("png",))["png"] == ref["png"]
+    _same_png(got["png"], ref["png"])
+    assert got["svg"] == ref["svg"]
+    assert _render(make(), ("png",)).keys() == {"png"}  # --quick: the PNG only, the same pixels
+    _same_png(_render(make(), ("png",))["png"], ref["png"])
+
+
+def _same_png(got: bytes, ref: bytes):
+    """The same image: pixels, mode and resolution (the files differ: flexarm's encoder filters no row)."""
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    a, b = Image.open(io.BytesIO(got)), Image.open(io.BytesIO(ref))
+    assert (a.mode, a.size, a.info.get("dpi")) == (b.mode, b.size, b.info.get("dpi"))
+    assert np.array_equal(np.asarray(a), np.asarray(b))
 
 
 def _savefig_bytes(fig):
@@ -948,7 +961,8 @@ def test_render_places_titles_as_matplotlib_does(case):
     assert len(_fix_titles(make())) == (2 if case == "offset" else 1)  # the offset is only known after a draw
     if case != "offset":
         got, ref = _render(make()), _savefig_bytes(make())
-        assert got["png"] == ref["png"] and got["svg"] == ref["svg"]
+        _same_png(got["png"], ref["png"])
+        assert got["svg"] == ref["svg"]
         return
     # an offset text under a fixed title: drawn again with matplotlib's placement, the title above the offset
     from matplotlib.backends.backend_agg import FigureCanvasAgg

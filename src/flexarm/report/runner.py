@@ -43,6 +43,7 @@ from ..fileio import check_output_path, json_ready
 from ..model.arm import PAPER_ARM, Arm
 from ..validation import InputError
 from .claims import FINDING, VERDICTS, Claim
+from .png import png_bytes
 from .step import ClaimGrid, Context, Plot, Step, StepRecord, StepResult, Table, _check_name
 
 __all__ = [
@@ -62,9 +63,11 @@ MARKER = ".flexarm-report"
 SCHEMA = "flexarm.reproduce/1"
 #: PNG resolution of the report's figures
 DPI = 120
-#: PNG encoder options: zlib level 3 encodes the report's figures in 60 % of the default level's time (6),
-#: in files 4-6 % larger (the same pixels)
-PNG_OPTIONS = {"compress_level": 3}
+#: zlib level of the figures' PNG files (:func:`flexarm.report.png.png_bytes`): level 3 encodes them in 60 % of
+#: the default level's time (6), in files about 5 % larger
+PNG_LEVEL = 3
+#: the same for a figure without a layout engine, which ``savefig`` draws and Pillow encodes
+PNG_OPTIONS = {"compress_level": PNG_LEVEL}
 #: the formats of a figure: the PNG (embedded in the page) and the SVG beside it
 FIGURE_FORMATS = ("png", "svg")
 
@@ -109,12 +112,13 @@ def _render(fig, formats=FIGURE_FORMATS) -> dict:
     PNG's draw, and the SVG reuses that layout. ``savefig`` would draw such a
     figure twice per format (a draw to lay it out, then the output's draw,
     even when the layout engine is off), so the canvases are drawn here
-    directly: the same bytes, a quarter less time. Only figures without a
-    layout engine go through ``savefig(bbox_inches="tight")``. Rendering is
-    most of the report's run time.
+    directly: the same pixels and SVG bytes, a quarter less time. The PNG file
+    is written by :func:`~flexarm.report.png.png_bytes` (a third of Pillow's
+    time). Only figures without a layout engine go through
+    ``savefig(bbox_inches="tight")``. Rendering is most of the report's run time.
     """
     import matplotlib
-    import matplotlib.image
+    import numpy as np
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.backends.backend_svg import FigureCanvasSVG
 
@@ -136,10 +140,7 @@ def _render(fig, formats=FIGURE_FORMATS) -> dict:
             for ax in fixed:
                 ax._autotitlepos = True
             canvas.draw()
-        buf = io.BytesIO()
-        matplotlib.image.imsave(buf, canvas.buffer_rgba(), format="png", origin="upper", dpi=DPI,
-                                metadata={"Software": None}, pil_kwargs=PNG_OPTIONS)
-        out["png"] = buf.getvalue()
+        out["png"] = png_bytes(np.asarray(canvas.buffer_rgba()), dpi=DPI, level=PNG_LEVEL)
         if "svg" in formats:
             fig.set_layout_engine("none")  # keep the positions computed for the PNG
             buf = io.BytesIO()  # fig.dpi (DPI) is also the resolution of raster artists inside the SVG
