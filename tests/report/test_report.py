@@ -1046,3 +1046,18 @@ sys.stdout.buffer.write(buf.getvalue())
            for flag in ("1", "0")]
     assert out[0][:8] == b"\x89PNG\r\n\x1a\n"
     assert out[0] == out[1]
+
+
+def test_report_process_tunes_the_collector_and_gives_it_back():
+    import gc
+
+    from flexarm.report.runner import REPORT_GC_THRESHOLDS, report_process
+
+    before, frozen = gc.get_threshold(), gc.get_freeze_count()
+    with report_process():
+        assert gc.get_threshold() == REPORT_GC_THRESHOLDS
+        assert gc.get_freeze_count() > frozen  # the objects made before it are out of the collector's passes
+    assert gc.get_threshold() == before and gc.get_freeze_count() == 0
+    with pytest.raises(ZeroDivisionError), report_process():
+        1 / 0  # noqa: B018 -- a failing report gives the collector back too
+    assert gc.get_threshold() == before

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from ..report.runner import check_out_dir, import_matplotlib_without_set_docs, run_report, write_report
+from ..report.runner import check_out_dir, report_process, run_report, write_report
 from ._common import arm_options, emit, warn
 
 
@@ -76,12 +76,13 @@ def reproduce_cmd(out_dir, quick, certified, robustness, real_arms, arm, as_json
     params = click.get_current_context().params.get("params")
     check_out_dir(out_dir)  # refuse a foreign directory before any work
     command = _command_line(out_dir, params, quick, certified, robustness, real_arms)
-    import_matplotlib_without_set_docs()  # this process only draws: once, before the lanes start
-    report = run_report(arm, quick=quick, certified=certified, robustness=robustness, command=command, params=params,
-                        real_arms=real_arms)
-    if certified and not report.options["certified_steps"]:
-        warn("--certified: no certified (interval-arithmetic) step is available yet; all results are floating point")
-    out = write_report(report, out_dir)
+    with report_process():  # matplotlib imported, the garbage collector tuned: once, before the lanes start
+        report = run_report(arm, quick=quick, certified=certified, robustness=robustness, command=command,
+                            params=params, real_arms=real_arms)
+        if certified and not report.options["certified_steps"]:
+            warn("--certified: no certified (interval-arithmetic) step is available yet; all results are floating "
+                 "point")
+        out = write_report(report, out_dir)
     s = report.summary()
     if as_json:
         emit({"out": str(out), "index": str(out / "index.html"), "results": str(out / "results.json"),

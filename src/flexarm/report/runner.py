@@ -21,6 +21,7 @@ link -- is refused, naming it, and never touched.
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
 import io
 import json
@@ -53,6 +54,7 @@ __all__ = [
     "check_out_dir",
     "run_report",
     "run_steps",
+    "report_process",
     "software_versions",
     "write_report",
 ]
@@ -97,6 +99,35 @@ def import_matplotlib_without_set_docs() -> bool:
     finally:
         matplotlib.artist.kwdoc = kwdoc
     return True
+
+
+#: the garbage collector's thresholds in the process of ``flexarm reproduce`` (Python's default: 700, 10, 10)
+REPORT_GC_THRESHOLDS = (20_000, 50, 10)
+
+
+@contextlib.contextmanager
+def report_process():
+    """The setting of the ``flexarm reproduce`` command while it runs and writes its report: matplotlib imported
+    (:func:`import_matplotlib_without_set_docs`), and the garbage collector tuned for a run that makes many
+    objects and lasts seconds.
+
+    With Python's thresholds, a ``--quick`` report's lanes spent 0.3-0.4 s each in the collector, most of it in
+    two full collections that walked every object of the imported modules. Inside this context the objects
+    made before it (the modules) are frozen out of the collector's passes (``gc.freeze``) and the youngest
+    generation is collected every 20,000 new objects instead of 700: 0.06-0.13 s a lane, for 10-20 MB more at
+    the peak. The collector is as before when the context ends; :func:`run_report` alone leaves it as it is.
+    """
+    import gc
+
+    before = gc.get_threshold()
+    gc.set_threshold(*REPORT_GC_THRESHOLDS)
+    import_matplotlib_without_set_docs()
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+        gc.set_threshold(*before)
 
 
 def _figure_formats(ctx: Context) -> tuple:
