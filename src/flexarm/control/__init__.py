@@ -42,6 +42,8 @@ What it holds (each a small module of one idea)
 :mod:`~flexarm.control.design`      :func:`design_ki`: the stability-degree optimum of k_I
 :mod:`~flexarm.control.margins`     :func:`loop_margins`: the loop gain's crossovers, phase, gain, modulus and
                                     delay margins (exact, or N-pair)
+:mod:`~flexarm.control.scalar`      Brent's root finder and minimiser of one variable (the steps of
+                                    scipy.optimize's ``brentq`` and bounded ``minimize_scalar``)
 :mod:`~flexarm.control.baseline`    integral control of the contact force itself (G_lambda_tau, Eq. 16)
 :mod:`~flexarm.control.robust`      the loop under implementation errors: hub-inertia mismatch, sensor
                                     gains, delay, structural damping (:class:`RobustPlant`)

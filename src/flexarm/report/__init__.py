@@ -13,13 +13,15 @@ What it holds
     :data:`~flexarm.report.steps.STEPS` in report order.
 :mod:`~flexarm.report.figures`
     The report's figures (matplotlib, no pyplot).
+:mod:`~flexarm.report.png`
+    The figures' PNG files (8-bit RGBA, unfiltered rows, one zlib stream).
 :mod:`~flexarm.report.html`
     The self-contained HTML page.
 :mod:`~flexarm.report.runner`
     Running the steps in isolation (:func:`run_report`) and writing the report atomically
     (:func:`write_report`).
 
-Imports run up this list: ``runner -> html, steps -> figures -> step, claims``.
+Imports run up this list: ``runner -> html, steps -> figures -> step -> claims, mathml, png``.
 
 What it may import
 ------------------
