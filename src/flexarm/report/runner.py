@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import contextlib
 import datetime as _dt
+import functools
 import io
 import json
 import math
@@ -151,7 +152,6 @@ def _render(fig, formats=FIGURE_FORMATS) -> dict:
     import matplotlib
     import numpy as np
     from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.backends.backend_svg import FigureCanvasSVG
 
     out = {}
     with matplotlib.rc_context({"svg.hashsalt": "flexarm"}):  # reproducible SVG ids
@@ -173,6 +173,8 @@ def _render(fig, formats=FIGURE_FORMATS) -> dict:
             canvas.draw()
         out["png"] = png_bytes(np.asarray(canvas.buffer_rgba()), dpi=DPI, level=PNG_LEVEL)
         if "svg" in formats:
+            from matplotlib.backends.backend_svg import FigureCanvasSVG
+
             fig.set_layout_engine("none")  # keep the positions computed for the PNG
             buf = io.BytesIO()  # fig.dpi (DPI) is also the resolution of raster artists inside the SVG
             FigureCanvasSVG(fig).print_svg(buf, metadata={"Date": None})
@@ -491,9 +493,11 @@ def _longest_first(ctx: Context, steps, units) -> list:
 
 
 def _while_waiting() -> None:
-    """Work for the page that this lane does while the other lane finishes its units: the templates."""
+    """Work for the report that this lane does while the other lane finishes its units: the page's templates
+    and the software versions (``importlib.metadata``)."""
     from .html import load_templates
 
+    software_versions()
     try:
         load_templates()
     except Exception:  # noqa: BLE001, S110 -- a broken template is reported by render_html, where it is used
@@ -678,7 +682,12 @@ class _Progress:
 
 
 def software_versions() -> dict:
-    """Versions of Python, the numerical stack, flexarm and the platform."""
+    """Versions of Python, the numerical stack, flexarm and the platform (read once per process)."""
+    return dict(_software_versions())
+
+
+@functools.lru_cache(maxsize=1)
+def _software_versions() -> dict:
     from importlib import metadata
 
     from .._version import __version__
