@@ -933,10 +933,11 @@ def _savefig_bytes(fig):
     return out
 
 
-@pytest.mark.parametrize("case", ["offset", "secondary", "twin", "top"])
+@pytest.mark.parametrize("case", ["offset", "secondary", "twin", "top", "hidden", "topmarks"])
 def test_render_places_titles_as_matplotlib_does(case):
     """Titles fixed at the top of their axes where nothing can move them; where something can (a y offset
-    text, a secondary or twin axis, top ticks), matplotlib places them: the bytes of ``savefig`` in each case."""
+    text, a secondary or twin axis, top ticks or tick labels), matplotlib places them: the pixels of ``savefig``
+    in each case."""
     import numpy as np
     from matplotlib.figure import Figure
 
@@ -956,9 +957,14 @@ def test_render_places_titles_as_matplotlib_does(case):
             a.twiny().plot(x, x)
         elif case == "top":
             a.xaxis.tick_top()
+        elif case == "hidden":  # an upper axes of a shared x: its tick labels off, nothing at the top
+            a.tick_params(axis="x", labelbottom=False)
+        elif case == "topmarks":  # the same with tick marks and labels at the top: the title moves up
+            a.tick_params(axis="x", labelbottom=False, top=True, labeltop=True)
         return fig
 
-    assert len(_fix_titles(make())) == (2 if case == "offset" else 1)  # the offset is only known after a draw
+    # the offset is only known after a draw
+    assert len(_fix_titles(make())) == (2 if case in ("offset", "hidden") else 1)
     if case != "offset":
         got, ref = _render(make()), _savefig_bytes(make())
         _same_png(got["png"], ref["png"])

@@ -187,8 +187,8 @@ def _fix_titles(fig) -> list:
 
     Left to itself, each draw (and each pass of the layout engine) measures every axes' top
     decorations and y-axis offset text to see whether the title must move up: 6 % of the instructions
-    of the PNGs of ``--quick`` (callgrind). Without top ticks, top labels, child axes (a secondary
-    axis), twins or aligned titles, only an offset text of the y axis can move a title;
+    of the PNGs of ``--quick`` (callgrind). Without top ticks, top labels (:func:`_nothing_on_top`), child
+    axes (a secondary axis), twins or aligned titles, only an offset text of the y axis can move a title;
     :func:`_title_meets_offset` checks that after the draw. The image is the same, byte for byte
     (``tests/report/test_report.py``). The attributes read are matplotlib's private ones (those of
     3.11); where one is missing, nothing is fixed.
@@ -197,8 +197,7 @@ def _fix_titles(fig) -> list:
     try:
         groups = fig._align_label_groups["title"]
         for ax in fig.axes:
-            if (ax._autotitlepos and not ax.child_axes
-                    and ax.xaxis.get_ticks_position() == "bottom" and ax.xaxis.get_label_position() == "bottom"
+            if (ax._autotitlepos and not ax.child_axes and _nothing_on_top(ax.xaxis)
                     and list(ax._twinned_axes.get_siblings(ax)) == [ax] and list(groups.get_siblings(ax)) == [ax]):
                 fixed.append(ax)
     except (AttributeError, KeyError, TypeError):  # another matplotlib: leave the titles to it
@@ -206,6 +205,21 @@ def _fix_titles(fig) -> list:
     for ax in fixed:
         ax._autotitlepos = False
     return fixed
+
+
+def _nothing_on_top(xaxis) -> bool:
+    """Whether an x axis puts nothing at the top of its axes: its label at the bottom, and its ticks and tick
+    labels at the bottom only (matplotlib's ``"bottom"``) or some of them hidden there (``"unknown"``: the
+    upper axes of a shared x, their labels off), none of them at the top."""
+    if xaxis.get_label_position() != "bottom":
+        return False
+    where = xaxis.get_ticks_position()
+    if where == "bottom":
+        return True
+    if where != "unknown":
+        return False
+    return not any(t.tick2line.get_visible() or t.label2.get_visible() for t in (xaxis.majorTicks[0],
+                                                                                  xaxis.minorTicks[0]))
 
 
 def _title_meets_offset(axes) -> bool:
