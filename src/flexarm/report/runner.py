@@ -53,9 +53,9 @@ __all__ = [
     "SCHEMA",
     "Report",
     "check_out_dir",
+    "report_process",
     "run_report",
     "run_steps",
-    "report_process",
     "software_versions",
     "write_report",
 ]
@@ -79,7 +79,7 @@ def import_matplotlib_without_set_docs() -> bool:
     """Import the parts of matplotlib the report draws with, without the property lists of the ``set`` docstrings.
 
     matplotlib writes, when its modules are imported, the docstring of every artist class's ``set`` method: a
-    list of its properties, each read from the setter's own docstring (about 0.2 s of each lane's start-up).
+    list of its properties, each read from the setter's own docstring (about 0.2 s of the import).
     A report never shows those docstrings, so the command that writes one imports matplotlib with the lists
     left empty; everything else of matplotlib is as it is. Returns False, and does nothing, where matplotlib
     is already imported (a user's session: its docstrings are left alone) or has no such function.
@@ -189,8 +189,8 @@ def _fix_titles(fig) -> list:
     decorations and y-axis offset text to see whether the title must move up: 6 % of the instructions
     of the PNGs of ``--quick`` (callgrind). Without top ticks, top labels (:func:`_nothing_on_top`), child
     axes (a secondary axis), twins or aligned titles, only an offset text of the y axis can move a title;
-    :func:`_title_meets_offset` checks that after the draw. The image is the same, byte for byte
-    (``tests/report/test_report.py``). The attributes read are matplotlib's private ones (those of
+    :func:`_title_meets_offset` checks that after the draw. The image is the same, pixel for pixel (and the
+    SVG byte for byte: ``tests/report/test_report.py``). The attributes read are matplotlib's private ones (those of
     3.11); where one is missing, nothing is fixed.
     """
     fixed = []
