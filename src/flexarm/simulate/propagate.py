@@ -84,7 +84,7 @@ def _term_response(p, term, t, E):
     ez = np.exp(z * tau_on)[None, :]
     ep = E[:, on] if (t0 == 0.0 and E is not None) else np.exp(p[:, None] * tau_on[None, :])
     fm = factorial(m)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # p = z or nearly: the series below
         w = dz[:, None] * tau_on[None, :]
         poly = np.zeros(w.shape, dtype=complex)
         for n in range(m, -1, -1):
@@ -121,7 +121,7 @@ def _fast_parts(p, terms, t, E):
     """Undelayed m = 0 terms: sum_z c (E - e^{zt})/(p - z) = E * sum c/(p - z) - W @ e^{zt}, fixed near p = z."""
     z = np.array([tm.rate for tm in terms], dtype=complex)
     c = np.array([tm.coef for tm in terms], dtype=complex)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # p = z or nearly: fixed below
         W = c[None, :] / (p[:, None] - z[None, :])
     W = np.where(np.isfinite(W), W, 0.0)
     Ez = np.exp(z[:, None] * t[None, :])
