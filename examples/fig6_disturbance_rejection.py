@@ -77,7 +77,7 @@ if __name__ == "__main__":
     for r, res in results.items():
         print(f"\n== reading '{r}' ==")
         print(res)
-    print("\nissue reading, min lambda vs N:", {n: round(v, 2) for n, v in input_step_min_lambda.items()})
+    print("\ninput-step reading, min lambda vs N:", {n: round(v, 2) for n, v in input_step_min_lambda.items()})
     print(f"theta(2 s) = {theta_final:.6g} rad (steady state {static.theta:.6g} rad)")
     from flexarm.fileio import save_figure
 

@@ -38,19 +38,19 @@ from typing import NamedTuple
 import numpy as np
 
 __all__ = [
+    "REDUCED_SERIES",
+    "SERIES_RADIUS",
     "Terms",
     "beta_from_shat",
-    "terms",
-    "terms_real",
-    "output_zero_function",
     "force_pole_function",
-    "SERIES_RADIUS",
-    "REDUCED_SERIES",
     "output_zero_coefficient",
-    "sin_scaled",
-    "sinh_scaled",
+    "output_zero_function",
     "polyval_rows",
     "series_matrix",
+    "sin_scaled",
+    "sinh_scaled",
+    "terms",
+    "terms_real",
 ]
 
 #: For ``|beta| <= SERIES_RADIUS`` the Taylor series in beta^4 is used.

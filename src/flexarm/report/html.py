@@ -308,7 +308,7 @@ class _Page:
             "journal": "Trans. CSME 37(3), 2013",
             "flexarm": r.software.get("flexarm", ""), "created": r.created, "arm_name": r.arm.name,
             "command": r.command, "summary": s, "verdicts": verdicts, "notes": notes,
-            "figure_formats": "PNG" if r.options.get("quick") else "PNG and SVG",
+            "figure_formats": "PNG and SVG" if any("svg" in im for im in self.images.values()) else "PNG",
             "failed": [{"name": f.name, "anchor": "step-" + slug(f.name), "error": f.error} for f in r.failed],
             "skipped": [{"name": x.name, "anchor": "step-" + slug(x.name), "note": x.note} for x in r.records
                         if x.status == "skipped"],
