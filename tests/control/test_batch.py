@@ -7,7 +7,7 @@ import pytest
 
 from flexarm import PAPER_ARM
 from flexarm.analysis.contour import winding_number
-from flexarm.control.batch import yu_chi, yu_stability_degrees
+from flexarm.control.batch import _by_owner, yu_chi, yu_delay_chi, yu_stability_degrees
 from flexarm.control.certificate import yu_cell_bounds, yu_lens_modes, yu_line_ratio, yu_tail_certificate
 from flexarm.control.continuation import characteristic
 from flexarm.control.plant import YuPlant
@@ -108,6 +108,36 @@ def test_chi_agrees_with_the_plant():
         c1, d1, k1 = yu_chi(s, k, 7.5, p.length, True)
         assert np.max(np.abs(c1 - c0) / np.abs(c0)) < 1e-13
         assert np.max(np.abs(d1 - d0) / np.abs(d0)) < 1e-13 and np.max(np.abs(k1 - k0) / np.abs(k0)) < 1e-12
+
+
+def test_delay_chi_agrees_with_the_plant():
+    """The lean chi of ``g G_yu(k') e^{-s tau}`` against RobustPlant's own num/den with the delay (both scaled by
+    exp(min(0, Re s) tau)), relative to the natural size |s den| + k_I l |num|; without a delay it is yu_chi."""
+    rng = np.random.default_rng(5)
+    s = np.concatenate([rng.uniform(-400, 5, 400) + 1j * rng.uniform(-3e6, 3e6, 400),
+                        rng.uniform(-3, 3, 40) + 1j * rng.uniform(-3, 3, 40)])  # the series region too
+    for k, delay, gl in ((0.4, 1e-4, 1.0), (-0.8, 1e-3, 1.1), (0.75, 3e-5, 0.93)):
+        p = RobustPlant(k, PAPER_ARM, delay=delay, g_lambda=gl)
+        c0, d0, k0, size = characteristic(p, s, 7.5, derivative=True)
+        c1, d1, k1 = yu_delay_chi(s, p.k_eff, 7.5, p.length, p.gain, p.tau_hat)
+        assert np.max(np.abs(c1 - c0) / size) < 1e-13
+        assert np.max(np.abs(d1 - d0) / np.abs(d0)) < 1e-12 and np.max(np.abs(k1 - k0) / np.abs(k0)) < 1e-12
+    c2, d2, k2 = yu_chi(s, 0.4, 7.5 * 1.1, 2.0, True)
+    c3, d3, k3 = yu_delay_chi(s, 0.4, 7.5, 2.0, 1.1, 0.0)
+    assert np.allclose(c3, c2, rtol=1e-14, atol=0) and np.allclose(d3, d2, rtol=1e-14, atol=0)
+    assert np.allclose(k3, 1.1 * k2, rtol=1e-14, atol=0)
+
+
+def test_by_owner_is_lexsort():
+    rng = np.random.default_rng(2)
+    for n, owners, labels in ((0, 1, 1), (1, 1, 1), (500, 7, 40), (5000, 300, 3), (20000, 2000, 12000)):
+        o, lab = rng.integers(0, owners, n), rng.integers(0, labels, n)  # with repeated pairs
+        assert np.array_equal(_by_owner(o, lab), np.lexsort((lab, o)))
+        u = np.unique(o * labels + lab)  # distinct pairs, shuffled
+        u = u[rng.permutation(u.size)]
+        assert np.array_equal(_by_owner(u // labels, u % labels), np.lexsort((u % labels, u // labels)))
+    o, lab = np.array([3, -1, 3, 0]), np.array([2, 5, -4, 1])  # negatives: lexsort itself
+    assert np.array_equal(_by_owner(o, lab), np.lexsort((lab, o)))
 
 
 def test_groups_make_a_groups_numbers_independent_of_the_batch():

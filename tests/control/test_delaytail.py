@@ -122,3 +122,25 @@ def test_closed_form_residues_equal_the_evaluated_ones():
     closed = fam.residues(idx, n)
     evaluated = fam._residue(idx, fam.poles(idx, n))[0]
     assert np.allclose(closed, evaluated, rtol=1e-11, atol=0)
+
+
+def test_many_plants_at_once_equal_each_alone():
+    """Plants with different ranges (starting and ending inside segments, of either parity) in one call give each
+    plant's own answer: the modes scanned per segment are those some plant asks about."""
+    rng = np.random.default_rng(12)
+    P = 40
+    K = rng.uniform(1.0, 30.0, P)
+    ke = rng.uniform(-1.0, 0.9, P)
+    tau = 10 ** rng.uniform(-5, -2.7, P)
+    lo = rng.integers(0, 3000, P)
+    hi = lo + rng.integers(0, 5000, P)
+    hi[:3] = lo[:3]  # empty ranges
+    K[3], ke[3], tau[3] = 900.0, 0.4, 5.8e-4  # even modes: K c tau = 0.52 > 0.9/e, no enclosure
+    o, n = unproven_modes(K, ke, tau, lo, hi)
+    assert np.all(np.diff(o * (hi.max() + 1) + n) > 0)  # by plant, then n; each pair once
+    for i in range(P):
+        oi, ni = unproven_modes(K[i:i + 1], ke[i:i + 1], tau[i:i + 1], lo[i:i + 1], hi[i:i + 1])
+        assert np.array_equal(n[o == i], ni) and np.all(oi == 0)
+    even = np.arange(lo[3] + 1, hi[3] + 1)
+    assert np.all(np.isin(even[even % 2 == 0], n[o == 3]))
+    assert not np.any(np.isin(o, [0, 1, 2]))

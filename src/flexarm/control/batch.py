@@ -55,13 +55,9 @@ def _cplx(re, im):
     return z
 
 
-def yu_chi(s, k, K, l, derivative=False):
-    r"""Scaled ``chi = s den + K l num`` of G_yu with per-element ``k``, ``K`` (may be complex), ``l``.
-
-    Returns ``chi`` or ``(chi, dchi/ds, dchi/dK)``; the scale factor is that of
-    :meth:`flexarm.model.transfer.ExactTF.num_den`, ``exp(-(|Re beta| + |Im beta|))``.
-    """
-    s = np.asarray(s, dtype=complex)
+def _closed(s, k, derivative):
+    """The closed-form pieces of :func:`yu_chi` at s (scaled): ``(beta, S, P, N/beta, dN, small)``, ``dN`` None
+    without ``derivative``; ``small`` marks ``|beta| <= 2``, where the closed form cancels."""
     beta = np.sqrt(-1j * s)
     x, y = beta.real, beta.imag  # x >= 0 on the principal branch
     ay = np.abs(y)
@@ -80,22 +76,60 @@ def yu_chi(s, k, K, l, derivative=False):
     Q = sns * ex + shs * ey
     N = (1.0 - k) * P + k * Q
     small = np.abs(beta) <= SERIES_RADIUS
-    any_small = bool(np.any(small))
     with np.errstate(divide="ignore", invalid="ignore"):  # beta = 0 is in the series region
         num = N / beta
+    dN = (1.0 - k) * 2.0 * (chs * css) + k * (css * ex + chs * ey) if derivative else None
+    return beta, S, P, num, dN, small
+
+
+def yu_chi(s, k, K, l, derivative=False):
+    r"""Scaled ``chi = s den + K l num`` of G_yu with per-element ``k``, ``K`` (may be complex), ``l``.
+
+    Returns ``chi`` or ``(chi, dchi/ds, dchi/dK)``; the scale factor is that of
+    :meth:`flexarm.model.transfer.ExactTF.num_den`, ``exp(-(|Re beta| + |Im beta|))``.
+    """
+    s = np.asarray(s, dtype=complex)
+    beta, S, P, num, dN, small = _closed(s, k, derivative)
+    any_small = bool(np.any(small))
+    with np.errstate(divide="ignore", invalid="ignore"):  # beta = 0 is in the series region
         chi = l * (2j * S + K * num)
         if not derivative:
             if any_small:
                 kb, Kb, lb = (np.broadcast_to(np.asarray(v), s.shape)[small] for v in (k, K, l))
                 chi[small] = _chi_series(s[small], kb, Kb, lb)[0]
             return chi
-        dN = (1.0 - k) * 2.0 * (chs * css) + k * (css * ex + chs * ey)
         dchi = l * (2j * P + K * ((dN - num) / beta)) * (-0.5j / beta)
         dk = l * num
     if any_small:
         kb, Kb, lb = (np.broadcast_to(np.asarray(v), s.shape)[small] for v in (k, K, l))
         c0, c1, c2 = _chi_series(s[small], kb, Kb, lb, derivative=True)
         chi[small], dchi[small], dk[small] = c0, c1, c2
+    return chi, dchi, dk
+
+
+def yu_delay_chi(s, k, K, l, g, tau):
+    r"""``(chi, dchi/ds, dchi/dK)`` of the loop with the plant ``g G_yu(k) e^{-s tau}`` (per element):
+    ``chi = s den + K l g num e^{-s tau}``, both terms times ``exp(min(0, Re s) tau)`` (``<= 1``) on top of the
+    scale of :func:`yu_chi`; the characteristic function of ``RobustPlant`` without an inertia error or damping.
+    """
+    s = np.asarray(s, dtype=complex)
+    beta, S, P, num, dN, small = _closed(s, k, True)
+    lo = np.minimum(0.0, s.real) * tau
+    extra = np.exp(lo)
+    Eg = g * np.exp(-s * tau + lo)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # beta = 0 is in the series region
+        B = num * Eg
+        chi = l * (2j * S * extra + K * B)
+        dchi = l * ((2j * P * extra + K * Eg * ((dN - num) / beta)) * (-0.5j / beta) - K * tau * B)
+        dk = l * B
+    if np.any(small):
+        kb, Kb, lb, Eb, xb, tb = (np.broadcast_to(np.asarray(v), s.shape)[small] for v in (k, K, l, Eg, extra, tau))
+        sb = s[small]
+        num_s, den_s, dnum_s, dden_s = _series_parts(sb, kb, lb, True)
+        Bs = num_s * Eb
+        chi[small] = sb * den_s * xb + Kb * lb * Bs
+        dchi[small] = (den_s + sb * dden_s) * xb + Kb * lb * (dnum_s * Eb - tb * Bs)
+        dk[small] = lb * Bs
     return chi, dchi, dk
 
 
@@ -107,9 +141,9 @@ _DSER = series_matrix([np.polyder(REDUCED_SERIES["Sr"]), np.polyder(REDUCED_SERI
                        np.polyder(REDUCED_SERIES["Qr"])])
 
 
-def _chi_series(s, k, K, l, derivative=False):
-    """chi from the Taylor series of :mod:`flexarm.model.special` (``|beta| <= 2``, where the closed form
-    cancels); the same series as ``YuPlant.num_den`` there."""
+def _series_parts(s, k, l, derivative):
+    """``(num, den, dnum/ds, dden/ds)`` of G_yu (scaled as :func:`yu_chi`) from the Taylor series of
+    :mod:`flexarm.model.special` (``|beta| <= 2``); the derivatives None without ``derivative``."""
     beta = np.sqrt(-1j * s)
     scale = np.exp(-(np.abs(beta.real) + np.abs(beta.imag)))
     z = -s * s
@@ -119,13 +153,22 @@ def _chi_series(s, k, K, l, derivative=False):
     Qr2 = hs[2] * z * scale
     num = 2.0 * scale + (1.0 - k) * Pr2 + k * Qr2
     den = 2.0 * l * Sr
-    chi = s * den + K * l * num
     if not derivative:
-        return (chi,)
+        return num, den, None, None
     dz = -2.0 * s * scale
     dS, dP, dQ = polyval_rows(_DSER, z)
     dnum = ((1.0 - k) * dP + k * dQ) * dz
     dden = 2.0 * l * dS * dz
+    return num, den, dnum, dden
+
+
+def _chi_series(s, k, K, l, derivative=False):
+    """chi from the Taylor series of :mod:`flexarm.model.special` (``|beta| <= 2``, where the closed form
+    cancels); the same series as ``YuPlant.num_den`` there."""
+    num, den, dnum, dden = _series_parts(s, k, l, derivative)
+    chi = s * den + K * l * num
+    if not derivative:
+        return (chi,)
     return chi, den + s * dden + K * l * dnum, l * num
 
 
@@ -304,6 +347,24 @@ def _n_base(K):
     """``max(YuPlant.mode_count(max(200, 4 K^2)), 2)`` per point."""
     r = np.maximum(200.0, 4.0 * K * K)
     return np.maximum(np.floor(np.sqrt(np.maximum(r, 0.0)) / np.pi + 1e-12).astype(np.int64), 2)
+
+
+def _by_owner(owner, label):
+    """The permutation of ``np.lexsort((label, owner))`` (by owner, then label; stable) for non-negative integer
+    owners and labels, by one sort of the key ``owner * (max label + 1) + label``."""
+    owner = np.asarray(owner, dtype=np.int64)
+    label = np.asarray(label, dtype=np.int64)
+    if owner.size == 0:
+        return np.zeros(0, np.int64)
+    stride = int(label.max()) + 1
+    if owner.min() < 0 or label.min() < 0 or int(owner.max()) >= (1 << 62) // stride:
+        return np.lexsort((label, owner))
+    key = owner * stride + label
+    order = np.argsort(key)
+    k = key[order]
+    if np.any(k[1:] == k[:-1]):  # equal pairs keep their order
+        order = np.argsort(key, kind="stable")
+    return order
 
 
 def _pairs(counts, start=None):
@@ -634,7 +695,7 @@ def yu_stability_degrees(k, ki, length, *, certify: bool = True, base_ki=None, g
         own_all = np.concatenate([ur, own[e]])
         lab_all = np.concatenate([L[ur, uc], n[e]])
         val_all = np.concatenate([Zc[ur, uc], pe])
-        o = np.lexsort((lab_all, own_all))
+        o = _by_owner(own_all, lab_all)
         own_all, lab_all, val_all = own_all[o], lab_all[o], val_all[o]
         who, dmin = _first_minimum(own_all, -val_all.real, act.size)
         seen = who >= 0

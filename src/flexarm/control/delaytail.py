@@ -25,7 +25,7 @@ __all__ = ["enclosure_radius", "unproven_modes"]
 _ITERATIONS = 4  # fixed-point steps for rho (the map contracts by about K|1-k'|/(2B); the result is checked)
 _WIDEN = 1.03  # rho is taken 3 % above the last step, where the Rouché inequality is strict
 _REL = 1e-9  # relative margin for the rounding of the bound formulas
-_ROWS = 64  # plants per block of the phase test (the temporaries stay in cache)
+_CELLS = 1 << 15  # (plant, mode) pairs per block of the phase test: its three buffers (0.6 MB) stay in cache
 _X_MAX = 0.9 / math.e  # |K c tau| below 1/e: the Lambert series converges, |W_0| <= -W_0(-|z|) < 1
 
 
@@ -135,6 +135,8 @@ def unproven_modes(K, keff, tau, n_from, n_to):
     even, odd = _window(K[:, None], keff[:, None], tau[:, None], B0)  # (plants, segments j0..J-1)
     alpha = 0.5 * math.pi * tau  # phi/(2 pi) = alpha n^2
     parts_o, parts_n = [], []
+    cells = max(_CELLS, (1 << max(J - 2, 0)) + 1)  # at least one row of the longest segment
+    buf, flo, near = np.empty(cells), np.empty(cells), np.empty(cells, bool)
     for par, psi_c in ((0, even), (1, odd)):
         off = np.zeros(P) if par == 0 else np.where(1.0 - 2.0 * keff > 0, 0.0, 0.5)  # 1/2 - arg(-c)/(2 pi)
         for j in range(j0, J):
@@ -144,35 +146,41 @@ def unproven_modes(K, keff, tau, n_from, n_to):
             rows = np.flatnonzero((lo <= last) & (hi >= first) & (psi_c[:, j - j0] != 0.0))
             if rows.size == 0:
                 continue
-            n = np.arange(first, last + 1, 2, dtype=np.int64)
+            slack = 1e-15 * float(last + 1) ** 2  # the rounding of t = alpha n^2 (< alpha 4^(j+1)), per alpha
+            start = max(first, int(lo[rows].min()))  # the segment's n that some row asks about
+            n = np.arange(start + (start - first) % 2, min(last, int(hi[rows].max())) + 1, 2, dtype=np.int64)
+            if n.size == 0:
+                continue
             pc = psi_c[rows, j - j0]
             whole = rows[~np.isfinite(pc)]  # no enclosure: every mode of the range is solved
-            for r in whole:
-                parts_o.append(np.full(n.size, r))
-                parts_n.append(n)
+            if whole.size:
+                parts_o.append(np.repeat(whole, n.size))
+                parts_n.append(np.tile(n, whole.size))
             ph = np.flatnonzero(np.isfinite(pc))
             sq = n.astype(float) ** 2
-            slack = 1e-15 * float(last + 1) ** 2  # the rounding of t = alpha n^2 (< alpha 4^(j+1)), per alpha
-            for b in range(0, ph.size, _ROWS):  # the phase test |psi| >= psi_c, psi = arg(-c) - (n pi)^2 tau
-                sel = ph[b:b + _ROWS]
+            step = max(1, cells // n.size)
+            for b in range(0, ph.size, step):  # the phase test |psi| >= psi_c, psi = arg(-c) - (n pi)^2 tau
+                sel = ph[b:b + step]
                 r = rows[sel]
+                shape = (sel.size, n.size)
+                t, f, hit = (a[:sel.size * n.size].reshape(shape) for a in (buf, flo, near))
                 # in turns t = alpha n^2 + off: near the worst phase iff frac(t - 1/2 + w) < 2 w
                 w = np.minimum(pc[sel] / (2.0 * math.pi) + slack * alpha[r] + 1e-15, 0.5)
-                t = np.multiply(alpha[r, None], sq[None, :])
+                np.multiply(alpha[r, None], sq[None, :], out=t)
                 t += (off[r] - 0.5 + w)[:, None]
-                t -= np.floor(t)
-                hit = np.flatnonzero(t < 2.0 * w[:, None])
+                np.floor(t, out=f)
+                t -= f
+                np.less(t, 2.0 * w[:, None], out=hit)
+                hit = np.flatnonzero(hit)
                 rr, cc = np.divmod(hit, n.size)
                 parts_o.append(r[rr])
                 parts_n.append(n[cc])
-    if parts_o:  # clipped to each plant's range
-        o = np.concatenate(parts_o)
-        n = np.concatenate(parts_n)
-        keep = (n >= lo[o]) & (n <= hi[o])
-        parts_o, parts_n = [o[keep]], [n[keep]]
     if not parts_o:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
     o = np.concatenate(parts_o)
     n = np.concatenate(parts_n)
-    order = np.lexsort((n, o))
-    return o[order], n[order]
+    keep = (n >= lo[o]) & (n <= hi[o])  # clipped to each plant's range
+    stride = int(hi.max()) + 1
+    key = np.sort(o[keep] * stride + n[keep])  # in increasing (plant, n): one sort, each pair occurs once
+    o = key // stride
+    return o, key - o * stride

@@ -40,7 +40,16 @@ from ..analysis.contour import rectangle_windings
 from ..model.roots import clamped_pinned_values, newton_bracketed
 from ..model.special import SERIES_RADIUS, beta_from_shat, terms, terms_real
 from ..model.transfer import reduced_derivatives
-from .batch import _conjugate_closed, _first_minimum, _pairs, continuation_batch, newton_batch, yu_stability_degrees
+from .batch import (
+    _by_owner,
+    _conjugate_closed,
+    _first_minimum,
+    _pairs,
+    continuation_batch,
+    newton_batch,
+    yu_delay_chi,
+    yu_stability_degrees,
+)
 from .delaycount import region_modes
 from .delaytail import unproven_modes
 from .highmodes import TAIL_NMAX
@@ -72,6 +81,7 @@ class _Family:
         self.cut = f([p.omega_cut for p in plants], dtype=float)
         self.tau = f([p.tau_hat for p in plants], dtype=float)
         self.damped = np.isfinite(self.cut)
+        self.plain = (self.deps == 0) & (self.c == 0)  # G = g G_yu(k') e^{-s tau}
         self._w = np.zeros((self.P, 0))
         self._have = np.zeros(self.P, np.int64)  # per plant: the frequencies 1..have are in _w
         self.max_modes = np.where(self.damped, 0, TAIL_NMAX + 10).astype(np.int64)
@@ -204,6 +214,16 @@ class _Family:
         return _blocked(self._chi, 3, idx, s, K)
 
     def _chi(self, idx, s, K):
+        plain = self.plain[idx]
+        if plain.all():  # no inertia error, undamped: the lean form of G_yu with the delay
+            return yu_delay_chi(s, self.keff[idx], K, self.l[idx], self.g[idx], self.tau[idx])
+        if plain.any():
+            s, K = np.broadcast_arrays(np.asarray(s, dtype=complex), K)
+            out = [np.empty(s.shape, complex) for _ in range(3)]
+            for part in (plain, ~plain):
+                for o, v in zip(out, self._chi(idx[part], s[part], K[part]), strict=True):
+                    o[part] = v
+            return tuple(out)
         num, den, dnum, dden = self._num_den(idx, s, True)
         l = self.l[idx]
         return s * den + K * l * num, den + s * dden + K * l * dnum, l * num
@@ -682,7 +702,7 @@ def _solve_modes(fam, K, own, n, integrator, failed, cells=None):
     o_all = np.concatenate([ho, eo])
     l_all = np.concatenate([hl, el])
     v_all = np.concatenate([hv, ev])
-    srt = np.lexsort((l_all, o_all))
+    srt = _by_owner(o_all, l_all)
     return o_all[srt], l_all[srt], v_all[srt]
 
 
@@ -773,7 +793,7 @@ def _family_stability_degrees(fam, K, boxed=False):
             ol, nl = unproven_modes(K[i[il]] * fam.g[i[il]], fam.keff[i[il]], fam.tau[i[il]], nmax[i[il]], top[il])
             op, npr = _pairs(cnt[other], nmax[i[other]])
             oo, nn = np.concatenate([il[ol], other[op]]), np.concatenate([nl, npr])
-            srt = np.lexsort((nn, oo))
+            srt = _by_owner(oo, nn)
             oo, nn = oo[srt], nn[srt]
         else:
             oo, nn = _pairs(cnt, nmax[i])
