@@ -256,6 +256,17 @@ def test_counts_certify_every_root():
     assert rigid_body_modes(PAPER_ARM.replace(contact_stiffness=0.0)) == 1 and rigid_body_modes(a) == 0
 
 
+def test_a_contact_mode_below_the_first_grid_point():
+    """A contact so soft that its mode lies below beta = 1e-3, where the search starts: the search starts lower,
+    and the soft-spring mode scales as beta^4 ~ K (ten times lower for 10^-4 the stiffness)."""
+    for problem in ("u", "hub"):
+        soft, softer = (eigenvalues(SENSOR.replace(contact_stiffness=K), 3, problem) for K in (1e-10, 1e-14))
+        assert soft.count_check["rigid_below"] == 1e-3 and softer.count_check["rigid_below"] < softer.beta[0] < 1e-3
+        assert softer.beta[0] / soft.beta[0] == pytest.approx(0.1, rel=1e-6)
+        np.testing.assert_allclose(softer.beta[1:], soft.beta[1:], rtol=1e-9)  # the beam's own modes stay
+        assert softer.count_check["count_below_top"] >= 3
+
+
 def test_modal_expansion_of_a_general_arm():
     a = COMPLIANT.replace(contact_damping=0.0)
     G = transfer_function("y", k=0.4, arm=a)

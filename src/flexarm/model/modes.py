@@ -151,7 +151,10 @@ def _negative_count(K: np.ndarray) -> np.ndarray:
             bad = ~np.isfinite(d3)
         else:
             bad = ~np.isfinite(d2)
-        scale = np.max(np.abs(K), axis=(-1, -2))
+        A = np.abs(K)
+        scale = A[..., 0, 0]
+        for i in range(1, m * m):  # the largest |entry| (NaN propagates as in np.max), without a reduction
+            scale = np.maximum(scale, A[..., i // m, i % m])
         bad |= np.abs(a11) <= 1e-12 * scale
         bad |= np.abs(d2) <= 1e-12 * scale
     if np.any(bad):  # a tiny pivot: the eigenvalues decide
@@ -345,8 +348,8 @@ def _roots_in(coef, problem, lo, hi, counts_lo, counts_hi, depth=0, f_lo=None, f
     solve = one & change
     if np.any(solve):
         a0, b0 = lo[solve], hi[solve]
-        # four Illinois steps (no derivative) from the bracket, then Newton safeguarded in it to 4 ulp
-        r, lb, hb = illinois(lambda x: _char(coef, x, problem), a0, b0, fa[solve], fb[solve], iters=4,
+        # three Illinois steps (no derivative) from the bracket, then Newton safeguarded in it to 4 ulp
+        r, lb, hb = illinois(lambda x: _char(coef, x, problem), a0, b0, fa[solve], fb[solve], iters=3,
                               brackets=True)
         r = newton_bracketed(lambda x: _char(coef, x, problem, derivative=True), lb, hb, r, np.sign(fa[solve]))
         _, st = _char(coef, r, problem, derivative=True)
@@ -399,21 +402,22 @@ def eigenvalues(arm: Arm, count: int, problem: str = "hub") -> NaturalFrequencie
     coef = _undamped(arm_coefficients(arm))
     rigid = rigid_body_modes(arm, problem)
     b0 = 1e-3  # below the first positive eigenvalue: the count there is the rigid-body modes only
-    while int(_count(coef, np.array([b0]), problem)[0]) > rigid:
-        b0 *= 0.1
-        if b0 < 1e-12:  # pragma: no cover
-            raise RuntimeError("an eigenvalue below beta = 1e-12 (omega_hat < 1e-24): the arm is nearly free")
     need = count + rigid
     top = (count + 1.5) * math.pi
-    for _ in range(40):
-        c_top = int(_count(coef, np.array([top]), problem)[0])
-        if c_top >= need:
+    for _ in range(60):  # one count of the grid checks both ends: only rigid-body modes below b0, enough below top
+        grid = _grid(top)
+        g = np.concatenate([[b0], grid[grid > b0]])
+        c = _count(coef, g, problem)
+        if c[0] > rigid:
+            b0 *= 0.1
+            if b0 < 1e-12:  # pragma: no cover
+                raise RuntimeError("an eigenvalue below beta = 1e-12 (omega_hat < 1e-24): the arm is nearly free")
+        elif c[-1] < need:
+            top *= 1.5
+        else:
             break
-        top *= 1.5
     else:  # pragma: no cover
         raise RuntimeError("could not bracket the requested eigenvalues")
-    g = np.concatenate([[b0], _grid(top)[_grid(top) > b0]])
-    c = _count(coef, g, problem)
     if np.any(np.diff(c) < 0):  # the count is monotone; a drop means a grid point sat on a singularity
         g = g * (1.0 + 3.1e-8)
         c = _count(coef, g, problem)
@@ -422,7 +426,7 @@ def eigenvalues(arm: Arm, count: int, problem: str = "hub") -> NaturalFrequencie
     order = np.argsort(beta)
     beta, res = beta[order][:count], res[order][:count]
     found = int(beta.size)
-    check = {"beta_top": float(top), "count_below_top": int(c_top - rigid), "found": found,
+    check = {"beta_top": float(g[-1]), "count_below_top": int(c[-1] - rigid), "found": found,
              "grid_points": int(g.size), "rigid_below": float(b0)}
     notes = []
     if arm.contact_damping or arm.damping:
