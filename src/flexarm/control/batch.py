@@ -19,7 +19,9 @@ point-by-point function wherever a point is flagged (a stalled continuation, a f
 The characteristic function is evaluated in a lean form (:func:`yu_chi`: ``chi = l [2j S + K N/beta]``
 from four real exponentials and sines per point, the Taylor series of
 :mod:`flexarm.model.special` for ``|beta| <= 2``); it agrees with
-:func:`flexarm.control.continuation.characteristic` to rounding.
+:func:`flexarm.control.continuation.characteristic` to rounding. :func:`yu_delay_chi` is the same form for
+``g G_yu e^{-s tau}``, the plants of :mod:`flexarm.control.robustbatch` with a loop delay and no inertia error
+or damping.
 """
 
 from __future__ import annotations
@@ -33,7 +35,7 @@ from ..model.special import REDUCED_SERIES, SERIES_RADIUS, polyval_rows, series_
 from .certificate import yu_lens_modes, yu_tail_certificate
 from .highmodes import TAIL_NMAX
 
-__all__ = ["YuBatch", "newton_batch", "continuation_batch", "yu_chi", "yu_stability_degrees"]
+__all__ = ["YuBatch", "newton_batch", "continuation_batch", "yu_chi", "yu_delay_chi", "yu_stability_degrees"]
 
 _NEWTON_TOL = 1e-14
 _GAMMA = 0.318309886  # the imaginary detour of the gain path (as flexarm.control.continuation)

@@ -20,7 +20,8 @@ Which path a plant takes:
   the batch -- each plant's search box, the integrator and the modes in it continued, their number
   checked against the argument-principle count of chi in the box (every plant's contour at once,
   :func:`flexarm.analysis.contour.rectangle_windings`, with the refinement of the one-by-one count), then
-  the modes and the Lambert tail of the delay. Without an inertia error the count right of -X has a closed
+  the modes and the Lambert tail of the delay. Without an inertia error chi is the lean form of G_yu with the
+  delay (:func:`flexarm.control.batch.yu_delay_chi`), the count right of -X has a closed
   form (:mod:`flexarm.control.delaycount`: the roots found must fill it, each mode in its own cell), and of
   the ~11,600 tail modes only those are solved whose proven enclosure may reach the Lambert limit
   (:mod:`flexarm.control.delaytail`); the others cannot change the value, label or mode count;
