@@ -119,7 +119,7 @@ def yu_delay_chi(s, k, K, l, g, tau):
     lo = np.minimum(0.0, s.real) * tau
     extra = np.exp(lo)
     Eg = g * np.exp(-s * tau + lo)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # beta = 0 is in the series region
+    with np.errstate(divide="ignore", invalid="ignore"):  # beta = 0 is in the series region
         B = num * Eg
         chi = l * (2j * S * extra + K * B)
         dchi = l * ((2j * P * extra + K * Eg * ((dN - num) / beta)) * (-0.5j / beta) - K * tau * B)

@@ -3,7 +3,7 @@ r"""Brent's methods for one real variable: a root in a sign-changing bracket, a 
 :func:`brent_root` is Brent's zero finder (inverse quadratic interpolation and secant steps safeguarded by
 bisection) and :func:`brent_minimum` Brent's minimiser (parabolic steps safeguarded by golden sections, the
 bounded form of Forsythe, Malcolm and Moler). They take the same steps as ``scipy.optimize.brentq`` and
-``scipy.optimize.minimize_scalar(method="bounded")`` and return the same numbers (``tests/test_scalar.py``
+``scipy.optimize.minimize_scalar(method="bounded")`` and return the same numbers (``tests/control/test_scalar.py``
 holds them to each other, bit for bit), without importing ``scipy.optimize``: that import takes about half a
 second, longer than all the solves of a report that need it.
 
